@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.25)
+project(safetwist VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Safe adaptive super-twisting tracking control of Euler-Lagrange systems")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SAFETWIST_BUILD_APPS "Build the safetwist command-line program" ON)
+option(SAFETWIST_BUILD_TESTS "Build the tests" ON)
+option(SAFETWIST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+
+# One library per part of the architecture; `safetwist::safetwist` links them all.
+#   common -> model -> control ; safety ; trajectory -> sim -> scenario
+function(safetwist_area name)
+  cmake_parse_arguments(AREA "" "" "DEPENDS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(safetwist_${name} ${sources})
+  add_library(safetwist::${name} ALIAS safetwist_${name})
+  set_target_properties(safetwist_${name} PROPERTIES EXPORT_NAME ${name}
+                        OUTPUT_NAME safetwist_${name})
+  target_include_directories(safetwist_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(safetwist_${name} PUBLIC cxx_std_20)
+  target_compile_options(safetwist_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  target_link_libraries(safetwist_${name} PUBLIC ${AREA_DEPENDS})
+endfunction()
+
+safetwist_area(common DEPENDS Eigen3::Eigen)
+safetwist_area(model DEPENDS safetwist_common)
+safetwist_area(control DEPENDS safetwist_model)
+safetwist_area(safety DEPENDS safetwist_common)
+safetwist_area(trajectory DEPENDS safetwist_common)
+safetwist_area(sim DEPENDS safetwist_control safetwist_safety safetwist_trajectory)
+safetwist_area(scenario DEPENDS safetwist_sim PRIVATE yaml-cpp)
+
+add_library(safetwist INTERFACE)
+add_library(safetwist::safetwist ALIAS safetwist)
+set_target_properties(safetwist PROPERTIES EXPORT_NAME safetwist)
+target_link_libraries(safetwist INTERFACE safetwist_common safetwist_model safetwist_control
+                      safetwist_safety safetwist_trajectory safetwist_sim safetwist_scenario)
+
+if(SAFETWIST_BUILD_APPS)
+  add_subdirectory(apps/safetwist)
+endif()
+if(SAFETWIST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SAFETWIST_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# ---- install and CMake package -------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS safetwist safetwist_common safetwist_model safetwist_control safetwist_safety
+                safetwist_trajectory safetwist_sim safetwist_scenario
+        EXPORT safetwistTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT safetwistTargets NAMESPACE safetwist::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/safetwist)
+configure_package_config_file(cmake/safetwistConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/safetwistConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/safetwist)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/safetwistConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/safetwistConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/safetwistConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/safetwist)
+install(PROGRAMS python/safetwist_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/safetwist)

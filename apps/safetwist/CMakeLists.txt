@@ -1,0 +1,11 @@
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  find_package(CLI11 REQUIRED)
+  add_executable(safetwist_cli main.cpp)
+  set_target_properties(safetwist_cli PROPERTIES OUTPUT_NAME safetwist
+                        RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  target_link_libraries(safetwist_cli PRIVATE safetwist::safetwist CLI11::CLI11)
+  target_compile_definitions(safetwist_cli PRIVATE
+    SAFETWIST_FIGURES_SCRIPT_SOURCE="${PROJECT_SOURCE_DIR}/python/safetwist_figures.py"
+    SAFETWIST_FIGURES_SCRIPT_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/safetwist/safetwist_figures.py")
+  install(TARGETS safetwist_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,0 +1,20 @@
+#pragma once
+/// \file
+/// Configure-time errors. Constructors and loaders validate everything and throw
+/// `ConfigError` with what was expected, what was found and, where useful, a hint, in the
+/// style "alpha: expected 3 values (one per joint), got 2". Real-time code never throws.
+
+#include <stdexcept>
+#include <string>
+
+namespace safetwist {
+
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Throws ConfigError("<what>: expected <expected> values, got <got>") unless got == expected.
+void checkSize(const std::string& what, long got, long expected);
+
+}  // namespace safetwist
