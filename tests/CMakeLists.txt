@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Shared by every test program: the allocation counter that enforces the no-allocation
+# rule of real-time steps.
+add_library(safetwist_test_support STATIC support/allocation_counter.cpp)
+target_include_directories(safetwist_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # One test program per architecture area: tests/<area>/*_test.cpp -> test_<area>,
 # linked against that area's library only.
 function(safetwist_area_tests area)
@@ -9,6 +14,7 @@ function(safetwist_area_tests area)
     return()
   endif()
   add_executable(test_${area} ${sources} ${ARGN})
+  target_link_libraries(test_${area} PRIVATE safetwist_test_support)
   target_link_libraries(test_${area} PRIVATE safetwist_${area} GTest::gtest GTest::gtest_main)
   target_include_directories(test_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${area} PRIVATE

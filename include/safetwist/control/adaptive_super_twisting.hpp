@@ -1,0 +1,102 @@
+#pragma once
+/// \file
+/// Computed-torque control with the paper's adaptive super-twisting term
+/// (method.md sections 2-4; paper eq. 3-5, 9, 22 and 29).
+///
+/// With the reference (q_r, q_r', q_r'') from the safety layer (or q_d when it is off):
+///
+///     e      = q - q_r,     e' = q' - q_r'
+///     sigma  = e' + c e                                        (eq. 5)
+///     xi_i   = integral of sgn(sigma_i) dt
+///     u_i    = -alpha_i |sigma_i|^(1/2) sgn(sigma_i) - gamma_i xi_i        (eq. 4)
+///     tau    = RNEA^(q, q', q_r'' - c e' + u)                  (eq. 29)
+///            = M^(q) (q_r'' - c e' + u) + C^(q,q') q' + G^(q) + F^(q')
+///
+/// Adaptive gain, with boundary layer sigma0 (eq. 22; sigma0 = 0 gives the pure law 9):
+///
+///     gamma_i' =  rho_i sgn(sigma_i) xi_i     if ||sigma||_2 >= sigma0
+///     gamma_i' = -kappa gamma_i               otherwise
+///
+/// Discrete time (method.md section 4): at each tick k the output uses xi_k and gamma_k;
+/// then xi and gamma advance by forward Euler over the control period with the derivatives
+/// evaluated at tick k. sgn(0) = 0.
+///
+/// Options the paper does not have (each off by default, so the default is the law as printed):
+/// - `gamma_min`: parameter projection gamma_i >= gamma_min after each update;
+/// - `adapt = false`: fixed-gain super-twisting, gamma_i stays gamma0_i.
+///
+/// Real-time status: step() is noexcept, allocation-free, and never outputs NaN or Inf.
+
+#include <memory>
+#include <optional>
+
+#include "safetwist/common/status.hpp"
+#include "safetwist/common/types.hpp"
+#include "safetwist/model/dynamics_model.hpp"
+
+namespace safetwist::control {
+
+/// Gains of the controller. Vectors have one entry per joint (n).
+struct AdaptiveSuperTwistingGains {
+  double c = 50.0;            ///< sliding-surface slope c > 0 [1/s]
+  Vector alpha;               ///< super-twisting proportional gains alpha_i > 0
+  Vector rho;                 ///< adaptation rates rho_i >= 0
+  double kappa = 0.01;        ///< decay factor inside the boundary layer, kappa >= 0 [1/s]
+  double sigma0 = 0.2;        ///< boundary layer on ||sigma||_2, sigma0 >= 0
+  Vector gamma0;              ///< initial integral gains gamma_i(0) (paper: silent; default 0)
+  std::optional<double> gamma_min;  ///< if set: keep gamma_i >= gamma_min (not in the paper)
+  bool adapt = true;          ///< false: fixed-gain super-twisting (gamma_i = gamma0_i)
+
+  /// The paper's Section 5 gains for n joints: c = 50, alpha = 2, rho = 50, kappa = 0.01,
+  /// sigma0 = 0.2, gamma0 = 0.
+  static AdaptiveSuperTwistingGains paper(int dof);
+};
+
+/// The inputs of one control tick: measured state and reference, each n.
+struct TrackingInput {
+  using Ref = Eigen::Ref<const Eigen::VectorXd>;  // a view, never a copy
+  Ref q;        ///< measured joint positions
+  Ref q_dot;    ///< measured joint velocities
+  Ref qr;       ///< reference position q_r
+  Ref qr_dot;   ///< reference velocity q_r'
+  Ref qr_ddot;  ///< reference acceleration q_r''
+};
+
+class AdaptiveSuperTwisting {
+ public:
+  /// Validates the gains against model->dof() (throws ConfigError naming the gain).
+  AdaptiveSuperTwisting(std::unique_ptr<model::DynamicsModel> model,
+                        AdaptiveSuperTwistingGains gains);
+
+  int dof() const noexcept { return model_->dof(); }
+  const AdaptiveSuperTwistingGains& gains() const noexcept { return gains_; }
+  model::DynamicsModel& model() noexcept { return *model_; }
+
+  /// Resets xi = 0 and gamma = gamma0 (ros2_control's on_activate).
+  void reset() noexcept;
+
+  /// One control tick of period dt > 0 [s]: writes tau (n). On non-finite input or output,
+  /// tau = 0 (the defined safe torque of the model-free case), xi and gamma keep their
+  /// values, the event is counted, and kNonFiniteInput / kNonFiniteOutput is returned.
+  Status step(const TrackingInput& in, double dt, VectorRef tau) noexcept;
+
+  // State after the last step (each n): tracking error e, sliding variable sigma, the
+  // sliding-mode term u used in that step, and the integrator xi and gain gamma that the
+  // next step will use.
+  const Vector& trackingError() const noexcept { return e_; }
+  const Vector& slidingVariable() const noexcept { return sigma_; }
+  const Vector& slidingModeTerm() const noexcept { return u_; }
+  const Vector& signIntegral() const noexcept { return xi_; }
+  const Vector& gamma() const noexcept { return gamma_; }
+  /// gamma used in the last step's output (before it advanced).
+  const Vector& gammaUsed() const noexcept { return gamma_used_; }
+  long nonFiniteEvents() const noexcept { return non_finite_events_; }
+
+ private:
+  std::unique_ptr<model::DynamicsModel> model_;
+  AdaptiveSuperTwistingGains gains_;
+  Vector e_, e_dot_, sigma_, u_, xi_, gamma_, gamma_used_, acceleration_;
+  long non_finite_events_ = 0;
+};
+
+}  // namespace safetwist::control

@@ -1,0 +1,92 @@
+#pragma once
+/// \file
+/// The paper's safety layer: reference shaping onto the controlled-invariant set S
+/// (method.md section 5, paper Sec. 4, eq. 30-33).
+///
+/// Given the desired q_d, q_d', q_d'' (n entries each) and S = {q : s_i(q) = w_i^T q + b_i +
+/// delta_i <= 0, i = 0..r-1} from a LinearConstraintSet, each tick computes
+///
+///     q_r   = argmin_{q in S} ||q - q_d||                 (Euclidean projection)
+///     q_r'  = P q_d',   q_r'' = P q_d'',                   (eq. 32)
+///     P     = I - W_A^T (W_A W_A^T)^-1 W_A
+///
+/// with A the set of constraints active at q_r (W_A = rows w_i^T, i in A). Equivalently
+/// q_r = P q_d - W_A^T (W_A W_A^T)^-1 beta_A with beta_i = b_i + delta_i, so w_i^T q_r =
+/// -(b_i + delta_i) exactly for i in A. If q_d is in S, q_r = q_d and q_r' = q_d',
+/// q_r'' = q_d'' bit for bit (A = {}, P = I). The projection is computed by
+/// PolyhedralProjector (Goldfarb-Idnani dual active set with identity Hessian), which
+/// handles duplicate and linearly dependent active constraints without NaN; P is applied as
+/// I - Q_1 Q_1^T with Q_1 an orthonormal basis of the (independent) active normals, never
+/// through (W_A W_A^T)^-1. The multipliers satisfy q_d - q_r = sum_i lambda_i w_i, lambda_i
+/// >= 0, lambda_i s_i(q_r) = 0.
+///
+/// q_r is continuous in q_d; q_r' and q_r'' jump when A changes (method.md section 5).
+///
+/// The held reference: the last q_r of a call that returned kOk (initially the point of S
+/// nearest to the origin, i.e. the origin itself when it is in S). When no valid reference
+/// can be computed (non-finite input or output) the outputs are set to the held reference
+/// with zero velocity and acceleration: the reference stops at a safe point, never NaN.
+///
+/// Real-time status: the constructor allocates; shape(), project() and every accessor are
+/// noexcept and allocation-free. One instance must not be used from two threads at once.
+
+#include <span>
+
+#include "safetwist/common/status.hpp"
+#include "safetwist/common/types.hpp"
+#include "safetwist/safety/linear_constraint_set.hpp"
+#include "safetwist/safety/polyhedral_projector.hpp"
+
+namespace safetwist::safety {
+
+class ReferenceShaper {
+ public:
+  /// Takes the (already validated, nonempty) constraint set and sizes every workspace.
+  /// Throws ConfigError only if the initial held reference cannot be computed.
+  explicit ReferenceShaper(LinearConstraintSet constraints);
+
+  /// Shapes (q_d, q_d', q_d'') into (q_r, q_r', q_r''), all n entries; each output may be the
+  /// same vector as its own input. Real-time safe. Returns
+  ///   kOk              the projection and eq. (32);
+  ///   kSizeMismatch    a vector does not have n entries; outputs of the right size are set
+  ///                    to the held reference / zero;
+  ///   kNonFiniteInput  q_d, q_d' or q_d'' holds NaN/Inf: q_r = held reference, q_r' = q_r''
+  ///                    = 0; activeCount()/multiplier() still describe the previous call;
+  ///   kNonFiniteOutput a computed value overflowed (huge finite inputs): outputs as for
+  ///                    kNonFiniteInput (activeCount() describes the failed solver run);
+  ///   kIterationLimit, kInfeasible  (not expected for a validated set) q_r = the solver's
+  ///                    last finite iterate, q_r' = P q_d', q_r'' = P q_d'' with its active
+  ///                    set; the held reference is not updated.
+  /// Outputs are always finite.
+  Status shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstVectorRef qd_ddot, VectorRef qr,
+               VectorRef qr_dot, VectorRef qr_ddot) noexcept;
+
+  /// Position only: q_r = projection of q_d onto S, with the same statuses and fallbacks as
+  /// shape(). Real-time safe.
+  Status project(ConstVectorRef qd, VectorRef qr) noexcept;
+
+  /// |A| after the last call (<= n), and the active constraint indices.
+  int activeCount() const noexcept { return projector_.activeCount(); }
+  std::span<const int> activeIndices() const noexcept { return projector_.activeIndices(); }
+  /// Lagrange multiplier lambda_i of constraint i after the last call (0 if inactive or i out
+  /// of range): q_d - q_r = sum_i lambda_i w_i.
+  double multiplier(int i) const noexcept { return projector_.multiplier(i); }
+  /// Add/drop iterations of the last solver run (bounded by the solver's maxIterations()).
+  int iterations() const noexcept { return projector_.iterations(); }
+
+  /// The reference used when no valid q_r can be computed (see the file comment).
+  const Vector& heldReference() const noexcept { return held_reference_; }
+  const LinearConstraintSet& constraints() const noexcept { return constraints_; }
+  int dof() const noexcept { return constraints_.dof(); }
+
+ private:
+  // Writes the held reference (and zero derivatives) into the outputs that have n entries.
+  void writeHeld(VectorRef qr, VectorRef qr_dot, VectorRef qr_ddot) const noexcept;
+  void writeHeld(VectorRef qr) const noexcept;
+
+  LinearConstraintSet constraints_;
+  PolyhedralProjector projector_;
+  Vector held_reference_;  // n
+};
+
+}  // namespace safetwist::safety

@@ -1,0 +1,49 @@
+#pragma once
+/// \file
+/// Per-run metrics of method.md section 7, computed from a finished SimulationLog.
+/// Not real-time (reads the whole log once).
+
+#include "safetwist/common/types.hpp"
+#include "safetwist/safety/linear_constraint_set.hpp"
+#include "safetwist/sim/simulator.hpp"
+
+namespace safetwist::sim {
+
+struct Metrics {
+  /// max over ticks and i of phi_i(q) = w_i^T q + b_i; <= 0 means the hard constraints held.
+  double max_constraint_value = 0.0;
+  /// Total time [s] with max_i phi_i(q) > 0 (ticks in violation times the control period).
+  double violation_time = 0.0;
+  /// max over ticks and i of phi_i(q_d): how far the desired trajectory leaves the set.
+  double max_desired_constraint_value = 0.0;
+  /// sqrt(mean over ticks with t >= settle_time of ||q - q_r||^2) [rad].
+  double rms_tracking_error = 0.0;
+  /// max over those ticks and joints of |q_i - q_r,i| [rad].
+  double max_tracking_error = 0.0;
+  Vector rms_tracking_error_per_joint;  ///< n, sqrt(mean of e_i^2) over t >= settle_time
+  Vector max_tracking_error_per_joint;  ///< n, max |e_i| over t >= settle_time
+  /// sqrt(mean over all ticks of ||tau||^2) [N m].
+  double rms_torque = 0.0;
+  /// sum over ticks and joints of |tau(k) - tau(k-1)|, divided by the duration [N m / s]:
+  /// a chattering measure.
+  double torque_variation = 0.0;
+  /// Share of the power of tau (mean removed, summed over joints) above
+  /// `high_frequency_cutoff` [Hz]: another chattering measure, in [0, 1].
+  double torque_high_frequency_share = 0.0;
+  double high_frequency_cutoff = 0.0;
+  double gamma_max = 0.0;  ///< max over ticks and i of |gamma_i|
+  double gamma_min = 0.0;  ///< min over ticks and i of gamma_i
+  Vector gamma_final;      ///< n, gamma at the last tick
+  double settle_time = 1.0;
+  double duration = 0.0;
+  long ticks = 0;
+};
+
+/// Computes the metrics; `settle_time` [s] excludes the initial transient from the tracking
+/// error metrics (issue 2: t >= 1 s), `high_frequency_cutoff` [Hz] (default 50 Hz).
+/// `constraints` are the ones the log's phi columns were measured against.
+Metrics computeMetrics(const SimulationLog& log, const safety::LinearConstraintSet& constraints,
+                       double control_period, double settle_time = 1.0,
+                       double high_frequency_cutoff = 50.0);
+
+}  // namespace safetwist::sim

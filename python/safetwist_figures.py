@@ -1,0 +1,197 @@
+#!/usr/bin/env python3
+"""Draw the paper's four figures (method.md section 7) from a safetwist run.
+
+    safetwist_figures.py LOG.csv SUMMARY.json OUTDIR
+
+writes into OUTDIR:
+  fig1_reference.png       q_r vs q_d per joint; shaded where q_d leaves the tightened set S
+  fig2_constraint.png      s(q_d) and s(q) for each constrained direction, bounds dashed
+  fig3_gamma.png           the adaptive gains gamma_i(t)
+  fig4_tracking_error.png  e(t) = q - q_r per joint
+  fig5_torque.png          tau(t) per joint (not in the paper; shows chattering)
+(The printed paper swaps the captions of its Fig. 3 and Fig. 4; these files follow the
+content.) Needs numpy and matplotlib (Debian: python3-numpy, python3-matplotlib).
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def load_log(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def block(log, prefix, n):
+    return np.column_stack([log[f"{prefix}{i}"] for i in range(1, n + 1)])
+
+
+def constraint_groups(constraints):
+    """Group constraints by direction up to sign: each group is one plotted s = w^T q with an
+    upper bound (from +w) and/or a lower bound (from -w)."""
+    groups = []
+    for c in constraints:
+        w = np.asarray(c["w"], dtype=float)
+        b = float(c["b"])
+        tol = float(c.get("tolerance", 0.0))
+        for g in groups:
+            if np.allclose(w, g["w"]):
+                g["upper"].append((-b, tol))
+                break
+            if np.allclose(w, -g["w"]):
+                g["lower"].append((b, tol))
+                break
+        else:
+            groups.append({"w": w, "upper": [(-b, tol)], "lower": []})
+    return groups
+
+
+def label_of(w):
+    terms = []
+    for i, wi in enumerate(w, start=1):
+        if abs(wi) < 1e-12:
+            continue
+        coeff = "" if abs(abs(wi) - 1) < 1e-12 else f"{abs(wi):g} "
+        sign = "-" if wi < 0 else "+"
+        terms.append(f"{sign} {coeff}q{i}")
+    text = " ".join(terms)
+    return text[2:] if text.startswith("+ ") else text
+
+
+def shade(ax, t, mask, label=None):
+    """Shade the intervals where mask is true."""
+    if not mask.any():
+        return
+    edges = np.diff(mask.astype(int))
+    starts = list(np.where(edges == 1)[0] + 1)
+    ends = list(np.where(edges == -1)[0] + 1)
+    if mask[0]:
+        starts.insert(0, 0)
+    if mask[-1]:
+        ends.append(len(mask) - 1)
+    for k, (s, e) in enumerate(zip(starts, ends)):
+        ax.axvspan(t[s], t[e], color="0.85", zorder=0, label=label if k == 0 else None)
+
+
+def main(argv):
+    if len(argv) != 4:
+        print(__doc__, file=sys.stderr)
+        return 2
+    log_path, summary_path, out_dir = argv[1:]
+    with open(summary_path) as f:
+        summary = json.load(f)
+    log = load_log(log_path)
+    n = int(summary["dof"])
+    t = log["t"]
+    q, qd, qr = block(log, "q", n), block(log, "qd", n), block(log, "qr", n)
+    e, gamma, tau = block(log, "e", n), block(log, "gamma", n), block(log, "tau", n)
+    constraints = summary.get("constraints", [])
+    os.makedirs(out_dir, exist_ok=True)
+    title = f"{summary['scenario']} (safety: {summary['safety']})"
+
+    # Where q_d leaves the tightened set S: s_i(q_d) = w_i^T q_d + b_i + delta_i > 0.
+    outside = np.zeros(len(t), dtype=bool)
+    for c in constraints:
+        w = np.asarray(c["w"], dtype=float)
+        outside |= qd @ w + float(c["b"]) + float(c.get("tolerance", 0.0)) > 0
+
+    # Fig. 1: q_r vs q_d.
+    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.2 * n + 0.6), squeeze=False)
+    for i in range(n):
+        ax = axes[i, 0]
+        shade(ax, t, outside, "q_d outside S")
+        ax.plot(t, qd[:, i], "k--", lw=1.0, label=f"q_d{i + 1}")
+        ax.plot(t, qr[:, i], "C0", lw=1.2, label=f"q_r{i + 1}")
+        ax.set_ylabel(f"joint {i + 1} [rad]")
+        ax.legend(loc="upper right", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"Fig. 1: shaped reference q_r vs desired q_d — {title}")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "fig1_reference.png"), dpi=120)
+    plt.close(fig)
+
+    # Fig. 2: s(q_d) and s(q), bounds dashed.
+    groups = constraint_groups(constraints)
+    rows = max(1, len(groups))
+    fig, axes = plt.subplots(rows, 1, sharex=True, figsize=(8, 2.6 * rows + 0.6), squeeze=False)
+    if not groups:
+        axes[0, 0].text(0.5, 0.5, "no constraints", ha="center", transform=axes[0, 0].transAxes)
+    for g, group in enumerate(groups):
+        ax = axes[g, 0]
+        w = group["w"]
+        name = label_of(w)
+        ax.plot(t, qd @ w, "k--", lw=1.0, label=f"s(q_d) = {name}")
+        ax.plot(t, q @ w, "C3", lw=1.2, label="s(q)")
+        for bound, tol in group["upper"]:
+            ax.axhline(bound, color="k", ls=":", lw=1.2)
+            if tol > 0:
+                ax.axhline(bound - tol, color="0.5", ls=":", lw=0.8)
+        for bound, tol in group["lower"]:
+            ax.axhline(bound, color="k", ls=":", lw=1.2)
+            if tol > 0:
+                ax.axhline(bound + tol, color="0.5", ls=":", lw=0.8)
+        ax.set_ylabel("s [rad]")
+        ax.legend(loc="upper right", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"Fig. 2: constraint function, hard bounds dotted — {title}\n"
+                 f"max phi(q) = {summary['max_constraint_value']:.4g} (<= 0: held)",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "fig2_constraint.png"), dpi=120)
+    plt.close(fig)
+
+    # Fig. 3: adaptive gains.
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    for i in range(n):
+        ax.plot(t, gamma[:, i], lw=1.2, label=f"gamma{i + 1}")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("gamma")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"Fig. 3: adaptive gains — {title}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "fig3_gamma.png"), dpi=120)
+    plt.close(fig)
+
+    # Fig. 4: tracking error.
+    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.0 * n + 0.6), squeeze=False)
+    for i in range(n):
+        ax = axes[i, 0]
+        ax.plot(t, e[:, i], "C2", lw=1.0)
+        ax.set_ylabel(f"e{i + 1} [rad]")
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"Fig. 4: tracking error e = q - q_r — {title}\n"
+                 f"rms (t >= {summary['settle_time']:g} s) = "
+                 f"{summary['rms_tracking_error']:.3g} rad", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "fig4_tracking_error.png"), dpi=120)
+    plt.close(fig)
+
+    # Fig. 5: torque.
+    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.0 * n + 0.6), squeeze=False)
+    for i in range(n):
+        ax = axes[i, 0]
+        ax.plot(t, tau[:, i], "C4", lw=0.8)
+        ax.set_ylabel(f"tau{i + 1} [N m]")
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"Torque — {title}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "fig5_torque.png"), dpi=120)
+    plt.close(fig)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,101 @@
+#include "safetwist/model/constant_inertia_model.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include "safetwist/common/error.hpp"
+
+namespace safetwist::model {
+namespace {
+
+std::string describe(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+// Throws unless bias_model is non-null; returns its dof for the base constructor.
+int checkedDof(const std::unique_ptr<DynamicsModel>& bias_model) {
+  if (!bias_model) {
+    throw ConfigError("constant_inertia.bias_model: expected a model, got null");
+  }
+  return bias_model->dof();
+}
+
+// Validates the constant mass matrix and returns it exactly symmetrised.
+Matrix checkedMass(const Matrix& mass, int n) {
+  if (mass.rows() != n || mass.cols() != n) {
+    throw ConfigError("constant_inertia.mass: expected a " + std::to_string(n) + " x " +
+                      std::to_string(n) + " matrix (one row and column per joint), got " +
+                      std::to_string(mass.rows()) + " x " + std::to_string(mass.cols()));
+  }
+  if (!mass.allFinite()) {
+    throw ConfigError("constant_inertia.mass: expected finite entries");
+  }
+  const double scale = mass.cwiseAbs().maxCoeff();
+  const double asymmetry = (mass - mass.transpose()).cwiseAbs().maxCoeff();
+  // Relative 1e-12 admits matrices symmetric up to rounding (e.g. M(q0) of another model).
+  if (asymmetry > 1e-12 * scale) {
+    throw ConfigError("constant_inertia.mass: expected a symmetric matrix, got max |M - M^T| = " +
+                      describe(asymmetry) + " (max |M| = " + describe(scale) + ")");
+  }
+  Matrix symmetric = 0.5 * (mass + mass.transpose());
+  Eigen::LLT<Matrix> factor(symmetric);
+  if (factor.info() != Eigen::Success) {
+    throw ConfigError("constant_inertia.mass: expected a positive definite matrix "
+                      "(Cholesky factorisation failed)");
+  }
+  return symmetric;
+}
+
+}  // namespace
+
+ConstantInertiaModel::ConstantInertiaModel(const Matrix& mass,
+                                           std::unique_ptr<DynamicsModel> bias_model)
+    : DynamicsModel(checkedDof(bias_model)),
+      mass_(checkedMass(mass, dof())),
+      mass_factor_(mass_),
+      bias_model_(std::move(bias_model)) {}
+
+ConstantInertiaModel::ConstantInertiaModel(const ConstantInertiaModel& other)
+    : DynamicsModel(other),
+      mass_(other.mass_),
+      mass_factor_(other.mass_factor_),
+      bias_model_(other.bias_model_->clone()) {}
+
+void ConstantInertiaModel::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
+                                           VectorRef tau) noexcept {
+  bias_model_->bias(q, v, tau);
+  tau.noalias() += mass_ * a;
+}
+
+void ConstantInertiaModel::massMatrix(ConstVectorRef /*q*/, MatrixRef mass) noexcept {
+  mass = mass_;
+}
+
+void ConstantInertiaModel::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexcept {
+  bias_model_->bias(q, v, bias);
+}
+
+Status ConstantInertiaModel::forwardDynamics(ConstVectorRef q, ConstVectorRef v,
+                                             ConstVectorRef tau, VectorRef a) noexcept {
+  bias_model_->bias(q, v, a);
+  a = tau - a;
+  mass_factor_.solveInPlace(a);
+  return Status::kOk;
+}
+
+std::unique_ptr<DynamicsModel> ConstantInertiaModel::clone() const {
+  return std::make_unique<ConstantInertiaModel>(*this);
+}
+
+ConstantInertiaModel ConstantInertiaModel::withScaledMassMatrix(double k) const {
+  if (!std::isfinite(k) || k <= 0.0) {
+    throw ConfigError("constant_inertia.withScaledMassMatrix: expected a finite factor > 0, "
+                      "got " + describe(k));
+  }
+  return ConstantInertiaModel(k * mass_, bias_model_->clone());
+}
+
+}  // namespace safetwist::model

@@ -1,0 +1,249 @@
+#include "safetwist/model/planar3r_lumped.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include <Eigen/Cholesky>
+
+#include "safetwist/common/error.hpp"
+
+namespace safetwist::model {
+namespace {
+
+std::string describe(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+}  // namespace
+
+Planar3rLumped Planar3rLumped::paper() {
+  return Planar3rLumped(kPaperTheta, paperViscousFriction());
+}
+
+Planar3rLumped::Planar3rLumped(const std::array<double, 6>& theta,
+                               const Eigen::Vector3d& viscous_friction)
+    : DynamicsModel(3), theta_(theta), viscous_friction_(viscous_friction) {
+  for (int i = 0; i < 6; ++i) {
+    const bool must_be_positive = i < 3;  // th1..th3 are sums of inertias
+    if (!std::isfinite(theta[i]) || (must_be_positive && theta[i] <= 0.0)) {
+      throw ConfigError("planar3r_lumped.theta[" + std::to_string(i) + "] (th" +
+                        std::to_string(i + 1) + "): expected a finite value" +
+                        (must_be_positive ? " > 0" : "") + ", got " + describe(theta[i]));
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(viscous_friction[i]) || viscous_friction[i] < 0.0) {
+      throw ConfigError("planar3r_lumped.viscous_friction[" + std::to_string(i) +
+                        "]: expected a finite value >= 0, got " + describe(viscous_friction[i]));
+    }
+  }
+  // M depends on q2, q3 only; check positive definiteness on a 5-degree grid.
+  constexpr int kSteps = 72;
+  Eigen::LLT<Eigen::Matrix3d> factor;
+  for (int a = 0; a < kSteps; ++a) {
+    for (int b = 0; b < kSteps; ++b) {
+      const double q2 = 2.0 * std::numbers::pi * a / kSteps;
+      const double q3 = 2.0 * std::numbers::pi * b / kSteps;
+      computeMass(q2, q3, mass_);
+      factor.compute(mass_);
+      if (factor.info() != Eigen::Success) {
+        throw ConfigError("planar3r_lumped.theta: the mass matrix is not positive definite at "
+                          "q2 = " + describe(q2) + ", q3 = " + describe(q3) +
+                          " rad; theta does not describe a physical arm");
+      }
+    }
+  }
+}
+
+void Planar3rLumped::computeMass(double q2, double q3, Eigen::Matrix3d& mass) const noexcept {
+  const auto& th = theta_;
+  const double c2 = std::cos(q2);
+  const double c3 = std::cos(q3);
+  const double c23 = std::cos(q2 + q3);
+  mass(0, 0) = th[0] + 2.0 * th[3] * c2 + 2.0 * th[4] * c3 + 2.0 * th[5] * c23;
+  mass(0, 1) = th[1] + th[3] * c2 + 2.0 * th[4] * c3 + th[5] * c23;
+  mass(0, 2) = th[2] + th[4] * c3 + th[5] * c23;
+  mass(1, 1) = th[1] + 2.0 * th[4] * c3;
+  mass(1, 2) = th[2] + th[4] * c3;
+  mass(2, 2) = th[2];
+  mass(1, 0) = mass(0, 1);
+  mass(2, 0) = mass(0, 2);
+  mass(2, 1) = mass(1, 2);
+}
+
+void Planar3rLumped::computeMassDerivatives(double q2, double q3) noexcept {
+  const auto& th = theta_;
+  const double s2 = std::sin(q2);
+  const double s3 = std::sin(q3);
+  const double s23 = std::sin(q2 + q3);
+  // d/dq2: c2' = -s2, c23' = -s23, c3' = 0.
+  Eigen::Matrix3d& d2 = dmass_[1];
+  d2(0, 0) = -2.0 * th[3] * s2 - 2.0 * th[5] * s23;
+  d2(0, 1) = -th[3] * s2 - th[5] * s23;
+  d2(0, 2) = -th[5] * s23;
+  d2(1, 1) = 0.0;
+  d2(1, 2) = 0.0;
+  d2(2, 2) = 0.0;
+  // d/dq3: c3' = -s3, c23' = -s23, c2' = 0.
+  Eigen::Matrix3d& d3 = dmass_[2];
+  d3(0, 0) = -2.0 * th[4] * s3 - 2.0 * th[5] * s23;
+  d3(0, 1) = -2.0 * th[4] * s3 - th[5] * s23;
+  d3(0, 2) = -th[4] * s3 - th[5] * s23;
+  d3(1, 1) = -2.0 * th[4] * s3;
+  d3(1, 2) = -th[4] * s3;
+  d3(2, 2) = 0.0;
+  for (int k = 1; k < 3; ++k) {
+    Eigen::Matrix3d& d = dmass_[k];
+    d(1, 0) = d(0, 1);
+    d(2, 0) = d(0, 2);
+    d(2, 1) = d(1, 2);
+  }
+  dmass_[0].setZero();  // M does not depend on q1
+}
+
+void Planar3rLumped::computeCoriolis(ConstVectorRef v, Eigen::Matrix3d& coriolis) const noexcept {
+  // C_ij = sum_k Gamma_ijk v_k,  Gamma_ijk = (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) / 2.
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      double sum = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        sum += (dmass_[k](i, j) + dmass_[j](i, k) - dmass_[i](j, k)) * v[k];
+      }
+      coriolis(i, j) = 0.5 * sum;
+    }
+  }
+}
+
+void Planar3rLumped::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
+                                     VectorRef tau) noexcept {
+  computeMass(q[1], q[2], mass_);
+  computeMassDerivatives(q[1], q[2]);
+  computeCoriolis(v, coriolis_);
+  for (int i = 0; i < 3; ++i) {
+    double sum = viscous_friction_[i] * v[i];
+    for (int j = 0; j < 3; ++j) sum += mass_(i, j) * a[j] + coriolis_(i, j) * v[j];
+    tau[i] = sum;
+  }
+}
+
+void Planar3rLumped::massMatrix(ConstVectorRef q, MatrixRef mass) noexcept {
+  computeMass(q[1], q[2], mass_);
+  mass = mass_;
+}
+
+void Planar3rLumped::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexcept {
+  computeMassDerivatives(q[1], q[2]);
+  computeCoriolis(v, coriolis_);
+  for (int i = 0; i < 3; ++i) {
+    double sum = viscous_friction_[i] * v[i];
+    for (int j = 0; j < 3; ++j) sum += coriolis_(i, j) * v[j];
+    bias[i] = sum;
+  }
+}
+
+void Planar3rLumped::coriolisMatrix(ConstVectorRef q, ConstVectorRef v,
+                                    MatrixRef coriolis) noexcept {
+  computeMassDerivatives(q[1], q[2]);
+  computeCoriolis(v, coriolis_);
+  coriolis = coriolis_;
+}
+
+std::unique_ptr<DynamicsModel> Planar3rLumped::clone() const {
+  return std::make_unique<Planar3rLumped>(*this);
+}
+
+Planar3rLumped Planar3rLumped::withScaledInertia(double k) const {
+  if (!std::isfinite(k) || k <= 0.0) {
+    throw ConfigError("planar3r_lumped.withScaledInertia: expected a finite factor > 0, got " +
+                      describe(k));
+  }
+  std::array<double, 6> scaled = theta_;
+  for (double& th : scaled) th *= k;
+  return Planar3rLumped(scaled, viscous_friction_);
+}
+
+// ---- lumped <-> physical parameters -----------------------------------------------------
+
+std::array<double, 6> lumpedFromPlanarArm(const PlanarArmParameters& p) {
+  if (p.masses.size() != 3 || p.lengths.size() != 3 || p.com_distances.size() != 3 ||
+      p.inertias.size() != 3) {
+    throw ConfigError("lumpedFromPlanarArm: expected 3 values (one per link) in masses, "
+                      "lengths, com_distances and inertias, got " +
+                      std::to_string(p.masses.size()) + ", " + std::to_string(p.lengths.size()) +
+                      ", " + std::to_string(p.com_distances.size()) + ", " +
+                      std::to_string(p.inertias.size()));
+  }
+  const double m1 = p.masses[0], m2 = p.masses[1], m3 = p.masses[2];
+  const double l1 = p.lengths[0], l2 = p.lengths[1];
+  const double lc1 = p.com_distances[0], lc2 = p.com_distances[1], lc3 = p.com_distances[2];
+  const double i1 = p.inertias[0], i2 = p.inertias[1], i3 = p.inertias[2];
+  return {
+      i1 + i2 + i3 + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2) +
+          m3 * (l1 * l1 + l2 * l2 + lc3 * lc3),
+      i2 + i3 + m2 * lc2 * lc2 + m3 * (l2 * l2 + lc3 * lc3),
+      i3 + m3 * lc3 * lc3,
+      m2 * l1 * lc2 + m3 * l1 * l2,
+      m3 * l2 * lc3,
+      m3 * l1 * lc3,
+  };
+}
+
+PlanarArmParameters planarArmFromLumped(const std::array<double, 6>& theta,
+                                        const Eigen::Vector3d& viscous_friction,
+                                        const LumpedToPhysicalChoices& choices) {
+  const auto require = [](bool ok, const std::string& what, double value,
+                          const std::string& hint) {
+    if (!ok) {
+      throw ConfigError("planarArmFromLumped: " + what + ", got " + describe(value) + hint);
+    }
+  };
+  for (int i = 0; i < 6; ++i) {
+    require(std::isfinite(theta[i]) && theta[i] > 0.0,
+            "expected th" + std::to_string(i + 1) + " finite and > 0", theta[i], "");
+  }
+  for (int i = 0; i < 3; ++i) {
+    require(std::isfinite(choices.masses[i]) && choices.masses[i] > 0.0,
+            "expected choices.masses[" + std::to_string(i) + "] finite and > 0",
+            choices.masses[i], "");
+  }
+  require(std::isfinite(choices.length2) && choices.length2 > 0.0,
+          "expected choices.length2 finite and > 0", choices.length2, "");
+  require(std::isfinite(choices.length3) && choices.length3 > 0.0,
+          "expected choices.length3 finite and > 0", choices.length3, "");
+  require(std::isfinite(choices.com_fraction1) && choices.com_fraction1 > 0.0 &&
+              choices.com_fraction1 <= 1.0,
+          "expected choices.com_fraction1 in (0, 1]", choices.com_fraction1, "");
+
+  const double th1 = theta[0], th2 = theta[1], th3 = theta[2];
+  const double th4 = theta[3], th5 = theta[4], th6 = theta[5];
+  const double m1 = choices.masses[0], m2 = choices.masses[1], m3 = choices.masses[2];
+  const double l2 = choices.length2;
+  const double l1 = l2 * th6 / th5;          // th6 / th5 = l1 / l2
+  const double lc3 = th5 / (m3 * l2);        // th5 = m3 l2 lc3
+  const double i3 = th3 - m3 * lc3 * lc3;    // th3 = I3 + m3 lc3^2
+  const double lc2 = (th4 - m3 * l1 * l2) / (m2 * l1);  // th4 = m2 l1 lc2 + m3 l1 l2
+  const double i2 = th2 - i3 - m2 * lc2 * lc2 - m3 * (l2 * l2 + lc3 * lc3);
+  const double lc1 = choices.com_fraction1 * l1;
+  const double i1 = th1 - i2 - i3 - m1 * lc1 * lc1 - m2 * (l1 * l1 + lc2 * lc2) -
+                    m3 * (l1 * l1 + l2 * l2 + lc3 * lc3);
+  const std::string hint = "; choose other masses or length2";
+  require(i3 > 0.0, "derived I3 = th3 - m3 lc3^2 must be > 0", i3, hint);
+  require(lc2 > 0.0, "derived lc2 = (th4 - m3 l1 l2) / (m2 l1) must be > 0", lc2, hint);
+  require(i2 > 0.0, "derived I2 must be > 0", i2, hint);
+  require(i1 > 0.0, "derived I1 must be > 0", i1, hint);
+
+  PlanarArmParameters p;
+  p.masses = Eigen::Vector3d(m1, m2, m3);
+  p.lengths = Eigen::Vector3d(l1, l2, choices.length3);
+  p.com_distances = Eigen::Vector3d(lc1, lc2, lc3);
+  p.inertias = Eigen::Vector3d(i1, i2, i3);
+  p.gravity = Eigen::Vector2d::Zero();
+  p.viscous_friction = viscous_friction;
+  p.coulomb_friction = Vector::Zero(3);
+  return p;
+}
+
+}  // namespace safetwist::model

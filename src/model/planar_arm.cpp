@@ -1,0 +1,236 @@
+#include "safetwist/model/planar_arm.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include "safetwist/common/error.hpp"
+
+namespace safetwist::model {
+namespace {
+
+// 2-D cross product (z component): a x b = a_x b_y - a_y b_x.
+inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) noexcept {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+// e rotated by +90 degrees: d/dphi (cos phi, sin phi) = (-sin phi, cos phi).
+inline Eigen::Vector2d perpendicular(const Eigen::Vector2d& e) noexcept {
+  return {-e.y(), e.x()};
+}
+
+std::string describe(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+void checkLinkVector(const std::string& what, const Vector& values, long n) {
+  if (values.size() != n) {
+    throw ConfigError("planar_arm." + what + ": expected " + std::to_string(n) +
+                      " values (one per link), got " + std::to_string(values.size()));
+  }
+}
+
+enum class Sign { kPositive, kNonNegative, kAny };
+
+void checkEntries(const std::string& what, const Vector& values, Sign sign) {
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    const double x = values[i];
+    const bool ok = std::isfinite(x) && (sign == Sign::kAny || (sign == Sign::kPositive && x > 0.0) ||
+                                         (sign == Sign::kNonNegative && x >= 0.0));
+    if (!ok) {
+      const char* expected = sign == Sign::kPositive      ? "a finite value > 0"
+                             : sign == Sign::kNonNegative ? "a finite value >= 0"
+                                                          : "a finite value";
+      throw ConfigError("planar_arm." + what + "[" + std::to_string(i) + "]: expected " +
+                        expected + ", got " + describe(x));
+    }
+  }
+}
+
+// Validates and normalises (empty friction -> zeros). Returns the validated copy.
+PlanarArmParameters validated(const PlanarArmParameters& p) {
+  const long n = p.masses.size();
+  if (n < 1) {
+    throw ConfigError("planar_arm.masses: expected at least one link, got 0 values");
+  }
+  checkLinkVector("lengths", p.lengths, n);
+  checkLinkVector("com_distances", p.com_distances, n);
+  checkLinkVector("inertias", p.inertias, n);
+  checkEntries("masses", p.masses, Sign::kPositive);
+  checkEntries("lengths", p.lengths, Sign::kPositive);
+  checkEntries("com_distances", p.com_distances, Sign::kAny);
+  // I_i > 0 keeps M positive definite for every q: the rotational part of the kinetic
+  // energy, sum_i I_i (v_1 + ... + v_i)^2 / 2, vanishes only at v = 0.
+  checkEntries("inertias", p.inertias, Sign::kPositive);
+  if (!p.gravity.allFinite()) {
+    throw ConfigError("planar_arm.gravity: expected 2 finite values, got (" +
+                      describe(p.gravity.x()) + ", " + describe(p.gravity.y()) + ")");
+  }
+  PlanarArmParameters out = p;
+  if (out.viscous_friction.size() == 0) out.viscous_friction = Vector::Zero(n);
+  if (out.coulomb_friction.size() == 0) out.coulomb_friction = Vector::Zero(n);
+  checkLinkVector("viscous_friction", out.viscous_friction, n);
+  checkLinkVector("coulomb_friction", out.coulomb_friction, n);
+  checkEntries("viscous_friction", out.viscous_friction, Sign::kNonNegative);
+  checkEntries("coulomb_friction", out.coulomb_friction, Sign::kNonNegative);
+  return out;
+}
+
+}  // namespace
+
+PlanarArm::PlanarArm(const PlanarArmParameters& parameters)
+    : PlanarArm(validated(parameters), ValidatedTag{}) {}
+
+PlanarArm::PlanarArm(PlanarArmParameters validated_parameters, ValidatedTag)
+    : DynamicsModel(static_cast<int>(validated_parameters.masses.size())),
+      parameters_(std::move(validated_parameters)),
+      directions_(2, dof()),
+      com_accelerations_(2, dof()),
+      angular_accelerations_(dof()),
+      zero_(Vector::Zero(dof())),
+      unit_(Vector::Zero(dof())) {}
+
+void PlanarArm::computeDirections(ConstVectorRef q) noexcept {
+  double phi = 0.0;
+  for (int i = 0; i < dof(); ++i) {
+    phi += q[i];  // absolute angle phi_i = q_1 + ... + q_i
+    directions_(0, i) = std::cos(phi);
+    directions_(1, i) = std::sin(phi);
+  }
+}
+
+void PlanarArm::newtonEuler(ConstVectorRef v, ConstVectorRef a,
+                            const Eigen::Vector2d& base_acceleration, VectorRef tau) noexcept {
+  const Vector& m = parameters_.masses;
+  const Vector& l = parameters_.lengths;
+  const Vector& lc = parameters_.com_distances;
+  const Vector& inertia = parameters_.inertias;
+  const int n = dof();
+
+  // Forward pass. Angular velocity/acceleration of link i are partial sums of v and a. A
+  // point at distance r along link i from its origin o_i accelerates as
+  //   a_o + alpha r e_perp - omega^2 r e.
+  // Starting from a_o1 = -gravity folds gravity into the inertial forces.
+  double omega = 0.0;
+  double alpha = 0.0;
+  Eigen::Vector2d origin_acceleration = base_acceleration;
+  for (int i = 0; i < n; ++i) {
+    omega += v[i];
+    alpha += a[i];
+    const Eigen::Vector2d e = directions_.col(i);
+    const Eigen::Vector2d tangential = alpha * perpendicular(e) - omega * omega * e;
+    com_accelerations_.col(i) = origin_acceleration + lc[i] * tangential;
+    origin_acceleration += l[i] * tangential;
+    angular_accelerations_[i] = alpha;
+  }
+
+  // Backward pass. f_i is the force and n_i the moment that link i-1 exerts on link i at
+  // joint i; f_{n+1} = 0, n_{n+1} = 0.
+  //   Newton:              f_i = f_{i+1} + m_i a_ci
+  //   Euler about joint i: n_i = n_{i+1} + I_i alpha_i + m_i lc_i e_i x a_ci + l_i e_i x f_{i+1}
+  Eigen::Vector2d force = Eigen::Vector2d::Zero();
+  double moment = 0.0;
+  for (int i = n - 1; i >= 0; --i) {
+    const Eigen::Vector2d e = directions_.col(i);
+    const Eigen::Vector2d com_acceleration = com_accelerations_.col(i);
+    moment += inertia[i] * angular_accelerations_[i] +
+              m[i] * lc[i] * cross(e, com_acceleration) + l[i] * cross(e, force);
+    force += m[i] * com_acceleration;
+    tau[i] = moment;
+  }
+}
+
+void PlanarArm::addFriction(ConstVectorRef v, VectorRef tau) const noexcept {
+  for (int i = 0; i < dof(); ++i) {
+    tau[i] += parameters_.viscous_friction[i] * v[i] + parameters_.coulomb_friction[i] * sgn(v[i]);
+  }
+}
+
+void PlanarArm::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
+                                VectorRef tau) noexcept {
+  computeDirections(q);
+  newtonEuler(v, a, -parameters_.gravity, tau);
+  addFriction(v, tau);
+}
+
+void PlanarArm::massMatrix(ConstVectorRef q, MatrixRef mass) noexcept {
+  computeDirections(q);
+  const Eigen::Vector2d no_gravity = Eigen::Vector2d::Zero();
+  for (int j = 0; j < dof(); ++j) {
+    unit_[j] = 1.0;
+    newtonEuler(zero_, unit_, no_gravity, mass.col(j));
+    unit_[j] = 0.0;
+  }
+  // Column j of the pass gives M_ij for every i; keep the lower triangle and mirror it so
+  // that M is exactly symmetric.
+  for (int j = 0; j < dof(); ++j) {
+    for (int i = 0; i < j; ++i) mass(i, j) = mass(j, i);
+  }
+}
+
+void PlanarArm::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexcept {
+  computeDirections(q);
+  newtonEuler(v, zero_, -parameters_.gravity, bias);
+  addFriction(v, bias);
+}
+
+std::unique_ptr<DynamicsModel> PlanarArm::clone() const {
+  return std::make_unique<PlanarArm>(*this);
+}
+
+double PlanarArm::kineticEnergy(ConstVectorRef q, ConstVectorRef v) const noexcept {
+  // p_ci' = p_oi' + omega_i lc_i e_perp,i ;  p_o(i+1)' = p_oi' + omega_i l_i e_perp,i.
+  const PlanarArmParameters& p = parameters_;
+  double phi = 0.0;
+  double omega = 0.0;
+  Eigen::Vector2d origin_velocity = Eigen::Vector2d::Zero();
+  double energy = 0.0;
+  for (int i = 0; i < dof(); ++i) {
+    phi += q[i];
+    omega += v[i];
+    const Eigen::Vector2d e_perp(-std::sin(phi), std::cos(phi));
+    const Eigen::Vector2d com_velocity = origin_velocity + omega * p.com_distances[i] * e_perp;
+    energy += 0.5 * (p.masses[i] * com_velocity.squaredNorm() + p.inertias[i] * omega * omega);
+    origin_velocity += omega * p.lengths[i] * e_perp;
+  }
+  return energy;
+}
+
+double PlanarArm::potentialEnergy(ConstVectorRef q) const noexcept {
+  const PlanarArmParameters& p = parameters_;
+  double phi = 0.0;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  double energy = 0.0;
+  for (int i = 0; i < dof(); ++i) {
+    phi += q[i];
+    const Eigen::Vector2d e(std::cos(phi), std::sin(phi));
+    energy -= p.masses[i] * p.gravity.dot(origin + p.com_distances[i] * e);
+    origin += p.lengths[i] * e;
+  }
+  return energy;
+}
+
+Eigen::Vector2d PlanarArm::endEffectorPosition(ConstVectorRef q) const noexcept {
+  double phi = 0.0;
+  Eigen::Vector2d tip = Eigen::Vector2d::Zero();
+  for (int i = 0; i < dof(); ++i) {
+    phi += q[i];
+    tip += parameters_.lengths[i] * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+  }
+  return tip;
+}
+
+PlanarArm PlanarArm::withScaledInertia(double k) const {
+  if (!std::isfinite(k) || k <= 0.0) {
+    throw ConfigError("planar_arm.withScaledInertia: expected a finite factor > 0, got " +
+                      describe(k));
+  }
+  PlanarArmParameters scaled = parameters_;
+  scaled.masses *= k;
+  scaled.inertias *= k;
+  return PlanarArm(scaled);
+}
+
+}  // namespace safetwist::model

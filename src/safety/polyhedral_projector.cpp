@@ -1,0 +1,269 @@
+#include "safetwist/safety/polyhedral_projector.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "safetwist/common/error.hpp"
+
+namespace safetwist::safety {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr int kNoViolation = -1;
+constexpr int kNonFiniteValue = -2;
+
+}  // namespace
+
+PolyhedralProjector::PolyhedralProjector(Matrix normals, Vector offsets)
+    : dof_(static_cast<int>(normals.cols())), offsets_(std::move(offsets)) {
+  if (dof_ < 1) {
+    throw ConfigError("PolyhedralProjector: expected normals with n >= 1 columns (one per " +
+                      std::string("joint), got ") + std::to_string(normals.cols()));
+  }
+  checkSize("PolyhedralProjector offsets (one per constraint row)", offsets_.size(),
+            normals.rows());
+  const int r = static_cast<int>(normals.rows());
+  normals_transposed_ = normals.transpose();
+  normal_norms_.resize(r);
+  for (int i = 0; i < r; ++i) {
+    const double norm = normals_transposed_.col(i).norm();
+    if (!normals_transposed_.col(i).allFinite() || !std::isfinite(offsets_(i))) {
+      throw ConfigError("PolyhedralProjector: constraint " + std::to_string(i) +
+                        ": expected finite w and c, found a NaN or Inf");
+    }
+    if (!(norm > 0.0) || !std::isfinite(norm)) {
+      throw ConfigError("PolyhedralProjector: constraint " + std::to_string(i) +
+                        ": expected a normal w with nonzero, finite norm, got norm " +
+                        std::to_string(norm));
+    }
+    normal_norms_(i) = norm;
+  }
+  max_iterations_ = kIterationsPerConstraint * (r + dof_) + kIterationsPerConstraint;
+
+  q_ = Vector::Zero(dof_);
+  orthogonal_ = Matrix::Zero(dof_, dof_);
+  triangular_ = Matrix::Zero(dof_, dof_);
+  step_direction_ = Vector::Zero(dof_);
+  projected_normal_ = Vector::Zero(dof_);
+  dual_direction_ = Vector::Zero(dof_);
+  active_.assign(dof_, -1);
+  active_multipliers_ = Vector::Zero(dof_);
+  is_active_.assign(r, 0);
+  multipliers_ = Vector::Zero(r);
+  conflict_indices_.assign(dof_ + 1, -1);
+  conflict_weights_.assign(dof_ + 1, 0.0);
+}
+
+Status PolyhedralProjector::solve(ConstVectorRef target, VectorRef projection) noexcept {
+  if (projection.size() != dof_) return Status::kSizeMismatch;
+  const Status status = solve(target);
+  if (status != Status::kSizeMismatch) projection = q_;
+  return status;
+}
+
+Status PolyhedralProjector::solve(ConstVectorRef target) noexcept {
+  if (target.size() != dof_) return Status::kSizeMismatch;
+  // Start of the dual method: q = q_t (unconstrained minimum), A = {}.
+  for (int i = 0; i < active_count_; ++i) is_active_[active_[i]] = 0;
+  active_count_ = 0;
+  conflict_count_ = 0;
+  iterations_ = 0;
+  q_ = target;
+  for (int j = 0; j < dof_; ++j) {
+    if (!std::isfinite(q_(j))) {
+      publishMultipliers();
+      return Status::kNonFiniteInput;
+    }
+  }
+  const Status status = iterate();
+  publishMultipliers();
+  return status;
+}
+
+Status PolyhedralProjector::iterate() noexcept {
+  while (true) {
+    // Step 1: choose the most violated constraint p; none means q is the projection.
+    const int p = mostViolatedConstraint();
+    if (p == kNonFiniteValue) return Status::kNonFiniteOutput;
+    if (p == kNoViolation) return Status::kOk;
+    const auto w_p = normals_transposed_.col(p);
+    const double norm_p = normal_norms_(p);
+    double lambda_p = 0.0;  // multiplier of p while it is being added
+
+    // Step 2: move towards s_p = 0, dropping blocking constraints, until p is added.
+    while (true) {
+      if (iterations_ >= max_iterations_) return Status::kIterationLimit;
+      ++iterations_;
+      orthogonalize(p);
+      solveDualDirection();
+      const bool dependent = step_direction_.norm() <= kDependenceTolerance * norm_p;
+
+      // Partial step t1: the active constraint whose multiplier reaches 0 first. When z = 0
+      // the r_j are only meaningful relative to ||w_p||, so tiny ones do not block.
+      int blocking = -1;
+      double t1 = kInfinity;
+      for (int j = 0; j < active_count_; ++j) {
+        const double r_j = dual_direction_(j);
+        const bool blocks =
+            dependent ? r_j * normal_norms_(active_[j]) > kDependenceTolerance * norm_p : r_j > 0.0;
+        if (blocks && active_multipliers_(j) / r_j < t1) {
+          t1 = active_multipliers_(j) / r_j;
+          blocking = j;
+        }
+      }
+
+      if (dependent) {
+        // w_p = N r: no primal step can reduce s_p. Without a blocking constraint, r <= 0 is
+        // a Farkas certificate that the set is empty; otherwise take the pure dual step.
+        if (blocking < 0) {
+          recordConflict(p);
+          return Status::kInfeasible;
+        }
+        for (int j = 0; j < active_count_; ++j) {
+          active_multipliers_(j) = std::max(0.0, active_multipliers_(j) - t1 * dual_direction_(j));
+        }
+        lambda_p += t1;
+        dropActive(blocking);
+        continue;
+      }
+
+      // Full step t2 makes s_p(q - t2 z) = s_p(q) - t2 w_p^T z = 0.
+      const double t2 = constraintValue(p) / w_p.dot(step_direction_);
+      if (!std::isfinite(t2)) return Status::kNonFiniteOutput;
+      const double t = std::min(t1, t2);
+      q_ -= t * step_direction_;
+      for (int j = 0; j < active_count_; ++j) {
+        active_multipliers_(j) = std::max(0.0, active_multipliers_(j) - t * dual_direction_(j));
+      }
+      lambda_p += t;
+      if (t2 <= t1) {
+        addActive(p, lambda_p);
+        break;
+      }
+      dropActive(blocking);
+    }
+  }
+}
+
+double PolyhedralProjector::constraintValue(int i) const noexcept {
+  return normals_transposed_.col(i).dot(q_) + offsets_(i);
+}
+
+int PolyhedralProjector::mostViolatedConstraint() const noexcept {
+  int most_violated = kNoViolation;
+  double largest_distance = 0.0;
+  const int r = size();
+  for (int i = 0; i < r; ++i) {
+    if (is_active_[i]) continue;
+    double value = offsets_(i);
+    double magnitude = std::abs(offsets_(i));  // |w_i|^T |q| + |c_i|: rounding scale of s_i
+    for (int j = 0; j < dof_; ++j) {
+      const double term = normals_transposed_(j, i) * q_(j);
+      value += term;
+      magnitude += std::abs(term);
+    }
+    if (!std::isfinite(value) || !std::isfinite(magnitude)) return kNonFiniteValue;
+    if (value > kViolationTolerance * magnitude) {
+      const double distance = value / normal_norms_(i);  // signed distance to the boundary
+      if (distance > largest_distance) {
+        largest_distance = distance;
+        most_violated = i;
+      }
+    }
+  }
+  return most_violated;
+}
+
+void PolyhedralProjector::orthogonalize(int p) noexcept {
+  step_direction_ = normals_transposed_.col(p);
+  for (int j = 0; j < active_count_; ++j) projected_normal_(j) = 0.0;
+  // Modified Gram-Schmidt, twice ("twice is enough"): z = w_p - Q_1 Q_1^T w_p, d = Q_1^T w_p.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int j = 0; j < active_count_; ++j) {
+      const double coefficient = orthogonal_.col(j).dot(step_direction_);
+      projected_normal_(j) += coefficient;
+      step_direction_ -= coefficient * orthogonal_.col(j);
+    }
+  }
+}
+
+void PolyhedralProjector::solveDualDirection() noexcept {
+  // R r = d, R upper triangular with positive diagonal.
+  for (int j = active_count_ - 1; j >= 0; --j) {
+    double value = projected_normal_(j);
+    for (int k = j + 1; k < active_count_; ++k) value -= triangular_(j, k) * dual_direction_(k);
+    dual_direction_(j) = value / triangular_(j, j);
+  }
+}
+
+void PolyhedralProjector::addActive(int p, double lambda) noexcept {
+  const int k = active_count_;
+  const double norm_z = step_direction_.norm();
+  orthogonal_.col(k) = step_direction_ / norm_z;
+  for (int j = 0; j < k; ++j) triangular_(j, k) = projected_normal_(j);
+  triangular_(k, k) = norm_z;
+  active_[k] = p;
+  active_multipliers_(k) = lambda;
+  is_active_[p] = 1;
+  ++active_count_;
+}
+
+void PolyhedralProjector::dropActive(int position) noexcept {
+  is_active_[active_[position]] = 0;
+  for (int j = position; j + 1 < active_count_; ++j) {
+    active_[j] = active_[j + 1];
+    active_multipliers_(j) = active_multipliers_(j + 1);
+  }
+  const int remaining = active_count_ - 1;
+  // Rebuild Q_1 R for the remaining (still linearly independent) normals.
+  active_count_ = 0;
+  for (int j = 0; j < remaining; ++j) {
+    orthogonalize(active_[j]);
+    addActive(active_[j], active_multipliers_(j));
+  }
+}
+
+void PolyhedralProjector::recordConflict(int p) noexcept {
+  // w_p = sum_j r_j w_j with r_j <= 0, so 1 * w_p + sum_j (-r_j) w_j = 0, and at the
+  // current q (s_j = 0 on A, s_p > 0): 1 * c_p + sum_j (-r_j) c_j = s_p(q) > 0.
+  const double norm_p = normal_norms_(p);
+  conflict_count_ = 0;
+  conflict_indices_[conflict_count_] = p;
+  conflict_weights_[conflict_count_] = 1.0;
+  ++conflict_count_;
+  for (int j = 0; j < active_count_; ++j) {
+    const double weight = -dual_direction_(j);
+    if (weight * normal_norms_(active_[j]) > kDependenceTolerance * norm_p) {
+      conflict_indices_[conflict_count_] = active_[j];
+      conflict_weights_[conflict_count_] = weight;
+      ++conflict_count_;
+    }
+  }
+  // Insertion sort by index (at most n + 1 entries).
+  for (int a = 1; a < conflict_count_; ++a) {
+    for (int b = a; b > 0 && conflict_indices_[b - 1] > conflict_indices_[b]; --b) {
+      std::swap(conflict_indices_[b - 1], conflict_indices_[b]);
+      std::swap(conflict_weights_[b - 1], conflict_weights_[b]);
+    }
+  }
+}
+
+void PolyhedralProjector::publishMultipliers() noexcept {
+  multipliers_.setZero();
+  for (int j = 0; j < active_count_; ++j) multipliers_(active_[j]) = active_multipliers_(j);
+}
+
+void PolyhedralProjector::projectOntoActiveTangent(ConstVectorRef v, VectorRef out) const noexcept {
+  if (v.size() != dof_ || out.size() != dof_) return;
+  out = v;
+  // P v = v - Q_1 Q_1^T v, applied column by column (modified Gram-Schmidt order).
+  for (int j = 0; j < active_count_; ++j) {
+    const double coefficient = orthogonal_.col(j).dot(out);
+    out -= coefficient * orthogonal_.col(j);
+  }
+}
+
+}  // namespace safetwist::safety

@@ -1,0 +1,92 @@
+#include "safetwist/scenario/run_summary.hpp"
+
+#include <cstdio>
+
+#include "safetwist/sim/json_writer.hpp"
+
+namespace safetwist::scenario {
+
+std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
+                        double stopped_at) {
+  sim::JsonWriter j;
+  j.beginObject();
+  j.key("scenario").value(s.name);
+  j.key("source").value(s.source_path);
+  j.key("status").value(std::string(toString(status)));
+  j.key("stopped_at").value(stopped_at);
+  j.key("dof").value(s.robot->dof());
+  j.key("robot").value(s.robot_description);
+  j.key("controller_model").value(s.controller_model_description);
+  j.key("trajectory").value(s.trajectory_description);
+  j.key("controller").value(s.controller_type);
+  j.key("safety").value(toString(s.safety));
+  j.key("disturbance").value(s.disturbance_description);
+  j.key("duration").value(s.settings.duration);
+  j.key("control_rate").value(s.settings.control_rate);
+  j.key("integrator").value(s.settings.integrator == sim::Integrator::kRk4 ? "rk4" : "euler");
+  j.key("substeps").value(s.settings.substeps);
+  j.key("gains").beginObject();
+  j.key("c").value(s.gains.c);
+  j.key("alpha").value(s.gains.alpha);
+  j.key("rho").value(s.gains.rho);
+  j.key("kappa").value(s.gains.kappa);
+  j.key("sigma0").value(s.gains.sigma0);
+  j.key("gamma0").value(s.gains.gamma0);
+  j.key("gamma_min");
+  if (s.gains.gamma_min) {
+    j.value(*s.gains.gamma_min);
+  } else {
+    j.null();
+  }
+  j.key("adapt").value(s.gains.adapt);
+  j.endObject();
+  j.key("constraints").beginArray();
+  for (const auto& c : s.constraints) {
+    j.beginObject();
+    j.key("w").value(c.w);
+    j.key("b").value(c.b);
+    j.key("tolerance").value(c.tolerance);
+    j.endObject();
+  }
+  j.endArray();
+  // The metrics (method.md section 7).
+  j.key("ticks").value(m.ticks);
+  j.key("settle_time").value(m.settle_time);
+  j.key("max_constraint_value").value(m.max_constraint_value);
+  j.key("violation_time").value(m.violation_time);
+  j.key("max_desired_constraint_value").value(m.max_desired_constraint_value);
+  j.key("rms_tracking_error").value(m.rms_tracking_error);
+  j.key("max_tracking_error").value(m.max_tracking_error);
+  j.key("rms_tracking_error_per_joint").value(m.rms_tracking_error_per_joint);
+  j.key("max_tracking_error_per_joint").value(m.max_tracking_error_per_joint);
+  j.key("rms_torque").value(m.rms_torque);
+  j.key("torque_variation").value(m.torque_variation);
+  j.key("torque_high_frequency_share").value(m.torque_high_frequency_share);
+  j.key("high_frequency_cutoff").value(m.high_frequency_cutoff);
+  j.key("gamma_max").value(m.gamma_max);
+  j.key("gamma_min").value(m.gamma_min);
+  j.key("gamma_final").value(m.gamma_final);
+  j.endObject();
+  return j.str();
+}
+
+std::string summaryText(const Scenario& s, const sim::Metrics& m, Status status) {
+  char buffer[1024];
+  std::snprintf(buffer, sizeof(buffer),
+                "scenario %s: %s, %ld ticks, safety %s\n"
+                "  max constraint value   %+.4g  (%s)\n"
+                "  violation time         %.4g s\n"
+                "  rms tracking error     %.4g rad  (t >= %g s)\n"
+                "  max tracking error     %.4g rad\n"
+                "  rms torque             %.4g N m\n"
+                "  torque variation       %.4g N m/s\n"
+                "  gamma                  min %.4g, max |.| %.4g\n",
+                s.name.c_str(), std::string(toString(status)).c_str(), m.ticks,
+                toString(s.safety).c_str(), m.max_constraint_value,
+                m.max_constraint_value <= 0.0 ? "hard constraints held" : "VIOLATED",
+                m.violation_time, m.rms_tracking_error, m.settle_time, m.max_tracking_error,
+                m.rms_torque, m.torque_variation, m.gamma_min, m.gamma_max);
+  return buffer;
+}
+
+}  // namespace safetwist::scenario

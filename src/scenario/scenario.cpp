@@ -1,0 +1,663 @@
+#include "safetwist/scenario/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "safetwist/model/constant_inertia_model.hpp"
+#include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/model/planar_arm.hpp"
+#include "safetwist/trajectory/paper_trajectory.hpp"
+#include "safetwist/trajectory/tabulated_trajectory.hpp"
+#include "safetwist/trajectory/csv_trajectory.hpp"
+
+namespace safetwist::scenario {
+namespace {
+
+// ---- error reporting -------------------------------------------------------------------
+
+/// Levenshtein distance, for "did you mean" hints on unknown keys.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list of " + std::to_string(node.size());
+    case YAML::NodeType::Map: return "a map";
+    default: return "an undefined value";
+  }
+}
+
+/// Where a key is read from: the file, and the dotted path of the key.
+struct Context {
+  std::string file;
+  std::string directory;  ///< for relative paths inside the scenario
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
+                         const std::string& message, const std::string& hint = "") const {
+    std::ostringstream out;
+    out << file;
+    if (at.IsDefined() && at.Mark().line >= 0) {
+      out << ':' << at.Mark().line + 1 << ':' << at.Mark().column + 1;
+    } else if (at.IsDefined()) {
+      out << " (from --set)";
+    }
+    out << ": " << key << ": " << message;
+    if (!hint.empty()) out << " (hint: " << hint << ")";
+    throw ScenarioError(out.str());
+  }
+};
+
+/// Reads one YAML map. Every key that is read is remembered; finish() rejects the rest.
+class MapReader {
+ public:
+  MapReader(const Context& context, const YAML::Node& node, std::string path)
+      : context_(context), node_(node), path_(std::move(path)) {
+    if (!node_.IsMap()) {
+      context_.fail(node_, path_.empty() ? "scenario" : path_,
+                    "expected a map of keys, got " + describe(node_));
+    }
+  }
+  MapReader(const MapReader&) = delete;
+
+  std::string key(const std::string& name) const { return path_.empty() ? name : path_ + "." + name; }
+  const Context& context() const { return context_; }
+  const YAML::Node& node() const { return node_; }
+
+  bool has(const std::string& name) {
+    known_.insert(name);
+    return node_[name].IsDefined() && !node_[name].IsNull();
+  }
+
+  YAML::Node required(const std::string& name) {
+    known_.insert(name);
+    const YAML::Node value = node_[name];
+    if (!value.IsDefined() || value.IsNull()) {
+      context_.fail(node_, key(name), "required key is missing",
+                    "add '" + name + ":' to " + (path_.empty() ? "the top level" : path_));
+    }
+    return value;
+  }
+
+  YAML::Node optional(const std::string& name) {
+    known_.insert(name);
+    return node_[name];
+  }
+
+  double number(const std::string& name) { return toNumber(required(name), key(name)); }
+  double number(const std::string& name, double fallback) {
+    return has(name) ? toNumber(node_[name], key(name)) : fallback;
+  }
+  double positive(const std::string& name) {
+    const double v = number(name);
+    if (!(v > 0.0)) context_.fail(node_[name], key(name), "expected a number > 0, got " + num(v));
+    return v;
+  }
+  double nonNegative(const std::string& name, double fallback) {
+    const double v = number(name, fallback);
+    if (!(v >= 0.0)) {
+      context_.fail(node_[name], key(name), "expected a number >= 0, got " + num(v));
+    }
+    return v;
+  }
+  long integer(const std::string& name, long fallback) {
+    if (!has(name)) return fallback;
+    const double v = toNumber(node_[name], key(name));
+    if (v != std::floor(v)) {
+      context_.fail(node_[name], key(name), "expected a whole number, got " + num(v));
+    }
+    return static_cast<long>(v);
+  }
+  bool boolean(const std::string& name, bool fallback) {
+    if (!has(name)) return fallback;
+    try {
+      return node_[name].as<bool>();
+    } catch (const YAML::Exception&) {
+      context_.fail(node_[name], key(name), "expected true or false, got " + describe(node_[name]));
+    }
+  }
+  std::string text(const std::string& name) {
+    const YAML::Node v = required(name);
+    if (!v.IsScalar()) context_.fail(v, key(name), "expected a word, got " + describe(v));
+    return v.Scalar();
+  }
+  std::string text(const std::string& name, const std::string& fallback) {
+    return has(name) ? text(name) : fallback;
+  }
+  std::string choice(const std::string& name, const std::vector<std::string>& allowed,
+                     const std::string* fallback = nullptr) {
+    if (fallback && !has(name)) return *fallback;
+    const std::string v = text(name);
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      context_.fail(node_[name], key(name), "expected one of " + join(allowed) + ", got '" + v + "'",
+                    closest(v, allowed));
+    }
+    return v;
+  }
+
+  /// A list of exactly `size` numbers; `allow_scalar`: one number stands for all entries.
+  Vector vector(const std::string& name, int size, bool allow_scalar, const char* unit_hint) {
+    return toVector(required(name), key(name), size, allow_scalar, unit_hint);
+  }
+  Vector vector(const std::string& name, int size, bool allow_scalar, const char* unit_hint,
+                const Vector& fallback) {
+    return has(name) ? toVector(node_[name], key(name), size, allow_scalar, unit_hint) : fallback;
+  }
+  /// A list of numbers of any length >= 1.
+  Vector anyVector(const std::string& name) {
+    const YAML::Node v = required(name);
+    if (!v.IsSequence() || v.size() == 0) {
+      context_.fail(v, key(name), "expected a list of numbers, got " + describe(v));
+    }
+    return toVector(v, key(name), static_cast<int>(v.size()), false, "");
+  }
+
+  Vector toVector(const YAML::Node& v, const std::string& where, int size, bool allow_scalar,
+                  const char* unit_hint) const {
+    Vector out(size);
+    if (v.IsScalar() && allow_scalar) {
+      out.setConstant(toNumber(v, where));
+      return out;
+    }
+    if (!v.IsSequence()) {
+      context_.fail(v, where,
+                    "expected a list of " + std::to_string(size) + " numbers" +
+                        (allow_scalar ? " or one number" : "") + ", got " + describe(v));
+    }
+    if (static_cast<int>(v.size()) != size) {
+      context_.fail(v, where,
+                    "expected " + std::to_string(size) + " values" +
+                        (unit_hint && *unit_hint ? std::string(" (") + unit_hint + ")" : "") +
+                        ", got " + std::to_string(v.size()));
+    }
+    for (int i = 0; i < size; ++i) out[i] = toNumber(v[i], where + "[" + std::to_string(i + 1) + "]");
+    return out;
+  }
+
+  double toNumber(const YAML::Node& v, const std::string& where) const {
+    if (!v.IsScalar()) context_.fail(v, where, "expected a number, got " + describe(v));
+    const std::string& s = v.Scalar();
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || s.empty()) {
+      context_.fail(v, where, "expected a number, got '" + s + "'");
+    }
+    if (!std::isfinite(value)) context_.fail(v, where, "expected a finite number, got '" + s + "'");
+    return value;
+  }
+
+  /// Rejects every key of the map that was not read.
+  void finish() const {
+    std::vector<std::string> allowed(known_.begin(), known_.end());
+    for (const auto& entry : node_) {
+      const std::string name = entry.first.Scalar();
+      if (!known_.count(name)) {
+        context_.fail(entry.first, key(name), "unknown key",
+                      closest(name, allowed).empty()
+                          ? "known keys here: " + join(allowed)
+                          : closest(name, allowed));
+      }
+    }
+  }
+
+  static std::string join(const std::vector<std::string>& words) {
+    std::string out;
+    for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
+    return out;
+  }
+  static std::string closest(const std::string& word, const std::vector<std::string>& words) {
+    std::string best;
+    std::size_t best_distance = 3;  // suggest only close matches
+    for (const auto& w : words) {
+      const std::size_t d = editDistance(word, w);
+      if (d < best_distance) best_distance = d, best = w;
+    }
+    return best.empty() ? "" : "did you mean '" + best + "'?";
+  }
+  static std::string num(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+ private:
+  const Context& context_;
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> known_;
+};
+
+// ---- sections --------------------------------------------------------------------------
+
+struct BuiltModel {
+  std::unique_ptr<model::DynamicsModel> model;
+  std::string description;
+};
+
+BuiltModel buildRobot(MapReader& in, const std::string& type, int expected_dof) {
+  if (type == "planar3r_lumped") {
+    if (expected_dof > 0 && expected_dof != 3) {
+      in.context().fail(in.node(), in.key("type"),
+                        "planar3r_lumped has 3 joints, the robot has " + std::to_string(expected_dof));
+    }
+    const Vector theta = in.vector("theta", 6, false, "th1..th6 of the lumped inertia");
+    const Vector friction = in.vector("viscous_friction", 3, true, "one per joint", Vector::Zero(3));
+    std::array<double, 6> th{};
+    for (int i = 0; i < 6; ++i) th[static_cast<std::size_t>(i)] = theta[i];
+    in.finish();
+    return {std::make_unique<model::Planar3rLumped>(th, Eigen::Vector3d(friction)),
+            "planar3r_lumped"};
+  }
+  // planar_arm: the number of links is the length of `masses`.
+  const Vector masses = in.anyVector("masses");
+  const int n = static_cast<int>(masses.size());
+  if (expected_dof > 0 && n != expected_dof) {
+    in.context().fail(in.node()["masses"], in.key("masses"),
+                      "expected " + std::to_string(expected_dof) + " values (one per joint of the robot), got " +
+                          std::to_string(n));
+  }
+  model::PlanarArmParameters p;
+  p.masses = masses;
+  p.lengths = in.vector("lengths", n, false, "one per link");
+  p.com_distances = in.vector("com_distances", n, false, "one per link");
+  p.inertias = in.vector("inertias", n, false, "one per link, about the centre of mass");
+  p.gravity = in.vector("gravity", 2, false, "x and y in the arm's plane", Vector::Zero(2));
+  p.viscous_friction = in.vector("viscous_friction", n, true, "one per joint", Vector::Zero(n));
+  p.coulomb_friction = in.vector("coulomb_friction", n, true, "one per joint", Vector::Zero(n));
+  in.finish();
+  return {std::make_unique<model::PlanarArm>(p), "planar_arm"};
+}
+
+const std::vector<std::string> kRobotTypes = {"planar3r_lumped", "planar_arm"};
+
+BuiltModel buildRobotSection(const Context& ctx, const YAML::Node& node, const std::string& path,
+                             int expected_dof) {
+  MapReader in(ctx, node, path);
+  const std::string type = in.choice("type", kRobotTypes);
+  try {
+    return buildRobot(in, type, expected_dof);
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const ConfigError& e) {
+    ctx.fail(node, path, e.what());
+  }
+}
+
+BuiltModel scaledCopy(const model::DynamicsModel& robot, double k) {
+  if (auto* lumped = dynamic_cast<const model::Planar3rLumped*>(&robot)) {
+    return {std::make_unique<model::Planar3rLumped>(lumped->withScaledInertia(k)), ""};
+  }
+  if (auto* arm = dynamic_cast<const model::PlanarArm*>(&robot)) {
+    return {std::make_unique<model::PlanarArm>(arm->withScaledInertia(k)), ""};
+  }
+  throw ConfigError("inertia_scale is not supported for robot model " + robot.name());
+}
+
+BuiltModel buildControllerModel(const Context& ctx, const YAML::Node& node,
+                                const model::DynamicsModel& robot) {
+  const int n = robot.dof();
+  if (!node.IsDefined() || node.IsNull()) return {robot.clone(), "same as robot"};
+  MapReader in(ctx, node, "controller_model");
+  static const std::string kDefault = "robot";
+  const std::string type =
+      in.choice("type", {"robot", "constant_inertia", "planar3r_lumped", "planar_arm"}, &kDefault);
+  try {
+    if (type == "robot") {
+      const double k = in.number("inertia_scale", 1.0);
+      if (!(k > 0.0)) {
+        ctx.fail(node["inertia_scale"], "controller_model.inertia_scale",
+                 "expected a number > 0, got " + MapReader::num(k));
+      }
+      in.finish();
+      if (k == 1.0) return {robot.clone(), "same as robot"};
+      BuiltModel scaled = scaledCopy(robot, k);
+      scaled.description = "robot with masses and inertias scaled by " + MapReader::num(k);
+      return scaled;
+    }
+    if (type == "constant_inertia") {
+      // inertia: n numbers (a diagonal) or n lists of n numbers (a full matrix).
+      const YAML::Node inertia = in.required("inertia");
+      Matrix m = Matrix::Zero(n, n);
+      if (inertia.IsSequence() && inertia.size() > 0 && inertia[0].IsSequence()) {
+        if (static_cast<int>(inertia.size()) != n) {
+          ctx.fail(inertia, "controller_model.inertia",
+                   "expected " + std::to_string(n) + " rows, got " + std::to_string(inertia.size()));
+        }
+        for (int i = 0; i < n; ++i) {
+          m.row(i) = in.toVector(inertia[i], "controller_model.inertia[" + std::to_string(i + 1) + "]",
+                                 n, false, "one per joint").transpose();
+        }
+      } else {
+        m.diagonal() = in.toVector(inertia, "controller_model.inertia", n, false,
+                                   "the diagonal of M^, one per joint; or n rows of n");
+      }
+      BuiltModel bias{robot.clone(), "robot"};
+      if (in.has("bias_model")) {
+        bias = buildRobotSection(ctx, in.optional("bias_model"), "controller_model.bias_model", n);
+      }
+      in.finish();
+      return {std::make_unique<model::ConstantInertiaModel>(m, std::move(bias.model)),
+              "constant inertia M^ with the bias (C v + G + F) of " + bias.description};
+    }
+    BuiltModel built = buildRobot(in, type, n);
+    built.description = "own " + built.description + " parameters";
+    return built;
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const ConfigError& e) {
+    ctx.fail(node, "controller_model", e.what());
+  }
+}
+
+struct BuiltTrajectory {
+  std::unique_ptr<trajectory::Trajectory> trajectory;
+  std::string description;
+};
+
+BuiltTrajectory buildTrajectory(const Context& ctx, const YAML::Node& node, int n) {
+  MapReader in(ctx, node, "trajectory");
+  const std::string type = in.choice("type", {"paper", "csv"});
+  try {
+    if (type == "paper") {
+      const Vector amplitude = in.vector("amplitude", n, false, "q0, one per joint");
+      const double start = in.number("start", 3.0);
+      const double omega = in.number("omega", M_PI / 8.0);
+      if (!(omega > 0.0)) ctx.fail(node["omega"], "trajectory.omega", "expected a number > 0");
+      const long half_cycles = in.integer("half_cycles", 6);
+      in.finish();
+      return {std::make_unique<trajectory::PaperTrajectory>(amplitude, start, omega,
+                                                            static_cast<int>(half_cycles)),
+              "paper"};
+    }
+    std::string file = in.text("file");
+    in.finish();
+    std::filesystem::path path(file);
+    if (path.is_relative()) path = std::filesystem::path(ctx.directory) / path;
+    return {std::make_unique<trajectory::TabulatedTrajectory>(
+                trajectory::loadCsvTrajectory(path.string(), n)),
+            "csv " + file};
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const ConfigError& e) {
+    ctx.fail(node, "trajectory", e.what());
+  }
+}
+
+void readController(const Context& ctx, const YAML::Node& node, int n, Scenario& s) {
+  MapReader in(ctx, node, "controller");
+  s.controller_type = in.choice("type", {"adaptive_super_twisting", "super_twisting"});
+  control::AdaptiveSuperTwistingGains& g = s.gains;
+  g.c = in.positive("c");
+  g.alpha = in.vector("alpha", n, true, "one per joint");
+  if (s.controller_type == "adaptive_super_twisting") {
+    g.adapt = true;
+    g.rho = in.vector("rho", n, true, "one per joint");
+    g.kappa = in.number("kappa");
+    g.sigma0 = in.number("sigma0");
+    g.gamma0 = in.vector("gamma0", n, true, "one per joint", Vector::Zero(n));
+    if (in.has("gamma_min")) g.gamma_min = in.number("gamma_min");
+  } else {
+    // Fixed-gain super-twisting: gamma is the fixed integral gain.
+    g.adapt = false;
+    g.gamma0 = in.vector("gamma", n, true, "one per joint");
+    g.rho = Vector::Zero(n);
+    g.kappa = 0.0;
+    g.sigma0 = 0.0;
+  }
+  in.finish();
+}
+
+void readConstraints(const Context& ctx, const YAML::Node& node, int n, Scenario& s) {
+  if (!node.IsDefined() || node.IsNull()) return;
+  if (!node.IsSequence()) {
+    ctx.fail(node, "constraints", "expected a list of {w, b, tolerance}, got " + describe(node));
+  }
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    MapReader in(ctx, node[i], "constraints[" + std::to_string(i + 1) + "]");
+    safety::LinearConstraint c;
+    c.w = in.vector("w", n, false, "one per joint: w^T q + b <= 0");
+    c.b = in.number("b");
+    c.tolerance = in.nonNegative("tolerance", 0.0);
+    in.finish();
+    s.constraints.push_back(std::move(c));
+  }
+  try {
+    safety::LinearConstraintSet check(n, s.constraints);
+  } catch (const ConfigError& e) {
+    ctx.fail(node, "constraints", e.what());
+  }
+}
+
+void readDisturbance(const Context& ctx, const YAML::Node& node, int n, Scenario& s) {
+  s.disturbance_description = "none";
+  if (!node.IsDefined() || node.IsNull()) return;
+  MapReader in(ctx, node, "disturbance");
+  std::vector<sim::SineTerm> terms;
+  const YAML::Node sines = in.optional("sines");
+  if (sines.IsDefined() && !sines.IsNull()) {
+    if (!sines.IsSequence()) {
+      ctx.fail(sines, "disturbance.sines", "expected a list of {amplitude, omega, phase}");
+    }
+    for (std::size_t k = 0; k < sines.size(); ++k) {
+      MapReader term(ctx, sines[k], "disturbance.sines[" + std::to_string(k + 1) + "]");
+      sim::SineTerm t;
+      t.amplitude = term.vector("amplitude", n, true, "N m, one per joint");
+      t.omega = term.vector("omega", n, true, "rad/s, one per joint");
+      t.phase = term.vector("phase", n, true, "rad, one per joint", Vector::Zero(n));
+      term.finish();
+      terms.push_back(std::move(t));
+    }
+  }
+  in.finish();
+  if (!terms.empty()) {
+    s.disturbance_description = std::to_string(terms.size()) + " sine term(s)";
+    s.disturbance = std::make_unique<sim::SineDisturbance>(n, std::move(terms));
+  }
+}
+
+// ---- --set overrides -------------------------------------------------------------------
+
+void applyOverride(YAML::Node& root, const std::string& assignment, const std::string& file) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ScenarioError(file + ": --set '" + assignment +
+                        "': expected KEY=VALUE (hint: --set safety.method=none)");
+  }
+  const std::string dotted = assignment.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(file + ": --set '" + assignment + "': the value is not valid YAML: " +
+                        e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream in(dotted);
+  for (std::string part; std::getline(in, part, '.');) {
+    if (part.empty()) {
+      throw ScenarioError(file + ": --set '" + assignment + "': empty key in '" + dotted + "'");
+    }
+    parts.push_back(part);
+  }
+  // yaml-cpp nodes are handles: walk down with reset() so assignment edits the document.
+  YAML::Node cursor;
+  cursor.reset(root);
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (!cursor.IsMap()) {
+      throw ScenarioError(file + ": --set '" + assignment + "': cannot set a key inside " +
+                          describe(cursor));
+    }
+    YAML::Node next = cursor[parts[i]];
+    // Assigning to the handle of a missing key inserts it into the parent map.
+    if (!next.IsDefined() || next.IsNull()) next = YAML::Node(YAML::NodeType::Map);
+    cursor.reset(next);
+  }
+  if (!cursor.IsMap()) {
+    throw ScenarioError(file + ": --set '" + assignment + "': cannot set a key inside " +
+                        describe(cursor));
+  }
+  cursor[parts.back()] = value;
+}
+
+Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::string& stem) {
+  MapReader top(ctx, root, "");
+  Scenario s;
+  s.source_path = ctx.file;
+  s.name = top.text("name", stem);
+
+  // Robot first: its number of joints sizes every other key.
+  BuiltModel robot = buildRobotSection(ctx, top.required("robot"), "robot", 0);
+  const int n = robot.model->dof();
+  s.robot_description = robot.description;
+  BuiltModel controller_model = buildControllerModel(ctx, top.optional("controller_model"), *robot.model);
+  s.controller_model_description = controller_model.description;
+  s.robot = std::move(robot.model);
+  s.controller_model = std::move(controller_model.model);
+
+  s.settings.duration = top.positive("duration");
+  s.settings.control_rate = top.positive("control_rate");
+  if (top.has("integrator")) {
+    MapReader integrator(ctx, top.optional("integrator"), "integrator");
+    static const std::string kRk4 = "rk4";
+    const std::string method = integrator.choice("method", {"rk4", "euler"}, &kRk4);
+    s.settings.integrator = method == "rk4" ? sim::Integrator::kRk4 : sim::Integrator::kEuler;
+    const long substeps = integrator.integer("substeps", 1);
+    if (substeps < 1) {
+      ctx.fail(integrator.node()["substeps"], "integrator.substeps", "expected >= 1, got " +
+               std::to_string(substeps));
+    }
+    s.settings.substeps = static_cast<int>(substeps);
+    integrator.finish();
+  }
+  s.settings.q0 = Vector::Zero(n);
+  s.settings.q_dot0 = Vector::Zero(n);
+  if (top.has("initial_state")) {
+    MapReader initial(ctx, top.optional("initial_state"), "initial_state");
+    s.settings.q0 = initial.vector("q", n, true, "rad, one per joint", s.settings.q0);
+    s.settings.q_dot0 = initial.vector("qdot", n, true, "rad/s, one per joint", s.settings.q_dot0);
+    initial.finish();
+  }
+
+  BuiltTrajectory trajectory = buildTrajectory(ctx, top.required("trajectory"), n);
+  s.trajectory = std::move(trajectory.trajectory);
+  s.trajectory_description = trajectory.description;
+
+  readController(ctx, top.required("controller"), n, s);
+  try {
+    control::AdaptiveSuperTwisting check(s.controller_model->clone(), s.gains);
+  } catch (const ConfigError& e) {
+    ctx.fail(root["controller"], "controller", e.what());
+  }
+
+  readConstraints(ctx, top.optional("constraints"), n, s);
+  s.safety = SafetyMethod::kNone;
+  if (top.has("safety")) {
+    MapReader safety(ctx, top.optional("safety"), "safety");
+    const std::string method = safety.choice("method", {"reference_shaping", "none"});
+    safety.finish();
+    s.safety = method == "none" ? SafetyMethod::kNone : SafetyMethod::kReferenceShaping;
+    if (s.safety != SafetyMethod::kNone && s.constraints.empty()) {
+      ctx.fail(root["safety"], "safety.method",
+               "reference_shaping needs at least one entry in 'constraints'",
+               "add constraints, or set safety.method: none");
+    }
+  }
+  readDisturbance(ctx, top.optional("disturbance"), n, s);
+  top.finish();
+
+  // The initial state must lie in the hard set: the promise is phi(q(t)) <= 0 for all t.
+  if (!s.constraints.empty()) {
+    safety::LinearConstraintSet set(n, s.constraints);
+    Vector phi(set.size());
+    set.hardValues(s.settings.q0, phi);
+    for (int i = 0; i < set.size(); ++i) {
+      if (phi[i] > 0.0) {
+        ctx.fail(root["initial_state"], "initial_state.q",
+                 "violates constraint " + std::to_string(i + 1) + " (w^T q + b = " +
+                     MapReader::num(phi[i]) + " > 0)",
+                 "start inside the constraint set");
+      }
+    }
+  }
+  return s;
+}
+
+Scenario loadFromNode(YAML::Node root, const Context& ctx, const std::string& stem,
+                      const std::vector<std::string>& overrides) {
+  if (!root.IsDefined() || root.IsNull()) {
+    throw ScenarioError(ctx.file + ": the file is empty (hint: see scenarios/paper.yaml)");
+  }
+  for (const std::string& o : overrides) applyOverride(root, o, ctx.file);
+  return buildScenario(root, ctx, stem);
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw ScenarioError(path + ": no such scenario file");
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(path + ": cannot read: " + e.what());
+  }
+  Context ctx{path, std::filesystem::path(path).parent_path().string()};
+  return loadFromNode(root, ctx, std::filesystem::path(path).stem().string(), overrides);
+}
+
+Scenario loadScenarioFromString(const std::string& yaml, const std::string& name_for_messages,
+                                const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(name_for_messages + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  }
+  Context ctx{name_for_messages, "."};
+  return loadFromNode(root, ctx, name_for_messages, overrides);
+}
+
+std::unique_ptr<sim::Simulator> Scenario::makeSimulator() const {
+  auto controller =
+      std::make_unique<control::AdaptiveSuperTwisting>(controller_model->clone(), gains);
+  return std::make_unique<sim::Simulator>(
+      robot->clone(), trajectory->clone(), safety::LinearConstraintSet(robot->dof(), constraints),
+      safety == SafetyMethod::kReferenceShaping, std::move(controller),
+      disturbance ? disturbance->clone() : nullptr, settings);
+}
+
+std::string toString(SafetyMethod method) {
+  return method == SafetyMethod::kReferenceShaping ? "reference_shaping" : "none";
+}
+
+}  // namespace safetwist::scenario

@@ -1,0 +1,218 @@
+#include "safetwist/sim/simulator.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "safetwist/common/error.hpp"
+#include "safetwist/sim/csv_number.hpp"
+
+namespace safetwist::sim {
+
+// ---- SimulationLog ---------------------------------------------------------------------
+
+SimulationLog::SimulationLog(int dof, int constraints, long rows)
+    : dof_(dof), constraints_(constraints) {
+  columns_.push_back("t");
+  for (const char* block : {"q", "dq", "qd", "qr", "dqr", "e", "sigma", "gamma", "tau"}) {
+    for (int i = 1; i <= dof; ++i) columns_.push_back(block + std::to_string(i));
+  }
+  for (int i = 1; i <= constraints; ++i) columns_.push_back("phi" + std::to_string(i));
+  data_.resize(rows, static_cast<Eigen::Index>(columns_.size()));
+}
+
+Eigen::Ref<const Vector> SimulationLog::rowBlock(long row, int offset, int size) const {
+  return data_.row(row).segment(offset, size).transpose();
+}
+
+bool SimulationLog::append(const double* values) noexcept {
+  if (rows_used_ >= data_.rows()) return false;
+  for (Eigen::Index j = 0; j < data_.cols(); ++j) data_(rows_used_, j) = values[j];
+  ++rows_used_;
+  return true;
+}
+
+void SimulationLog::writeCsv(const std::string& path) const {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error("cannot open " + path + " for writing");
+  std::string line;
+  for (std::size_t j = 0; j < columns_.size(); ++j) {
+    if (j) line += ',';
+    line += columns_[j];
+  }
+  line += '\n';
+  out << line;
+  for (long r = 0; r < rows_used_; ++r) {
+    line.clear();
+    for (Eigen::Index j = 0; j < data_.cols(); ++j) {
+      if (j) line += ',';
+      appendShortestDouble(line, data_(r, j));
+    }
+    line += '\n';
+    out << line;
+  }
+  out.flush();
+  if (!out) throw std::runtime_error("failed writing " + path);
+}
+
+// ---- Simulator -------------------------------------------------------------------------
+
+Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
+                     std::unique_ptr<trajectory::Trajectory> trajectory,
+                     safety::LinearConstraintSet constraints, bool shaping,
+                     std::unique_ptr<control::AdaptiveSuperTwisting> controller,
+                     std::unique_ptr<Disturbance> disturbance, SimulationSettings settings)
+    : plant_(std::move(plant)),
+      trajectory_(std::move(trajectory)),
+      constraints_(std::move(constraints)),
+      controller_(std::move(controller)),
+      disturbance_(std::move(disturbance)),
+      settings_(std::move(settings)),
+      n_(plant_ ? plant_->dof() : 0),
+      dt_(0.0),
+      ticks_(0),
+      log_(0, 0, 0) {
+  if (!plant_) throw ConfigError("simulator: no plant given");
+  if (!trajectory_) throw ConfigError("simulator: no trajectory given");
+  if (!controller_) throw ConfigError("simulator: no controller given");
+  checkSize("trajectory (joints)", trajectory_->dof(), n_);
+  checkSize("controller model (joints)", controller_->dof(), n_);
+  checkSize("constraints (joints)", constraints_.dof(), n_);
+  if (disturbance_) checkSize("disturbance (joints)", disturbance_->dof(), n_);
+  checkSize("initial_state.q", settings_.q0.size(), n_);
+  checkSize("initial_state.qdot", settings_.q_dot0.size(), n_);
+  if (!settings_.q0.allFinite() || !settings_.q_dot0.allFinite()) {
+    throw ConfigError("initial_state: expected finite numbers");
+  }
+  if (!(settings_.duration > 0.0) || !std::isfinite(settings_.duration)) {
+    throw ConfigError("duration: expected a finite number > 0, got " +
+                      std::to_string(settings_.duration));
+  }
+  if (!(settings_.control_rate > 0.0) || !std::isfinite(settings_.control_rate)) {
+    throw ConfigError("control_rate: expected a finite number > 0, got " +
+                      std::to_string(settings_.control_rate));
+  }
+  if (settings_.substeps < 1) {
+    throw ConfigError("integrator.substeps: expected >= 1, got " +
+                      std::to_string(settings_.substeps));
+  }
+  dt_ = 1.0 / settings_.control_rate;
+  ticks_ = std::lround(settings_.duration * settings_.control_rate) + 1;
+  if (shaping) shaper_.emplace(constraints_);
+  const int r = constraints_.size();
+  log_ = SimulationLog(n_, r, ticks_);
+  q_ = settings_.q0;
+  q_dot_ = settings_.q_dot0;
+  qd_ = qd_dot_ = qd_ddot_ = qr_ = qr_dot_ = qr_ddot_ = tau_ = tau_d_ = Vector::Zero(n_);
+  rk_q_ = rk_v_ = k1q_ = k1v_ = k2q_ = k2v_ = k3q_ = k3v_ = k4q_ = k4v_ = total_torque_ =
+      Vector::Zero(n_);
+  phi_ = Vector::Zero(r);
+  row_.assign(log_.columns().size(), 0.0);
+}
+
+Status Simulator::derivative(double t, ConstVectorRef q, ConstVectorRef q_dot,
+                             VectorRef q_ddot) noexcept {
+  if (disturbance_) {
+    disturbance_->evaluate(t, tau_d_);
+    total_torque_ = tau_ + tau_d_;
+  } else {
+    total_torque_ = tau_;
+  }
+  return plant_->forwardDynamics(q, q_dot, total_torque_, q_ddot);
+}
+
+Status Simulator::advancePlant(double t) noexcept {
+  const double h = dt_ / settings_.substeps;
+  for (int s = 0; s < settings_.substeps; ++s) {
+    const double ts = t + s * h;
+    Status st = derivative(ts, q_, q_dot_, k1v_);
+    if (st != Status::kOk) return st;
+    if (settings_.integrator == Integrator::kEuler) {
+      q_ += h * q_dot_;
+      q_dot_ += h * k1v_;
+      continue;
+    }
+    // Classical RK4 on x = (q, q'), x' = (q', FD(q, q', tau + tau_d(t))).
+    k1q_ = q_dot_;
+    rk_q_ = q_ + 0.5 * h * k1q_;
+    rk_v_ = q_dot_ + 0.5 * h * k1v_;
+    k2q_ = rk_v_;
+    if ((st = derivative(ts + 0.5 * h, rk_q_, rk_v_, k2v_)) != Status::kOk) return st;
+    rk_q_ = q_ + 0.5 * h * k2q_;
+    rk_v_ = q_dot_ + 0.5 * h * k2v_;
+    k3q_ = rk_v_;
+    if ((st = derivative(ts + 0.5 * h, rk_q_, rk_v_, k3v_)) != Status::kOk) return st;
+    rk_q_ = q_ + h * k3q_;
+    rk_v_ = q_dot_ + h * k3v_;
+    k4q_ = rk_v_;
+    if ((st = derivative(ts + h, rk_q_, rk_v_, k4v_)) != Status::kOk) return st;
+    q_ += (h / 6.0) * (k1q_ + 2.0 * k2q_ + 2.0 * k3q_ + k4q_);
+    q_dot_ += (h / 6.0) * (k1v_ + 2.0 * k2v_ + 2.0 * k3v_ + k4v_);
+  }
+  if (!q_.allFinite() || !q_dot_.allFinite()) return Status::kNonFiniteOutput;
+  return Status::kOk;
+}
+
+Status Simulator::step() noexcept {
+  if (done()) return Status::kOk;
+  const double t = static_cast<double>(k_) * dt_;
+  Status status = Status::kOk;
+
+  // 1. trajectory gives q_d
+  trajectory_->sample(t, qd_, qd_dot_, qd_ddot_);
+  // 2. safety layer gives q_r
+  if (shaper_) {
+    status = shaper_->shape(qd_, qd_dot_, qd_ddot_, qr_, qr_dot_, qr_ddot_);
+    if (status == Status::kIterationLimit) {
+      ++shaper_warnings_;
+    } else if (status != Status::kOk) {
+      return status;
+    }
+  } else {
+    qr_ = qd_;
+    qr_dot_ = qd_dot_;
+    qr_ddot_ = qd_ddot_;
+  }
+  // 3. controller gives tau
+  const Status control_status = controller_->step(
+      control::TrackingInput{q_, q_dot_, qr_, qr_dot_, qr_ddot_}, dt_, tau_);
+  if (control_status != Status::kOk) status = control_status;
+
+  // 4. log the tick
+  constraints_.hardValues(q_, phi_);
+  double* row = row_.data();
+  *row++ = t;
+  auto put = [&row](const Vector& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) *row++ = v[i];
+  };
+  put(q_);
+  put(q_dot_);
+  put(qd_);
+  put(qr_);
+  put(qr_dot_);
+  put(controller_->trackingError());
+  put(controller_->slidingVariable());
+  put(controller_->gammaUsed());
+  put(tau_);
+  put(phi_);
+  log_.append(row_.data());
+
+  // 5. the plant advances one control period (not after the last tick)
+  ++k_;
+  if (control_status != Status::kOk) return control_status;
+  if (!done()) {
+    const Status plant_status = advancePlant(t);
+    if (plant_status != Status::kOk) return plant_status;
+  }
+  return status;
+}
+
+Status Simulator::run() noexcept {
+  while (!done()) {
+    const Status s = step();
+    if (s != Status::kOk && s != Status::kIterationLimit) return s;
+  }
+  return Status::kOk;
+}
+
+}  // namespace safetwist::sim

@@ -1,0 +1,247 @@
+// No heap allocation in the real-time path of the safety layer.
+//
+// This file replaces the global allocation functions of the whole test_safety program:
+// operator new/new[] (all forms) and, because Eigen allocates through std::malloc rather than
+// operator new, malloc/calloc/realloc/memalign/posix_memalign/aligned_alloc as well (glibc
+// supports replacing malloc in the executable; the replacements forward to __libc_*). Every
+// call is counted, but only while the counter is armed by an AllocationCounter scope, so the
+// other tests in the program are unaffected. The sanity tests below show the counter catches
+// both a plain `new` and an Eigen::VectorXd temporary, so a zero count is meaningful.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <random>
+#include <vector>
+
+#include "safetwist/safety/linear_constraint_set.hpp"
+#include "safetwist/safety/reference_shaper.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* pointer);
+}
+
+namespace {
+
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+inline void noteAllocation() noexcept {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void* allocateOrThrow(std::size_t size) {
+  noteAllocation();
+  void* pointer = __libc_malloc(size == 0 ? 1 : size);
+  if (pointer == nullptr) throw std::bad_alloc();
+  return pointer;
+}
+
+void* allocateAlignedOrThrow(std::size_t size, std::align_val_t alignment) {
+  noteAllocation();
+  void* pointer = __libc_memalign(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
+  if (pointer == nullptr) throw std::bad_alloc();
+  return pointer;
+}
+
+// Counts the allocations made while it is alive.
+class AllocationCounter {
+ public:
+  AllocationCounter() {
+    g_allocations.store(0);
+    g_counting.store(true);
+  }
+  ~AllocationCounter() { g_counting.store(false); }
+  long stop() {
+    g_counting.store(false);
+    return g_allocations.load();
+  }
+};
+
+// Keeps the optimiser from removing an allocation whose result is otherwise unused.
+template <typename T>
+void escape(T* pointer) {
+  asm volatile("" : : "g"(pointer) : "memory");
+}
+
+}  // namespace
+
+// ---- replacements of the C allocation functions --------------------------------------
+extern "C" {
+void* malloc(std::size_t size) noexcept {
+  noteAllocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  noteAllocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) noexcept {
+  noteAllocation();
+  return __libc_realloc(pointer, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  noteAllocation();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  noteAllocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  noteAllocation();
+  void* pointer = __libc_memalign(alignment, size);
+  if (pointer == nullptr) return ENOMEM;
+  *out = pointer;
+  return 0;
+}
+void free(void* pointer) noexcept { __libc_free(pointer); }
+}
+
+// ---- replacements of the C++ allocation functions ------------------------------------
+void* operator new(std::size_t size) { return allocateOrThrow(size); }
+void* operator new[](std::size_t size) { return allocateOrThrow(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  noteAllocation();
+  return __libc_malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  noteAllocation();
+  return __libc_malloc(size == 0 ? 1 : size);
+}
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  return allocateAlignedOrThrow(size, alignment);
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) {
+  return allocateAlignedOrThrow(size, alignment);
+}
+void operator delete(void* pointer) noexcept { __libc_free(pointer); }
+void operator delete[](void* pointer) noexcept { __libc_free(pointer); }
+void operator delete(void* pointer, std::size_t) noexcept { __libc_free(pointer); }
+void operator delete[](void* pointer, std::size_t) noexcept { __libc_free(pointer); }
+void operator delete(void* pointer, std::align_val_t) noexcept { __libc_free(pointer); }
+void operator delete[](void* pointer, std::align_val_t) noexcept { __libc_free(pointer); }
+void operator delete(void* pointer, std::size_t, std::align_val_t) noexcept {
+  __libc_free(pointer);
+}
+void operator delete[](void* pointer, std::size_t, std::align_val_t) noexcept {
+  __libc_free(pointer);
+}
+
+namespace safetwist::safety {
+namespace {
+
+TEST(AllocationCounterSanity, CatchesOperatorNew) {
+  AllocationCounter counter;
+  int* value = new int(3);
+  escape(value);
+  delete value;
+  EXPECT_GE(counter.stop(), 1);
+}
+
+TEST(AllocationCounterSanity, CatchesAnEigenVectorTemporary) {
+  const Vector a = Vector::Constant(7, 1.0), b = Vector::Constant(7, 2.0);
+  AllocationCounter counter;
+  Vector sum = a + b;  // a heap-allocated VectorXd: the kind of mistake the real test guards
+  escape(sum.data());
+  const long allocations = counter.stop();
+  EXPECT_GE(allocations, 1);
+  EXPECT_EQ(sum(0), 3.0);
+}
+
+TEST(AllocationCounterSanity, IsSilentWhenNothingAllocates) {
+  Vector a = Vector::Constant(7, 1.0);
+  const Vector b = Vector::Constant(7, 2.0);
+  AllocationCounter counter;
+  a += b;  // in place: no allocation
+  escape(a.data());
+  EXPECT_EQ(counter.stop(), 0);
+}
+
+TEST(ReferenceShaperRealTime, ShapeAndProjectNeverAllocate) {
+  // Six joints, nine constraints including a duplicate, a scaled duplicate, a dependent row,
+  // an opposite pair and several through one corner, so that the active set changes size and
+  // membership from call to call.
+  constexpr int n = 6;
+  std::mt19937 rng(4242);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<LinearConstraint> constraints;
+  Vector w0(n), w1(n), w2(n);
+  for (int j = 0; j < n; ++j) {
+    w0(j) = normal(rng);
+    w1(j) = normal(rng);
+    w2(j) = normal(rng);
+  }
+  constraints.push_back({w0, -1.0, 0.1});
+  constraints.push_back({w1, -1.0, 0.1});
+  constraints.push_back({w2, -1.0, 0.0});
+  constraints.push_back({w0, -1.0, 0.1});              // duplicate
+  constraints.push_back({3.0 * w1, -3.0, 0.3});        // scaled duplicate
+  constraints.push_back({w0 + w1, -2.0, 0.2});         // dependent, through the same corner
+  constraints.push_back({-w2, -1.0, 0.0});             // opposite of 2: slab
+  Vector e(n);
+  e.setZero();
+  e(0) = 1.0;
+  constraints.push_back({e, -0.5, 0.05});
+  constraints.push_back({-e, -0.5, 0.05});
+  ReferenceShaper shaper(LinearConstraintSet(n, constraints));
+  const LinearConstraintSet& set = shaper.constraints();
+
+  // Inputs precomputed outside the counted region; a few hold NaN.
+  constexpr int kCalls = 4000;
+  std::vector<Vector> qd(kCalls, Vector(n)), qd_dot(kCalls, Vector(n)), qd_ddot(kCalls, Vector(n));
+  std::uniform_real_distribution<double> scale(0.0, 4.0);
+  for (int k = 0; k < kCalls; ++k) {
+    const double s = scale(rng);
+    for (int j = 0; j < n; ++j) {
+      qd[k](j) = s * normal(rng);
+      qd_dot[k](j) = normal(rng);
+      qd_ddot[k](j) = normal(rng);
+    }
+    if (k % 997 == 5) qd[k](2) = std::numeric_limits<double>::quiet_NaN();
+  }
+  Vector qr(n), qr_dot(n), qr_ddot(n), phi(set.size()), s_values(set.size());
+  std::vector<int> active_count_histogram(n + 1, 0);
+  std::vector<long> status_histogram(8, 0);
+  double checksum = 0.0;
+  int active_set_changes = 0;
+  int previous_first_active = -2;
+
+  AllocationCounter counter;
+  for (int k = 0; k < kCalls; ++k) {
+    const Status status = (k % 3 == 0)
+                              ? shaper.project(qd[k], qr)
+                              : shaper.shape(qd[k], qd_dot[k], qd_ddot[k], qr, qr_dot, qr_ddot);
+    ++status_histogram[static_cast<int>(status)];
+    ++active_count_histogram[shaper.activeCount()];
+    const int first_active = shaper.activeCount() > 0 ? shaper.activeIndices()[0] : -1;
+    active_set_changes += (first_active != previous_first_active);
+    previous_first_active = first_active;
+    for (int i = 0; i < set.size(); ++i) checksum += shaper.multiplier(i);
+    set.hardValues(qr, phi);
+    set.tightenedValues(qr, s_values);
+    checksum += phi(0) + s_values(1) + qr_dot(0);
+  }
+  const long allocations = counter.stop();
+
+  EXPECT_EQ(allocations, 0) << "heap allocations in " << kCalls << " real-time calls";
+  EXPECT_GT(status_histogram[static_cast<int>(Status::kOk)], kCalls - 10);
+  EXPECT_GE(status_histogram[static_cast<int>(Status::kNonFiniteInput)], 3);
+  // The active set really changed: all sizes 0..3 occurred, and membership changed often.
+  for (int size = 0; size <= 3; ++size) EXPECT_GT(active_count_histogram[size], 10) << size;
+  EXPECT_GT(active_set_changes, 500);
+  EXPECT_TRUE(std::isfinite(checksum));
+}
+
+}  // namespace
+}  // namespace safetwist::safety

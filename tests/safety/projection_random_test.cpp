@@ -1,0 +1,276 @@
+// The projection of ReferenceShaper on random constraint sets (n = 2..7, r = 1..12) with
+// duplicates, scaled duplicates, dependent rows, opposite pairs and corners where many
+// constraints meet: feasibility, the KKT conditions, agreement with a brute-force projection
+// over all active subsets, and q_r == q_d inside S.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "safetwist/safety/polyhedral_projector.hpp"
+#include "safetwist/safety/reference_shaper.hpp"
+
+namespace safetwist::safety {
+namespace {
+
+struct RandomProblem {
+  std::vector<LinearConstraint> constraints;
+  Vector feasible_point;        // q0, feasible by construction
+  std::vector<int> through_q0;  // constraints with s_i(q0) = 0
+};
+
+double uniform(std::mt19937& rng, double low, double high) {
+  return std::uniform_real_distribution<double>(low, high)(rng);
+}
+
+Vector randomNormal(std::mt19937& rng, int n) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Vector w(n);
+  for (int j = 0; j < n; ++j) w(j) = normal(rng);
+  return w * std::exp(uniform(rng, -1.0, 1.0));  // norms between ~0.4 and ~2.7 times sqrt(n)
+}
+
+// Every constraint holds at q0; ~40% pass through q0 (margin 0), which makes corners where
+// several (often dependent) constraints are active at once.
+RandomProblem makeProblem(std::mt19937& rng, int n, int r) {
+  RandomProblem problem;
+  problem.feasible_point = Vector(n);
+  for (int j = 0; j < n; ++j) problem.feasible_point(j) = uniform(rng, -1.0, 1.0);
+  const Vector& q0 = problem.feasible_point;
+  for (int i = 0; i < r; ++i) {
+    const double kind = uniform(rng, 0.0, 1.0);
+    const auto& previous = problem.constraints;
+    LinearConstraint c;
+    bool through = false;
+    if (i > 0 && kind < 0.12) {  // exact duplicate
+      const int k = std::uniform_int_distribution<int>(0, i - 1)(rng);
+      c = previous[k];
+      through = std::find(problem.through_q0.begin(), problem.through_q0.end(), k) !=
+                problem.through_q0.end();
+    } else if (i > 0 && kind < 0.24) {  // scaled duplicate: same half-spaces Phi and S
+      const int k = std::uniform_int_distribution<int>(0, i - 1)(rng);
+      const double alpha = std::exp(uniform(rng, -2.0, 2.0));
+      c = {alpha * previous[k].w, alpha * previous[k].b, alpha * previous[k].tolerance};
+      through = std::find(problem.through_q0.begin(), problem.through_q0.end(), k) !=
+                problem.through_q0.end();
+    } else {
+      if (i > 1 && kind < 0.42) {  // linear combination of two earlier normals
+        const int k1 = std::uniform_int_distribution<int>(0, i - 1)(rng);
+        const int k2 = std::uniform_int_distribution<int>(0, i - 1)(rng);
+        c.w = uniform(rng, -2.0, 2.0) * previous[k1].w + uniform(rng, -2.0, 2.0) * previous[k2].w;
+        if (c.w.norm() < 1e-3) c.w = randomNormal(rng, n);
+      } else if (i > 0 && kind < 0.52) {  // opposite of an earlier one: a slab
+        const int k = std::uniform_int_distribution<int>(0, i - 1)(rng);
+        c.w = -previous[k].w;
+      } else {
+        c.w = randomNormal(rng, n);
+      }
+      c.tolerance = uniform(rng, 0.0, 0.2);
+      through = uniform(rng, 0.0, 1.0) < 0.4;
+      const double margin = through ? 0.0 : uniform(rng, 0.0, 1.0);
+      c.b = -c.w.dot(q0) - c.tolerance - margin;
+    }
+    if (through) problem.through_q0.push_back(i);
+    problem.constraints.push_back(c);
+  }
+  return problem;
+}
+
+// Brute force: the projection is the projection onto the affine hull of some subset of
+// constraints with independent normals (at most n of them); try them all, keep the closest
+// feasible candidate.
+Vector bruteForceProjection(const LinearConstraintSet& set, const Vector& qd) {
+  const int n = set.dof(), r = set.size();
+  const Matrix& W = set.normals();
+  const Vector& c = set.tightenedOffsets();
+  Vector best = qd;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (unsigned mask = 0; mask < (1u << r); ++mask) {
+    const int k = __builtin_popcount(mask);
+    if (k > n) continue;
+    Matrix Ws(k, n);
+    Vector cs(k);
+    for (int i = 0, row = 0; i < r; ++i) {
+      if (mask & (1u << i)) {
+        Ws.row(row) = W.row(i);
+        cs(row) = c(i);
+        ++row;
+      }
+    }
+    Vector candidate = qd;
+    if (k > 0) {
+      const Matrix gram = Ws * Ws.transpose();
+      Eigen::FullPivLU<Matrix> lu(gram);
+      lu.setThreshold(1e-10);
+      if (lu.rank() < k) continue;  // dependent: another subset gives the same point
+      candidate = qd - Ws.transpose() * lu.solve(Ws * qd + cs);
+    }
+    const Vector s = W * candidate + c;
+    if (r > 0 && s.maxCoeff() > 1e-9) continue;
+    const double distance = (candidate - qd).norm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = candidate;
+    }
+  }
+  return best;
+}
+
+TEST(ProjectionRandom, FeasibleKktAndClosestOnRandomSets) {
+  std::mt19937 rng(20240611);
+  int solves = 0, brute_force_checks = 0, corner_checks = 0, inside_checks = 0;
+  int most_iterations = 0, max_active = 0;
+  for (int n = 2; n <= 7; ++n) {
+    for (int r = 1; r <= 12; ++r) {
+      for (int trial = 0; trial < 4; ++trial) {
+        const RandomProblem problem = makeProblem(rng, n, r);
+        const LinearConstraintSet set(n, problem.constraints);
+        ReferenceShaper shaper(set);
+        const Matrix& W = set.normals();
+        const Vector& c = set.tightenedOffsets();
+        for (int sample = 0; sample < 8; ++sample) {
+          Vector qd(n);
+          bool expect_q0 = false;
+          if (sample == 0 && !problem.through_q0.empty()) {
+            // q_d = q0 + a positive combination of normals of constraints through q0: q0 is
+            // then the projection (KKT holds at q0).
+            qd = problem.feasible_point;
+            for (int i : problem.through_q0) qd += uniform(rng, 0.1, 2.0) * W.row(i).transpose();
+            expect_q0 = true;
+          } else {
+            for (int j = 0; j < n; ++j) qd(j) = uniform(rng, -1.0, 1.0);
+            qd = problem.feasible_point + uniform(rng, 0.0, 5.0) * qd;
+          }
+          Vector qr(n);
+          ASSERT_EQ(shaper.project(qd, qr), Status::kOk) << "n=" << n << " r=" << r;
+          ++solves;
+          most_iterations = std::max(most_iterations, shaper.iterations());
+          max_active = std::max(max_active, shaper.activeCount());
+          ASSERT_TRUE(qr.allFinite());
+          EXPECT_LE(shaper.activeCount(), n);
+
+          // KKT: feasibility, lambda >= 0, complementarity, stationarity.
+          const Vector s = W * qr + c;
+          Vector residual = qd - qr;
+          for (int i = 0; i < r; ++i) {
+            const double lambda = shaper.multiplier(i);
+            EXPECT_LE(s(i), 1e-9) << "constraint " << i;
+            EXPECT_GE(lambda, 0.0);
+            EXPECT_LE(std::abs(lambda * s(i)), 1e-9) << "constraint " << i;
+            residual -= lambda * W.row(i).transpose();
+          }
+          EXPECT_LE(residual.lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + qd.norm()));
+
+          if (r > 0 && (W * qd + c).maxCoeff() <= 0.0) {
+            EXPECT_EQ(qr, qd);  // inside: unchanged bit for bit
+            ++inside_checks;
+          }
+          if (expect_q0) {
+            EXPECT_LE((qr - problem.feasible_point).norm(), 1e-9);
+            ++corner_checks;
+          }
+          if (r <= 10 && n <= 5) {
+            const Vector brute = bruteForceProjection(set, qd);
+            EXPECT_LE((qr - qd).norm(), (brute - qd).norm() + 1e-9);
+            EXPECT_LE((qr - brute).norm(), 1e-6) << "n=" << n << " r=" << r;
+            ++brute_force_checks;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(brute_force_checks, 500);
+  EXPECT_GT(corner_checks, 100);
+  EXPECT_GT(inside_checks, 20);
+  EXPECT_GE(max_active, 5);  // corners with many active constraints did occur
+  RecordProperty("solves", solves);
+  RecordProperty("most_iterations", most_iterations);
+  std::printf("[ info ] %d solves, %d brute-force checks, %d corner checks, %d inside; "
+              "most iterations %d, largest active set %d\n",
+              solves, brute_force_checks, corner_checks, inside_checks, most_iterations,
+              max_active);
+}
+
+TEST(ProjectionRandom, DerivativeProjectorIsTheTangentProjectorOfTheActiveSet) {
+  // P = I - W_A^T (W_A W_A^T)^-1 W_A for the active rows (independent by construction):
+  // symmetric, idempotent, P w_i = 0 for i in A, and it matches eq. (32) evaluated directly.
+  std::mt19937 rng(7);
+  int checked = 0;
+  for (int n = 2; n <= 7; ++n) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const RandomProblem problem = makeProblem(rng, n, 2 * n);
+      const LinearConstraintSet set(n, problem.constraints);
+      ReferenceShaper shaper(set);
+      Vector qd(n), v(n), qr(n), qr_dot(n), qr_ddot(n);
+      for (int j = 0; j < n; ++j) {
+        qd(j) = problem.feasible_point(j) + uniform(rng, -4.0, 4.0);
+        v(j) = uniform(rng, -1.0, 1.0);
+      }
+      ASSERT_EQ(shaper.shape(qd, v, v, qr, qr_dot, qr_ddot), Status::kOk);
+      const int k = shaper.activeCount();
+      Matrix Wa(k, n);
+      for (int a = 0; a < k; ++a) Wa.row(a) = set.normals().row(shaper.activeIndices()[a]);
+      Matrix P = Matrix::Identity(n, n);
+      if (k > 0) P -= Wa.transpose() * (Wa * Wa.transpose()).inverse() * Wa;
+      EXPECT_LE((P * v - qr_dot).norm(), 1e-9);
+      EXPECT_EQ(qr_dot, qr_ddot);
+      // eq. (32): q_r = P q_d - W_A^T (W_A W_A^T)^-1 beta_A.
+      if (k > 0) {
+        Vector beta(k);
+        for (int a = 0; a < k; ++a) beta(a) = set.tightenedOffsets()(shaper.activeIndices()[a]);
+        const Vector eq32 = P * qd - Wa.transpose() * (Wa * Wa.transpose()).inverse() * beta;
+        EXPECT_LE((eq32 - qr).norm(), 1e-8);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 60);
+}
+
+TEST(ProjectionRandom, InfeasibilityCertificateIsAFarkasCertificate) {
+  // Random empty sets: a feasible random set plus the reversal of a positive combination of
+  // some of its constraints, shifted so that it cannot hold. PolyhedralProjector must return
+  // kInfeasible with y >= 0, sum y_i w_i = 0, sum y_i c_i > 0.
+  std::mt19937 rng(99);
+  for (int n = 2; n <= 6; ++n) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const int r = n + 2;
+      Matrix W(r + 1, n);
+      Vector c(r + 1);
+      for (int i = 0; i < r; ++i) {
+        W.row(i) = randomNormal(rng, n).transpose();
+        c(i) = uniform(rng, -1.0, 0.0);  // the origin is feasible
+      }
+      // Row r = -(W_0 + W_1 + W_2), c_r chosen so that sum of rows 0,1,2,r gives c > 0.
+      W.row(r) = -(W.row(0) + W.row(1) + W.row(2));
+      c(r) = -(c(0) + c(1) + c(2)) + 0.5;
+      PolyhedralProjector projector(W, c);
+      Vector target(n);
+      for (int j = 0; j < n; ++j) target(j) = uniform(rng, -3.0, 3.0);
+      ASSERT_EQ(projector.solve(target), Status::kInfeasible);
+      const auto indices = projector.conflictingConstraints();
+      const auto weights = projector.conflictWeights();
+      ASSERT_GE(indices.size(), 2u);
+      Vector combination = Vector::Zero(n);
+      double offset = 0.0;
+      for (std::size_t k = 0; k < indices.size(); ++k) {
+        EXPECT_GT(weights[k], 0.0);
+        combination += weights[k] * W.row(indices[k]).transpose();
+        offset += weights[k] * c(indices[k]);
+      }
+      EXPECT_LE(combination.norm(), 1e-9 * (1.0 + Eigen::Map<const Eigen::VectorXd>(
+                                                      weights.data(), weights.size())
+                                                      .norm()));
+      EXPECT_GT(offset, 0.0);
+      for (std::size_t k = 1; k < indices.size(); ++k) EXPECT_LT(indices[k - 1], indices[k]);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace safetwist::safety

@@ -1,0 +1,196 @@
+#include "safetwist/trajectory/csv_trajectory.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+
+#include "safetwist/common/error.hpp"
+
+namespace safetwist::trajectory {
+namespace {
+
+namespace fs = std::filesystem;
+using Interpolation = TabulatedTrajectory::Interpolation;
+
+class CsvTrajectoryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    directory_ = fs::temp_directory_path() /
+                 ("safetwist_trajectory_csv_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(directory_);
+    fs::create_directories(directory_);
+  }
+  void TearDown() override { fs::remove_all(directory_); }
+
+  std::string write(const std::string& name, const std::string& contents) {
+    const fs::path path = directory_ / name;
+    std::ofstream(path, std::ios::binary) << contents;
+    return path.string();
+  }
+
+  // Loading must throw ConfigError whose message contains every needle.
+  static void expectError(const std::string& path, int dof,
+                          std::initializer_list<std::string> needles) {
+    try {
+      (void)loadCsvTrajectory(path, dof);
+      ADD_FAILURE() << "expected ConfigError for " << path;
+    } catch (const ConfigError& error) {
+      const std::string message = error.what();
+      for (const std::string& needle : needles) {
+        EXPECT_NE(message.find(needle), std::string::npos)
+            << "message \"" << message << "\" lacks \"" << needle << "\"";
+      }
+    }
+  }
+
+  fs::path directory_;
+};
+
+TEST_F(CsvTrajectoryTest, LoadsPositionsOnlyAsNaturalSpline) {
+  const std::string path = write("positions.csv",
+                                 "t,q1,q2\n"
+                                 "0.0, 0.0, 1.0\n"
+                                 "1.0, 1.0, 1.5\n"
+                                 "2.0, 0.0, 2.0\n");
+  const TabulatedTrajectory trajectory = loadCsvTrajectory(path, 2);
+  EXPECT_EQ(trajectory.dof(), 2);
+  EXPECT_EQ(trajectory.sampleCount(), 3);
+  EXPECT_EQ(trajectory.interpolation(), Interpolation::kNaturalCubicSpline);
+  Vector q(2), v(2), a(2);
+  trajectory.sample(0.5, q, v, a);
+  EXPECT_NEAR(q[0], 0.6875, 1e-14);  // the hand-computed spline of tabulated_trajectory_test
+  EXPECT_NEAR(q[1], 1.25, 1e-14);    // joint 2 is linear
+  EXPECT_NEAR(v[1], 0.5, 1e-14);
+  EXPECT_NEAR(a[1], 0.0, 1e-14);
+}
+
+TEST_F(CsvTrajectoryTest, LoadsVelocitiesAndAccelerationsWithAnyAcceptedSpelling) {
+  const std::string contents_v =
+      "# a cubic Hermite table\n"
+      "\n"
+      "time, q1, qdot1\r\n"
+      "0, 0, 1\r\n"
+      "  # comment inside\n"
+      "+1.5, 2, -1e-1\r\n";
+  TabulatedTrajectory cubic = loadCsvTrajectory(write("v.csv", contents_v), 1);
+  EXPECT_EQ(cubic.interpolation(), Interpolation::kCubicHermite);
+  Vector q(1), v(1), a(1);
+  cubic.sample(1.5, q, v, a);
+  EXPECT_DOUBLE_EQ(q[0], 2.0);
+  EXPECT_NEAR(v[0], -0.1, 1e-14);
+
+  const std::string contents_a =
+      "\xEF\xBB\xBFT,Q1,Q2,v1,QD2,a1,qddot2\n"
+      "0,0,0,0,0,0,0\n"
+      "1,1,2,0.5,0.25,3,-4\n";
+  TabulatedTrajectory quintic = loadCsvTrajectory(write("a.csv", contents_a), 2);
+  EXPECT_EQ(quintic.interpolation(), Interpolation::kQuinticHermite);
+  Vector q2(2), v2(2), a2(2);
+  quintic.sample(1.0, q2, v2, a2);
+  EXPECT_NEAR(q2[1], 2.0, 1e-13);
+  EXPECT_NEAR(v2[0], 0.5, 1e-13);
+  EXPECT_NEAR(v2[1], 0.25, 1e-13);
+  EXPECT_NEAR(a2[0], 3.0, 1e-12);
+  EXPECT_NEAR(a2[1], -4.0, 1e-12);
+}
+
+TEST_F(CsvTrajectoryTest, ParsesFromAStream) {
+  std::istringstream input("t,q1\n0,1\n2,3\n");
+  const TabulatedTrajectory trajectory = parseCsvTrajectory(input, 1, "<memory>");
+  EXPECT_DOUBLE_EQ(trajectory.endTime(), 2.0);
+}
+
+TEST_F(CsvTrajectoryTest, MissingFile) {
+  const std::string path = (directory_ / "does_not_exist.csv").string();
+  expectError(path, 3, {path, "not found"});
+  expectError(directory_.string(), 3, {"directory"});
+}
+
+TEST_F(CsvTrajectoryTest, WrongColumnCountInHeader) {
+  const std::string path = write("header_count.csv", "t,q1,q2,q3,v1\n0,0,0,0,0\n1,0,0,0,0\n");
+  expectError(path, 3, {path + ":1:", "4, 7 or 10", "found 5 columns"});
+}
+
+TEST_F(CsvTrajectoryTest, WrongColumnCountInRow) {
+  const std::string path = write("row_count.csv",
+                                 "t,q1,q2\n"
+                                 "0,0,0\n"
+                                 "1,0,0\n"
+                                 "2,0\n");
+  expectError(path, 2, {path + ":4:", "expected 3 columns", "found 2"});
+}
+
+TEST_F(CsvTrajectoryTest, NaNEntry) {
+  const std::string path = write("nan.csv",
+                                 "# header follows\n"
+                                 "t,q1,q2\n"
+                                 "0,0,0\n"
+                                 "1,nan,0\n"
+                                 "2,0,0\n");
+  expectError(path, 2, {path + ":4:", "column 2 (q1)", "finite", "'nan'"});
+}
+
+TEST_F(CsvTrajectoryTest, InfEntryInTime) {
+  const std::string path = write("inf.csv", "t,q1\n0,0\ninf,1\n");
+  expectError(path, 1, {path + ":3:", "column 1 (t)", "finite", "'inf'"});
+}
+
+TEST_F(CsvTrajectoryTest, NonNumericAndEmptyEntries) {
+  expectError(write("text.csv", "t,q1\n0,0\n1,abc\n"), 1,
+              {":3:", "column 2 (q1)", "expected a number, found 'abc'"});
+  expectError(write("empty_field.csv", "t,q1,v1\n0,0,0\n1,,0\n"), 1,
+              {":3:", "column 2 (q1)", "empty field"});
+  expectError(write("two_numbers.csv", "t,q1\n0,0\n1,1 2\n"), 1, {":3:", "'1 2'"});
+  expectError(write("out_of_range.csv", "t,q1\n0,0\n1,1e999\n"), 1, {":3:", "range"});
+}
+
+TEST_F(CsvTrajectoryTest, NonMonotonicTimeNamesTheLine) {
+  const std::string path = write("time.csv",
+                                 "t,q1\n"
+                                 "0.0,0\n"
+                                 "0.5,0\n"
+                                 "\n"
+                                 "0.4,0\n");
+  expectError(
+      path, 1,
+      {path + ":5:", "time 0.4 is not greater than the time 0.5 on line 3", "strictly increasing"});
+  // A repeated time is not strictly increasing either.
+  expectError(write("repeat.csv", "t,q1\n0,0\n1,0\n1,1\n"), 1, {":4:", "not greater"});
+}
+
+TEST_F(CsvTrajectoryTest, TooFewRows) {
+  const std::string one = write("one.csv", "t,q1\n0,0\n");
+  expectError(one, 1, {one, "at least 2 data rows", "cubic spline needs two knots", "found 1"});
+  const std::string none = write("none.csv", "# nothing\nt,q1\n");
+  expectError(none, 1, {"at least 2 data rows", "found 0", "header on line 2"});
+  const std::string empty = write("empty.csv", "");
+  expectError(empty, 1, {empty, "found no header"});
+}
+
+TEST_F(CsvTrajectoryTest, BadHeaderNames) {
+  expectError(write("bad_time.csv", "time_s,q1\n0,0\n1,0\n"), 1,
+              {":1:", "header column 1", "expected 't'", "found 'time_s'"});
+  expectError(write("bad_q.csv", "t,q1,x2\n0,0,0\n1,0,0\n"), 2,
+              {":1:", "header column 3", "expected 'q2'", "found 'x2'"});
+  expectError(write("bad_order.csv", "t,q2,q1\n0,0,0\n1,0,0\n"), 2,
+              {"header column 2", "expected 'q1'", "found 'q2'"});
+  expectError(write("bad_v.csv", "t,q1,speed1\n0,0,0\n1,0,0\n"), 1,
+              {"header column 3", "'v1' (or 'qd1', 'qdot1')", "found 'speed1'"});
+  expectError(write("bad_a.csv", "t,q1,v1,acc1\n0,0,0,0\n1,0,0,0\n"), 1,
+              {"header column 4", "'a1' (or 'qdd1', 'qddot1')"});
+  // No header at all: the first data row is taken as the header and rejected.
+  expectError(write("no_header.csv", "0,0\n1,0\n"), 1, {":1:", "found '0'", "header"});
+}
+
+TEST_F(CsvTrajectoryTest, RejectsBadDof) {
+  expectError(write("dof.csv", "t,q1\n0,0\n1,0\n"), 0, {"dof", "at least 1"});
+}
+
+}  // namespace
+}  // namespace safetwist::trajectory
