@@ -43,8 +43,9 @@ Matrix checkedMass(const Matrix& mass, int n) {
   Matrix symmetric = 0.5 * (mass + mass.transpose());
   Eigen::LLT<Matrix> factor(symmetric);
   if (factor.info() != Eigen::Success) {
-    throw ConfigError("constant_inertia.mass: expected a positive definite matrix "
-                      "(Cholesky factorisation failed)");
+    throw ConfigError(
+        "constant_inertia.mass: expected a positive definite matrix "
+        "(Cholesky factorisation failed)");
   }
   return symmetric;
 }
@@ -78,8 +79,8 @@ void ConstantInertiaModel::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bi
   bias_model_->bias(q, v, bias);
 }
 
-Status ConstantInertiaModel::forwardDynamics(ConstVectorRef q, ConstVectorRef v,
-                                             ConstVectorRef tau, VectorRef a) noexcept {
+Status ConstantInertiaModel::forwardDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau,
+                                             VectorRef a) noexcept {
   bias_model_->bias(q, v, a);
   a = tau - a;
   mass_factor_.solveInPlace(a);
@@ -92,8 +93,8 @@ std::unique_ptr<DynamicsModel> ConstantInertiaModel::clone() const {
 
 ConstantInertiaModel ConstantInertiaModel::withScaledMassMatrix(double k) const {
   if (!std::isfinite(k) || k <= 0.0) {
-    throw ConfigError("constant_inertia.withScaledMassMatrix: expected a finite factor > 0, "
-                      "got " + describe(k));
+    throw ConfigError("constant_inertia.withScaledMassMatrix: expected a finite factor > 0, got " +
+                      describe(k));
   }
   return ConstantInertiaModel(k * mass_, bias_model_->clone());
 }

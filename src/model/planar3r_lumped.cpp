@@ -50,9 +50,11 @@ Planar3rLumped::Planar3rLumped(const std::array<double, 6>& theta,
       computeMass(q2, q3, mass_);
       factor.compute(mass_);
       if (factor.info() != Eigen::Success) {
-        throw ConfigError("planar3r_lumped.theta: the mass matrix is not positive definite at "
-                          "q2 = " + describe(q2) + ", q3 = " + describe(q3) +
-                          " rad; theta does not describe a physical arm");
+        throw ConfigError(
+            "planar3r_lumped.theta: the mass matrix is not positive definite at "
+            "q2 = " +
+            describe(q2) + ", q3 = " + describe(q3) +
+            " rad; theta does not describe a physical arm");
       }
     }
   }
@@ -170,11 +172,11 @@ Planar3rLumped Planar3rLumped::withScaledInertia(double k) const {
 std::array<double, 6> lumpedFromPlanarArm(const PlanarArmParameters& p) {
   if (p.masses.size() != 3 || p.lengths.size() != 3 || p.com_distances.size() != 3 ||
       p.inertias.size() != 3) {
-    throw ConfigError("lumpedFromPlanarArm: expected 3 values (one per link) in masses, "
-                      "lengths, com_distances and inertias, got " +
-                      std::to_string(p.masses.size()) + ", " + std::to_string(p.lengths.size()) +
-                      ", " + std::to_string(p.com_distances.size()) + ", " +
-                      std::to_string(p.inertias.size()));
+    throw ConfigError(
+        "lumpedFromPlanarArm: expected 3 values (one per link) in masses, "
+        "lengths, com_distances and inertias, got " +
+        std::to_string(p.masses.size()) + ", " + std::to_string(p.lengths.size()) + ", " +
+        std::to_string(p.com_distances.size()) + ", " + std::to_string(p.inertias.size()));
   }
   const double m1 = p.masses[0], m2 = p.masses[1], m3 = p.masses[2];
   const double l1 = p.lengths[0], l2 = p.lengths[1];
@@ -194,8 +196,7 @@ std::array<double, 6> lumpedFromPlanarArm(const PlanarArmParameters& p) {
 PlanarArmParameters planarArmFromLumped(const std::array<double, 6>& theta,
                                         const Eigen::Vector3d& viscous_friction,
                                         const LumpedToPhysicalChoices& choices) {
-  const auto require = [](bool ok, const std::string& what, double value,
-                          const std::string& hint) {
+  const auto require = [](bool ok, const std::string& what, double value, const std::string& hint) {
     if (!ok) {
       throw ConfigError("planarArmFromLumped: " + what + ", got " + describe(value) + hint);
     }
@@ -206,8 +207,8 @@ PlanarArmParameters planarArmFromLumped(const std::array<double, 6>& theta,
   }
   for (int i = 0; i < 3; ++i) {
     require(std::isfinite(choices.masses[i]) && choices.masses[i] > 0.0,
-            "expected choices.masses[" + std::to_string(i) + "] finite and > 0",
-            choices.masses[i], "");
+            "expected choices.masses[" + std::to_string(i) + "] finite and > 0", choices.masses[i],
+            "");
   }
   require(std::isfinite(choices.length2) && choices.length2 > 0.0,
           "expected choices.length2 finite and > 0", choices.length2, "");
@@ -221,9 +222,9 @@ PlanarArmParameters planarArmFromLumped(const std::array<double, 6>& theta,
   const double th4 = theta[3], th5 = theta[4], th6 = theta[5];
   const double m1 = choices.masses[0], m2 = choices.masses[1], m3 = choices.masses[2];
   const double l2 = choices.length2;
-  const double l1 = l2 * th6 / th5;          // th6 / th5 = l1 / l2
-  const double lc3 = th5 / (m3 * l2);        // th5 = m3 l2 lc3
-  const double i3 = th3 - m3 * lc3 * lc3;    // th3 = I3 + m3 lc3^2
+  const double l1 = l2 * th6 / th5;                     // th6 / th5 = l1 / l2
+  const double lc3 = th5 / (m3 * l2);                   // th5 = m3 l2 lc3
+  const double i3 = th3 - m3 * lc3 * lc3;               // th3 = I3 + m3 lc3^2
   const double lc2 = (th4 - m3 * l1 * l2) / (m2 * l1);  // th4 = m2 l1 lc2 + m3 l1 l2
   const double i2 = th2 - i3 - m2 * lc2 * lc2 - m3 * (l2 * l2 + lc3 * lc3);
   const double lc1 = choices.com_fraction1 * l1;

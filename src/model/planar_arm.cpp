@@ -15,9 +15,7 @@ inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) noexcept
 }
 
 // e rotated by +90 degrees: d/dphi (cos phi, sin phi) = (-sin phi, cos phi).
-inline Eigen::Vector2d perpendicular(const Eigen::Vector2d& e) noexcept {
-  return {-e.y(), e.x()};
-}
+inline Eigen::Vector2d perpendicular(const Eigen::Vector2d& e) noexcept { return {-e.y(), e.x()}; }
 
 std::string describe(double value) {
   std::ostringstream out;
@@ -37,14 +35,15 @@ enum class Sign { kPositive, kNonNegative, kAny };
 void checkEntries(const std::string& what, const Vector& values, Sign sign) {
   for (Eigen::Index i = 0; i < values.size(); ++i) {
     const double x = values[i];
-    const bool ok = std::isfinite(x) && (sign == Sign::kAny || (sign == Sign::kPositive && x > 0.0) ||
-                                         (sign == Sign::kNonNegative && x >= 0.0));
+    const bool ok =
+        std::isfinite(x) && (sign == Sign::kAny || (sign == Sign::kPositive && x > 0.0) ||
+                             (sign == Sign::kNonNegative && x >= 0.0));
     if (!ok) {
       const char* expected = sign == Sign::kPositive      ? "a finite value > 0"
                              : sign == Sign::kNonNegative ? "a finite value >= 0"
                                                           : "a finite value";
-      throw ConfigError("planar_arm." + what + "[" + std::to_string(i) + "]: expected " +
-                        expected + ", got " + describe(x));
+      throw ConfigError("planar_arm." + what + "[" + std::to_string(i) + "]: expected " + expected +
+                        ", got " + describe(x));
     }
   }
 }
@@ -135,8 +134,8 @@ void PlanarArm::newtonEuler(ConstVectorRef v, ConstVectorRef a,
   for (int i = n - 1; i >= 0; --i) {
     const Eigen::Vector2d e = directions_.col(i);
     const Eigen::Vector2d com_acceleration = com_accelerations_.col(i);
-    moment += inertia[i] * angular_accelerations_[i] +
-              m[i] * lc[i] * cross(e, com_acceleration) + l[i] * cross(e, force);
+    moment += inertia[i] * angular_accelerations_[i] + m[i] * lc[i] * cross(e, com_acceleration) +
+              l[i] * cross(e, force);
     force += m[i] * com_acceleration;
     tau[i] = moment;
   }

@@ -41,7 +41,7 @@ PolyhedralProjector::PolyhedralProjector(Matrix normals, Vector offsets)
     }
     normal_norms_(i) = norm;
   }
-  max_iterations_ = kIterationsPerConstraint * (r + dof_) + kIterationsPerConstraint;
+  max_iterations_ = kIterationsPerConstraint * (r + dof_ + 1);
 
   q_ = Vector::Zero(dof_);
   orthogonal_ = Matrix::Zero(dof_, dof_);
@@ -53,6 +53,8 @@ PolyhedralProjector::PolyhedralProjector(Matrix normals, Vector offsets)
   active_multipliers_ = Vector::Zero(dof_);
   is_active_.assign(r, 0);
   multipliers_ = Vector::Zero(r);
+  tight_.assign(r, -1);
+  tangent_basis_ = Matrix::Zero(dof_, dof_);
   conflict_indices_.assign(dof_ + 1, -1);
   conflict_weights_.assign(dof_ + 1, 0.0);
 }
@@ -70,6 +72,8 @@ Status PolyhedralProjector::solve(ConstVectorRef target) noexcept {
   for (int i = 0; i < active_count_; ++i) is_active_[active_[i]] = 0;
   active_count_ = 0;
   conflict_count_ = 0;
+  tight_count_ = 0;
+  tangent_rank_ = 0;
   iterations_ = 0;
   q_ = target;
   for (int j = 0; j < dof_; ++j) {
@@ -80,6 +84,7 @@ Status PolyhedralProjector::solve(ConstVectorRef target) noexcept {
   }
   const Status status = iterate();
   publishMultipliers();
+  if (status != Status::kNonFiniteOutput) computeTangentSpace();
   return status;
 }
 
@@ -150,6 +155,12 @@ Status PolyhedralProjector::iterate() noexcept {
 
 double PolyhedralProjector::constraintValue(int i) const noexcept {
   return normals_transposed_.col(i).dot(q_) + offsets_(i);
+}
+
+double PolyhedralProjector::constraintScale(int i) const noexcept {
+  double scale = std::abs(offsets_(i));
+  for (int j = 0; j < dof_; ++j) scale += std::abs(normals_transposed_(j, i) * q_(j));
+  return scale;
 }
 
 int PolyhedralProjector::mostViolatedConstraint() const noexcept {
@@ -256,13 +267,45 @@ void PolyhedralProjector::publishMultipliers() noexcept {
   for (int j = 0; j < active_count_; ++j) multipliers_(active_[j]) = active_multipliers_(j);
 }
 
+void PolyhedralProjector::computeTangentSpace() noexcept {
+  tight_count_ = 0;
+  tangent_rank_ = 0;
+  if (active_count_ == 0) return;  // target feasible: P = I
+  // U starts as Q_1 (the working set is tight by construction) ...
+  for (int j = 0; j < active_count_; ++j) tangent_basis_.col(j) = orthogonal_.col(j);
+  tangent_rank_ = active_count_;
+  // ... and is extended by the other tight normals that are independent of it.
+  const int r = size();
+  for (int i = 0; i < r; ++i) {
+    if (!is_active_[i]) {
+      const double value = constraintValue(i);
+      if (!(value >= -kTightTolerance * constraintScale(i))) continue;
+      if (tangent_rank_ < dof_) {
+        step_direction_ = normals_transposed_.col(i);
+        for (int pass = 0; pass < 2; ++pass) {
+          for (int j = 0; j < tangent_rank_; ++j) {
+            step_direction_ -= tangent_basis_.col(j).dot(step_direction_) * tangent_basis_.col(j);
+          }
+        }
+        const double norm_z = step_direction_.norm();
+        if (norm_z > kDependenceTolerance * normal_norms_(i)) {
+          tangent_basis_.col(tangent_rank_) = step_direction_ / norm_z;
+          ++tangent_rank_;
+        }
+      }
+    }
+    tight_[tight_count_] = i;
+    ++tight_count_;
+  }
+}
+
 void PolyhedralProjector::projectOntoActiveTangent(ConstVectorRef v, VectorRef out) const noexcept {
   if (v.size() != dof_ || out.size() != dof_) return;
   out = v;
-  // P v = v - Q_1 Q_1^T v, applied column by column (modified Gram-Schmidt order).
-  for (int j = 0; j < active_count_; ++j) {
-    const double coefficient = orthogonal_.col(j).dot(out);
-    out -= coefficient * orthogonal_.col(j);
+  // P v = v - U U^T v, applied column by column (modified Gram-Schmidt order).
+  for (int j = 0; j < tangent_rank_; ++j) {
+    const double coefficient = tangent_basis_.col(j).dot(out);
+    out -= coefficient * tangent_basis_.col(j);
   }
 }
 

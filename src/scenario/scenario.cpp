@@ -51,15 +51,19 @@ std::string describe(const YAML::Node& node) {
 struct Context {
   std::string file;
   std::string directory;  ///< for relative paths inside the scenario
+  std::vector<std::string> overridden;  ///< dotted keys set by --set
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
                          const std::string& message, const std::string& hint = "") const {
     std::ostringstream out;
     out << file;
-    if (at.IsDefined() && at.Mark().line >= 0) {
+    const auto from_override = std::find_if(overridden.begin(), overridden.end(), [&](auto& o) {
+      return key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0;
+    });
+    if (from_override != overridden.end()) {
+      out << " (from --set " << *from_override << ")";
+    } else if (at.IsDefined() && at.Mark().line >= 0) {
       out << ':' << at.Mark().line + 1 << ':' << at.Mark().column + 1;
-    } else if (at.IsDefined()) {
-      out << " (from --set)";
     }
     out << ": " << key << ": " << message;
     if (!hint.empty()) out << " (hint: " << hint << ")";
@@ -92,6 +96,14 @@ class MapReader {
     known_.insert(name);
     const YAML::Node value = node_[name];
     if (!value.IsDefined() || value.IsNull()) {
+      // A misspelt key is the usual cause: name it.
+      for (const auto& entry : node_) {
+        const std::string written = entry.first.Scalar();
+        if (written != name && editDistance(written, name) < 3) {
+          context_.fail(entry.first, key(written), "unknown key, and '" + name + "' is missing",
+                        "did you mean '" + name + "'?");
+        }
+      }
       context_.fail(node_, key(name), "required key is missing",
                     "add '" + name + ":' to " + (path_.empty() ? "the top level" : path_));
     }
@@ -204,7 +216,9 @@ class MapReader {
       used = 0;
     }
     if (used != s.size() || s.empty()) {
-      context_.fail(v, where, "expected a number, got '" + s + "'");
+      double special = 0.0;  // YAML's .nan and .inf
+      if (YAML::convert<double>::decode(v, special) && !std::isfinite(special)) used = s.size(), value = special;
+      else context_.fail(v, where, "expected a number, got '" + s + "'");
     }
     if (!std::isfinite(value)) context_.fail(v, where, "expected a finite number, got '" + s + "'");
     return value;
@@ -611,8 +625,12 @@ Scenario loadFromNode(YAML::Node root, const Context& ctx, const std::string& st
   if (!root.IsDefined() || root.IsNull()) {
     throw ScenarioError(ctx.file + ": the file is empty (hint: see scenarios/paper.yaml)");
   }
-  for (const std::string& o : overrides) applyOverride(root, o, ctx.file);
-  return buildScenario(root, ctx, stem);
+  Context with_overrides = ctx;
+  for (const std::string& o : overrides) {
+    applyOverride(root, o, ctx.file);
+    with_overrides.overridden.push_back(o.substr(0, o.find('=')));
+  }
+  return buildScenario(root, with_overrides, stem);
 }
 
 }  // namespace
@@ -630,7 +648,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   } catch (const YAML::Exception& e) {
     throw ScenarioError(path + ": cannot read: " + e.what());
   }
-  Context ctx{path, std::filesystem::path(path).parent_path().string()};
+  Context ctx{path, std::filesystem::path(path).parent_path().string(), {}};
   return loadFromNode(root, ctx, std::filesystem::path(path).stem().string(), overrides);
 }
 
@@ -643,7 +661,7 @@ Scenario loadScenarioFromString(const std::string& yaml, const std::string& name
     throw ScenarioError(name_for_messages + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
   }
-  Context ctx{name_for_messages, "."};
+  Context ctx{name_for_messages, ".", {}};
   return loadFromNode(root, ctx, name_for_messages, overrides);
 }
 

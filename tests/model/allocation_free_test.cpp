@@ -1,73 +1,21 @@
-// Every model method except construction and clone() must be allocation-free. This file
-// interposes malloc/calloc/realloc (glibc's own entry points do the work) and the global
-// operator new for the whole test_model program, and counts calls while a guard is active.
+// Every model method except construction and clone() must be allocation-free. The shared
+// allocation counter (tests/support) interposes the C allocator in the test program and
+// counts calls while an AllocationScope is alive.
 
-#include <atomic>
 #include <cstddef>
 #include <cstdlib>
-#include <new>
 
 #include <gtest/gtest.h>
 
 #include "safetwist/model/constant_inertia_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-}
-
-namespace {
-
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-inline void noteAllocation() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  noteAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  noteAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  noteAllocation();
-  return __libc_realloc(pointer, size);
-}
-}
-
-void* operator new(std::size_t size) {
-  noteAllocation();
-  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* pointer) noexcept { std::free(pointer); }
-void operator delete(void* pointer, std::size_t) noexcept { std::free(pointer); }
+#include "support/allocation_counter.hpp"
 
 namespace safetwist::model {
 namespace {
 
-// Counts allocations made while alive.
-class AllocationCounter {
- public:
-  AllocationCounter() {
-    g_allocations.store(0);
-    g_counting.store(true);
-  }
-  ~AllocationCounter() { g_counting.store(false); }
-  long count() const { return g_allocations.load(); }
-};
+using AllocationCounter = safetwist::testing::AllocationScope;
 
 PlanarArmParameters verticalArm(int n) {
   PlanarArmParameters p;
@@ -82,7 +30,7 @@ PlanarArmParameters verticalArm(int n) {
 }
 
 // Runs every DynamicsModel method once with caller-owned buffers; returns allocations.
-long allocationsOfInterface(DynamicsModel& model) {
+std::size_t allocationsOfInterface(DynamicsModel& model) {
   const int n = model.dof();
   const Vector q = Vector::LinSpaced(n, 0.1, 0.9), v = Vector::LinSpaced(n, -1, 1);
   const Vector a = Vector::LinSpaced(n, 2, -2);
@@ -93,53 +41,54 @@ long allocationsOfInterface(DynamicsModel& model) {
   model.massMatrix(q, mass);
   model.bias(q, v, bias);
   const Status status = model.forwardDynamics(q, v, tau, a_out);
-  const long count = counter.count();
+  const std::size_t count = counter.count();
   EXPECT_EQ(status, Status::kOk);
   return count;
 }
 
 TEST(AllocationFree, CounterSeesAllocations) {
-  // The interposition works: a heap-backed Eigen vector and a plain new are both counted.
+  // The counter works in this program: a malloc the optimiser cannot remove (called through
+  // a volatile pointer) and the heap buffer of a dynamic Eigen vector are both counted.
   void* (*volatile allocate)(std::size_t) = &std::malloc;
   AllocationCounter counter;
   void* p = allocate(64);
+  const std::size_t after_malloc = counter.count();
   Vector x = Vector::Random(100);
   volatile double sink = x.sum();
   (void)sink;
-  int* y = new int(3);
-  const long count = counter.count();
-  delete y;
+  const std::size_t after_eigen = counter.count();
   std::free(p);
-  EXPECT_GE(count, 3);
+  EXPECT_GE(after_malloc, 1u);
+  EXPECT_GT(after_eigen, after_malloc);
 }
 
 TEST(AllocationFree, Planar3rLumped) {
   Planar3rLumped model = Planar3rLumped::paper();
-  EXPECT_EQ(allocationsOfInterface(model), 0);
+  EXPECT_EQ(allocationsOfInterface(model), 0u);
   const Vector q = Eigen::Vector3d(0.1, 0.2, 0.3), v = Eigen::Vector3d(1, 2, 3);
   Matrix coriolis(3, 3);
   AllocationCounter counter;
   model.coriolisMatrix(q, v, coriolis);
-  EXPECT_EQ(counter.count(), 0);
+  EXPECT_EQ(counter.count(), 0u);
 }
 
 TEST(AllocationFree, PlanarArm) {
   for (int n : {1, 3, 7}) {
     PlanarArm arm(verticalArm(n));
-    EXPECT_EQ(allocationsOfInterface(arm), 0) << "n = " << n;
+    EXPECT_EQ(allocationsOfInterface(arm), 0u) << "n = " << n;
     const Vector q = Vector::LinSpaced(n, 0.1, 0.9), v = Vector::LinSpaced(n, -1, 1);
     AllocationCounter counter;
-    volatile double sink = arm.kineticEnergy(q, v) + arm.potentialEnergy(q) +
-                           arm.endEffectorPosition(q).x();
+    volatile double sink =
+        arm.kineticEnergy(q, v) + arm.potentialEnergy(q) + arm.endEffectorPosition(q).x();
     (void)sink;
-    EXPECT_EQ(counter.count(), 0) << "n = " << n;
+    EXPECT_EQ(counter.count(), 0u) << "n = " << n;
   }
 }
 
 TEST(AllocationFree, ConstantInertiaModel) {
   ConstantInertiaModel model(Matrix::Identity(4, 4) * 0.5,
                              std::make_unique<PlanarArm>(verticalArm(4)));
-  EXPECT_EQ(allocationsOfInterface(model), 0);
+  EXPECT_EQ(allocationsOfInterface(model), 0u);
 }
 
 }  // namespace

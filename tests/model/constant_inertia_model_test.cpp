@@ -54,8 +54,7 @@ TEST(ConstantInertiaModel, InverseDynamicsIsConstantMassTimesAccelerationPlusInn
   Vector tau(3), inner_bias(3), bias(3);
   Matrix mass(3, 3);
   for (int s = 0; s < 100; ++s) {
-    const Vector q = uniform(rng, 3, -3, 3), v = uniform(rng, 3, -2, 2),
-                 a = uniform(rng, 3, -5, 5);
+    const Vector q = uniform(rng, 3, -3, 3), v = uniform(rng, 3, -2, 2), a = uniform(rng, 3, -5, 5);
     model.inverseDynamics(q, v, a, tau);
     reference->bias(q, v, inner_bias);
     // Same floating-point operations up to summation order: 1e-12 relative.
@@ -73,8 +72,7 @@ TEST(ConstantInertiaModel, ForwardDynamicsInvertsInverseDynamics) {
   std::mt19937 rng(42);
   Vector tau(3), a_back(3);
   for (int s = 0; s < 100; ++s) {
-    const Vector q = uniform(rng, 3, -3, 3), v = uniform(rng, 3, -2, 2),
-                 a = uniform(rng, 3, -5, 5);
+    const Vector q = uniform(rng, 3, -3, 3), v = uniform(rng, 3, -2, 2), a = uniform(rng, 3, -5, 5);
     model.inverseDynamics(q, v, a, tau);
     ASSERT_EQ(model.forwardDynamics(q, v, tau, a_back), Status::kOk);
     EXPECT_LT((a_back - a).cwiseAbs().maxCoeff(), 1e-12);  // cond(M0) ~ 20
@@ -115,8 +113,7 @@ TEST(ConstantInertiaModel, RejectsWrongSize) {
     ConstantInertiaModel model(Matrix::Identity(2, 2), paperArm());
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("expected a 3 x 3 matrix"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected a 3 x 3 matrix"), std::string::npos) << e.what();
   }
   EXPECT_THROW(ConstantInertiaModel(Matrix::Identity(3, 2), paperArm()), ConfigError);
   EXPECT_THROW(ConstantInertiaModel(Matrix::Identity(4, 4), paperArm()), ConfigError);
@@ -141,8 +138,7 @@ TEST(ConstantInertiaModel, CloneIsDeepAndGivesIdenticalOutputs) {
   std::mt19937 rng(43);
   Vector t1(3), t2(3), a1(3), a2(3);
   for (int s = 0; s < 20; ++s) {
-    const Vector q = uniform(rng, 3, -3, 3), v = uniform(rng, 3, -2, 2),
-                 a = uniform(rng, 3, -5, 5);
+    const Vector q = uniform(rng, 3, -3, 3), v = uniform(rng, 3, -2, 2), a = uniform(rng, 3, -5, 5);
     model.inverseDynamics(q, v, a, t1);
     copy->inverseDynamics(q, v, a, t2);
     EXPECT_EQ(t1, t2);

@@ -64,7 +64,9 @@ double relativeEnergyDrift(const std::function<State(PlanarArm&, const State&, d
   }
   // Released from a bent, moving configuration: a chaotic triple pendulum.
   State x{Eigen::Vector3d(0.3, -0.8, 1.2), Eigen::Vector3d(1.0, -1.5, 2.0)};
-  const auto energy = [&](const State& s) { return arm.kineticEnergy(s.q, s.v) + arm.potentialEnergy(s.q); };
+  const auto energy = [&](const State& s) {
+    return arm.kineticEnergy(s.q, s.v) + arm.potentialEnergy(s.q);
+  };
   const double e0 = energy(x);
   const double h = 1e-3;
   double drift = 0.0;
@@ -78,8 +80,9 @@ double relativeEnergyDrift(const std::function<State(PlanarArm&, const State&, d
 TEST(EnergyConservation, Rk4ConservesEnergyAndEulerDoesNot) {
   const double rk4_drift = relativeEnergyDrift(rk4Step);
   const double euler_drift = relativeEnergyDrift(eulerStep);
-  // RK4's global error is O(h^4): with the fastest time scale ~ sqrt(l / g) ~ 0.1 s,
-  // (h / 0.1 s)^4 ~ 1e-8; 1e-6 leaves margin. Explicit Euler's is O(h): ~1e-2 over 10 s.
+  // RK4's global error is O(h^4): with time scales ~ sqrt(l / g) ~ 0.1-0.2 s and fast
+  // phases when the links fold, the measured drift is 1.4e-7; 1e-6 leaves a 7x margin.
+  // Explicit Euler's error is O(h) (measured 0.25 over 10 s).
   EXPECT_LT(rk4_drift, 1e-6);
   EXPECT_GT(euler_drift, 1e-3);
   EXPECT_GT(euler_drift, 1e3 * rk4_drift);

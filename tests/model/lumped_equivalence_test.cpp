@@ -107,9 +107,8 @@ TEST(LumpedEquivalence, OtherChoicesGiveTheSameDynamics) {
   choices.masses = Eigen::Vector3d(3.0, 1.5, 0.8);
   choices.length2 = 0.25;
   choices.com_fraction1 = 0.3;
-  const PlanarArmParameters p = planarArmFromLumped(Planar3rLumped::kPaperTheta,
-                                                    Planar3rLumped::paperViscousFriction(),
-                                                    choices);
+  const PlanarArmParameters p = planarArmFromLumped(
+      Planar3rLumped::kPaperTheta, Planar3rLumped::paperViscousFriction(), choices);
   PlanarArm arm(p);
   Planar3rLumped lumped = Planar3rLumped::paper();
   std::mt19937 rng(33);

@@ -4,8 +4,8 @@
 #include <numbers>
 #include <random>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "safetwist/common/error.hpp"
 
@@ -43,14 +43,14 @@ TEST(Planar3rLumped, MassMatrixMatchesClosedFormAtHandPickedConfigurations) {
   // q = 0: c2 = c3 = c23 = 1.
   Matrix expected(3, 3);
   expected << th[0] + 2 * th[3] + 2 * th[4] + 2 * th[5], th[1] + th[3] + 2 * th[4] + th[5],
-      th[2] + th[4] + th[5],  //
+      th[2] + th[4] + th[5],                //
       0, th[1] + 2 * th[4], th[2] + th[4],  //
       0, 0, th[2];
   expected.triangularView<Eigen::StrictlyLower>() = expected.transpose();
   EXPECT_LT((massAt(model, Vector::Zero(3)) - expected).cwiseAbs().maxCoeff(), 1e-15);
   // q2 = pi/2, q3 = 0: c2 = 0, c3 = 1, c23 = 0. q1 must not matter.
   expected << th[0] + 2 * th[4], th[1] + 2 * th[4], th[2] + th[4],  //
-      0, th[1] + 2 * th[4], th[2] + th[4],  //
+      0, th[1] + 2 * th[4], th[2] + th[4],                          //
       0, 0, th[2];
   expected.triangularView<Eigen::StrictlyLower>() = expected.transpose();
   const Vector q = Eigen::Vector3d(1.234, std::numbers::pi / 2, 0.0);
@@ -147,8 +147,8 @@ TEST(Planar3rLumped, CoriolisMatchesLagrangeEquations) {
     for (int k = 0; k < 3; ++k) {
       Vector dq = Vector::Zero(3);
       dq[k] = h;
-      gradient[k] = 0.5 * (v.dot(massAt(model, q + dq) * v) - v.dot(massAt(model, q - dq) * v)) /
-                    (2 * h);
+      gradient[k] =
+          0.5 * (v.dot(massAt(model, q + dq) * v) - v.dot(massAt(model, q - dq) * v)) / (2 * h);
     }
     model.coriolisMatrix(q, v, coriolis);
     // Same finite-difference error budget as the skew-symmetry test, times |v| <= 3.

@@ -4,8 +4,8 @@
 #include <numbers>
 #include <random>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "safetwist/common/error.hpp"
 
@@ -29,8 +29,8 @@ PlanarArmParameters randomArm(std::mt19937& rng, int n, bool friction) {
   p.masses = uniform(rng, n, 0.5, 3.0);
   p.lengths = uniform(rng, n, 0.2, 1.0);
   p.com_distances = p.lengths.cwiseProduct(uniform(rng, n, 0.1, 0.9));
-  p.inertias = p.masses.cwiseProduct(p.lengths.cwiseAbs2()).cwiseProduct(
-      uniform(rng, n, 0.02, 0.1));
+  p.inertias =
+      p.masses.cwiseProduct(p.lengths.cwiseAbs2()).cwiseProduct(uniform(rng, n, 0.02, 0.1));
   p.gravity = Eigen::Vector2d(0.0, -kG);
   if (friction) {
     p.viscous_friction = uniform(rng, n, 0.0, 0.5);
@@ -58,8 +58,10 @@ Vector biasAt(DynamicsModel& model, const Vector& q, const Vector& v) {
   return bias;
 }
 
-// dM/dt along v by central differences. Error: h^2/6 |d^3 M / ds^3| + eps |M| / h; with
-// h = 1e-5, |v| <= 2 and |M| <= O(50) both are below 1e-8.
+// dM/dt along v by central differences, h = 1e-5. Error: h^2/6 |d^3 M/ds^3| + eps |M| / h,
+// both ~1e-10 |M| |v|; the identities below are therefore checked to 1e-8 |M|max |v|^2
+// (measured worst case over these samples: 7e-10), while a wrong velocity term gives O(1)
+// relative errors.
 Matrix massDerivative(DynamicsModel& model, const Vector& q, const Vector& v) {
   const double h = 1e-5;
   return (massAt(model, q + h * v) - massAt(model, q - h * v)) / (2 * h);
@@ -140,7 +142,8 @@ TEST(PlanarArm, VelocityTermsSatisfyEnergyIdentity) {
       const Vector q = uniform(rng, n, -kPi, kPi), v = uniform(rng, n, -2, 2);
       const double lhs = v.dot(massDerivative(arm, q, v) * v);
       const double rhs = 2 * v.dot(biasAt(arm, q, v));
-      EXPECT_NEAR(lhs, rhs, 1e-7) << "n = " << n;
+      const double scale = massAt(arm, q).cwiseAbs().maxCoeff() * v.squaredNorm();
+      EXPECT_NEAR(lhs, rhs, 1e-8 * scale) << "n = " << n;
     }
   }
 }
@@ -148,7 +151,7 @@ TEST(PlanarArm, VelocityTermsSatisfyEnergyIdentity) {
 TEST(PlanarArm, VelocityTermsMatchLagrangeEquations) {
   // Lagrange with T = v^T M v / 2: C v = M'[v] v - dT/dq. The energy identity above only
   // sees the component of C v along v; this checks every component. dT/dq by central
-  // differences of kineticEnergy (h = 1e-6: error ~1e-10).
+  // differences of kineticEnergy (h = 1e-6), same error budget as massDerivative.
   std::mt19937 rng(16);
   for (int n = 1; n <= 6; ++n) {
     PlanarArm arm(withoutGravityAndFriction(randomArm(rng, n, false)));
@@ -161,7 +164,8 @@ TEST(PlanarArm, VelocityTermsMatchLagrangeEquations) {
         gradient[k] = (arm.kineticEnergy(q + dq, v) - arm.kineticEnergy(q - dq, v)) / 2e-6;
       }
       const Vector expected = massDerivative(arm, q, v) * v - gradient;
-      EXPECT_LT((biasAt(arm, q, v) - expected).cwiseAbs().maxCoeff(), 1e-7) << "n = " << n;
+      const double scale = massAt(arm, q).cwiseAbs().maxCoeff() * v.squaredNorm();
+      EXPECT_LT((biasAt(arm, q, v) - expected).cwiseAbs().maxCoeff(), 1e-8 * scale) << "n = " << n;
     }
   }
 }
@@ -181,14 +185,15 @@ TEST(PlanarArm, GravityIsGradientOfPotentialEnergy) {
         dq[k] = 1e-6;
         gradient[k] = (arm.potentialEnergy(q + dq) - arm.potentialEnergy(q - dq)) / 2e-6;
       }
-      // |V| <= sum m g l ~ 1e2: rounding eps |V| / h ~ 1e-8, truncation h^2 |V'''| ~ 1e-10.
+      // |V| <= sum m g l ~ 1e2: rounding eps |V| / h ~ 1e-8, truncation h^2 |V'''| ~ 1e-10
+      // (measured worst case 5e-8); a wrong gravity term is off by O(m g l) ~ 1.
       EXPECT_LT((biasAt(arm, q, zero) - gradient).cwiseAbs().maxCoeff(), 1e-6) << "n = " << n;
     }
   }
 }
 
 TEST(PlanarArm, PotentialEnergyReference) {
-  // V = 0 at q = 0 for gravity (0, -g) (arm along x), V = sum m g lc... when pointing up.
+  // V = 0 at q = 0 for gravity (0, -g) (arm along x); pointing up, V = sum_i m_i g y_ci.
   PlanarArmParameters p;
   p.masses = Eigen::Vector2d(2.0, 1.0);
   p.lengths = Eigen::Vector2d(1.0, 0.5);
@@ -198,8 +203,8 @@ TEST(PlanarArm, PotentialEnergyReference) {
   PlanarArm arm(p);
   EXPECT_NEAR(arm.potentialEnergy(Eigen::Vector2d::Zero()), 0.0, 1e-15);
   // Pointing straight up: heights 0.4 and 1.0 + 0.2.
-  EXPECT_NEAR(arm.potentialEnergy(Eigen::Vector2d(kPi / 2, 0.0)),
-              2.0 * kG * 0.4 + 1.0 * kG * 1.2, 1e-12);
+  EXPECT_NEAR(arm.potentialEnergy(Eigen::Vector2d(kPi / 2, 0.0)), 2.0 * kG * 0.4 + 1.0 * kG * 1.2,
+              1e-12);
 }
 
 TEST(PlanarArm, SinglePendulumMatchesHandDerivation) {
@@ -223,8 +228,8 @@ TEST(PlanarArm, SinglePendulumMatchesHandDerivation) {
     const Vector q = uniform(rng, 1, -kPi, kPi), v = uniform(rng, 1, -3, 3),
                  a = uniform(rng, 1, -10, 10);
     arm.inverseDynamics(q, v, a, tau);
-    const double expected = (inertia + m * lc * lc) * a[0] + m * kG * lc * std::cos(q[0]) +
-                            fv * v[0] + fc * sgn(v[0]);
+    const double expected =
+        (inertia + m * lc * lc) * a[0] + m * kG * lc * std::cos(q[0]) + fv * v[0] + fc * sgn(v[0]);
     EXPECT_NEAR(tau[0], expected, 1e-13);
   }
   // sgn(0) = 0: no Coulomb torque at rest.
@@ -292,8 +297,9 @@ TEST(PlanarArm, FrictionPerJoint) {
   const Vector q = Eigen::Vector3d(0.2, -0.3, 0.4);
   const Vector v = Eigen::Vector3d(-2.0, 0.0, 0.5);  // joint 2 at rest: sgn(0) = 0
   const Vector difference = biasAt(rough, q, v) - biasAt(plain, q, v);
-  EXPECT_LT((difference - Vector(Eigen::Vector3d(-0.2 - 1.0, 0.0, 0.15 + 3.0))).cwiseAbs().maxCoeff(),
-            1e-13);
+  EXPECT_LT(
+      (difference - Vector(Eigen::Vector3d(-0.2 - 1.0, 0.0, 0.15 + 3.0))).cwiseAbs().maxCoeff(),
+      1e-13);
 }
 
 TEST(PlanarArm, WithScaledInertiaScalesMassAndGravityButNotFriction) {

@@ -185,10 +185,10 @@ TEST(ReferenceShaperRealTime, ShapeAndProjectNeverAllocate) {
   constraints.push_back({w0, -1.0, 0.1});
   constraints.push_back({w1, -1.0, 0.1});
   constraints.push_back({w2, -1.0, 0.0});
-  constraints.push_back({w0, -1.0, 0.1});              // duplicate
-  constraints.push_back({3.0 * w1, -3.0, 0.3});        // scaled duplicate
-  constraints.push_back({w0 + w1, -2.0, 0.2});         // dependent, through the same corner
-  constraints.push_back({-w2, -1.0, 0.0});             // opposite of 2: slab
+  constraints.push_back({w0, -1.0, 0.1});        // duplicate
+  constraints.push_back({3.0 * w1, -3.0, 0.3});  // scaled duplicate
+  constraints.push_back({w0 + w1, -2.0, 0.2});   // dependent, through the same corner
+  constraints.push_back({-w2, -1.0, 0.0});       // opposite of 2: slab
   Vector e(n);
   e.setZero();
   e(0) = 1.0;

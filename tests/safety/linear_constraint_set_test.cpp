@@ -50,9 +50,8 @@ TEST(LinearConstraintSetValidation, AcceptsValidDuplicateDependentAndEmptyLists)
   EXPECT_NO_THROW(LinearConstraintSet(3, {}));
   EXPECT_NO_THROW(LinearConstraintSet(3, {kValid, kValid, kValid}));
   // Third normal = first + second; all three compatible.
-  EXPECT_NO_THROW(LinearConstraintSet(2, {{Vector2d(1, 0), -1.0, 0.0},
-                                          {Vector2d(0, 1), -1.0, 0.0},
-                                          {Vector2d(1, 1), -2.0, 0.0}}));
+  EXPECT_NO_THROW(LinearConstraintSet(
+      2, {{Vector2d(1, 0), -1.0, 0.0}, {Vector2d(0, 1), -1.0, 0.0}, {Vector2d(1, 1), -2.0, 0.0}}));
   const LinearConstraintSet empty(4, {});
   EXPECT_EQ(empty.size(), 0);
   EXPECT_EQ(empty.dof(), 4);
@@ -74,8 +73,7 @@ TEST(LinearConstraintSetValidation, RejectsWrongSizeOfW) {
 }
 
 TEST(LinearConstraintSetValidation, RejectsZeroW) {
-  const std::string message =
-      constructionError(3, {kValid, kValid, {Vector3d::Zero(), -1.0, 0.0}});
+  const std::string message = constructionError(3, {kValid, kValid, {Vector3d::Zero(), -1.0, 0.0}});
   EXPECT_NE(message.find("constraint 2 (0-based): w is the zero vector"), std::string::npos)
       << message;
 }
@@ -169,9 +167,9 @@ TEST(LinearConstraintSetEmptySet, RejectsTheScaledOppositeOfAConstraint) {
 }
 
 TEST(LinearConstraintSetValues, HardAndTightenedValues) {
-  const LinearConstraintSet set(
-      3, {{Vector3d(1, 1, 1), -3.0, 0.1}, {Vector3d(-1, -1, -1), -3.0, 0.1},
-          {Vector3d(0, 2, 0), 1.0, 0.0}});
+  const LinearConstraintSet set(3, {{Vector3d(1, 1, 1), -3.0, 0.1},
+                                    {Vector3d(-1, -1, -1), -3.0, 0.1},
+                                    {Vector3d(0, 2, 0), 1.0, 0.0}});
   const Vector q = Vector3d(1.0, 2.0, 0.5);  // sum 3.5
   Vector phi(3), s(3);
   set.hardValues(q, phi);

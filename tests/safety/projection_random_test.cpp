@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -152,7 +153,11 @@ TEST(ProjectionRandom, FeasibleKktAndClosestOnRandomSets) {
           most_iterations = std::max(most_iterations, shaper.iterations());
           max_active = std::max(max_active, shaper.activeCount());
           ASSERT_TRUE(qr.allFinite());
-          EXPECT_LE(shaper.activeCount(), n);
+          EXPECT_LE(shaper.projector().workingSetSize(), n);
+          for (int i : shaper.projector().workingSet()) {
+            EXPECT_NE(std::find(shaper.activeIndices().begin(), shaper.activeIndices().end(), i),
+                      shaper.activeIndices().end());  // working set within the tight set
+          }
 
           // KKT: feasibility, lambda >= 0, complementarity, stationarity.
           const Vector s = W * qr + c;
@@ -190,19 +195,20 @@ TEST(ProjectionRandom, FeasibleKktAndClosestOnRandomSets) {
   EXPECT_GE(max_active, 5);  // corners with many active constraints did occur
   RecordProperty("solves", solves);
   RecordProperty("most_iterations", most_iterations);
-  std::printf("[ info ] %d solves, %d brute-force checks, %d corner checks, %d inside; "
-              "most iterations %d, largest active set %d\n",
-              solves, brute_force_checks, corner_checks, inside_checks, most_iterations,
-              max_active);
+  std::printf(
+      "[ info ] %d solves, %d brute-force checks, %d corner checks, %d inside; "
+      "most iterations %d, largest active set %d\n",
+      solves, brute_force_checks, corner_checks, inside_checks, most_iterations, max_active);
 }
 
 TEST(ProjectionRandom, DerivativeProjectorIsTheTangentProjectorOfTheActiveSet) {
-  // P = I - W_A^T (W_A W_A^T)^-1 W_A for the active rows (independent by construction):
-  // symmetric, idempotent, P w_i = 0 for i in A, and it matches eq. (32) evaluated directly.
+  // eq. (32): P = I - W_A^+ W_A for A = the constraints tight at q_r (computed here by an SVD
+  // of W_A, which may be rank deficient), and q_r = P q_d - W_B^T (W_B W_B^T)^-1 beta_B for
+  // the solver's independent working set B.
   std::mt19937 rng(7);
-  int checked = 0;
+  int checked = 0, degenerate = 0;
   for (int n = 2; n <= 7; ++n) {
-    for (int trial = 0; trial < 20; ++trial) {
+    for (int trial = 0; trial < 30; ++trial) {
       const RandomProblem problem = makeProblem(rng, n, 2 * n);
       const LinearConstraintSet set(n, problem.constraints);
       ReferenceShaper shaper(set);
@@ -211,25 +217,59 @@ TEST(ProjectionRandom, DerivativeProjectorIsTheTangentProjectorOfTheActiveSet) {
         qd(j) = problem.feasible_point(j) + uniform(rng, -4.0, 4.0);
         v(j) = uniform(rng, -1.0, 1.0);
       }
+      if (trial % 3 == 0 && !problem.through_q0.empty()) {  // land on the corner at q0
+        qd = problem.feasible_point;
+        for (int i : problem.through_q0)
+          qd += uniform(rng, 0.1, 2.0) * set.normals().row(i).transpose();
+      }
       ASSERT_EQ(shaper.shape(qd, v, v, qr, qr_dot, qr_ddot), Status::kOk);
-      const int k = shaper.activeCount();
-      Matrix Wa(k, n);
-      for (int a = 0; a < k; ++a) Wa.row(a) = set.normals().row(shaper.activeIndices()[a]);
-      Matrix P = Matrix::Identity(n, n);
-      if (k > 0) P -= Wa.transpose() * (Wa * Wa.transpose()).inverse() * Wa;
-      EXPECT_LE((P * v - qr_dot).norm(), 1e-9);
       EXPECT_EQ(qr_dot, qr_ddot);
-      // eq. (32): q_r = P q_d - W_A^T (W_A W_A^T)^-1 beta_A.
+      const Vector s = set.normals() * qr + set.tightenedOffsets();
+
+      // The active set is exactly the set of tight constraints.
+      const auto active = shaper.activeIndices();
+      for (int i = 0; i < set.size(); ++i) {
+        const bool is_active = std::find(active.begin(), active.end(), i) != active.end();
+        if (is_active) EXPECT_GE(s(i), -1e-9) << i;
+        if (!is_active && shaper.activeCount() > 0) EXPECT_LT(s(i), -1e-12) << i;
+      }
+
+      const int k = shaper.activeCount();
+      Matrix P = Matrix::Identity(n, n);
       if (k > 0) {
-        Vector beta(k);
-        for (int a = 0; a < k; ++a) beta(a) = set.tightenedOffsets()(shaper.activeIndices()[a]);
-        const Vector eq32 = P * qd - Wa.transpose() * (Wa * Wa.transpose()).inverse() * beta;
+        Matrix Wa(k, n);
+        for (int a = 0; a < k; ++a) Wa.row(a) = set.normals().row(active[a]);
+        Eigen::JacobiSVD<Matrix> svd(Wa, Eigen::ComputeFullV);
+        const double largest = svd.singularValues()(0);
+        int rank = 0;
+        for (int a = 0; a < svd.singularValues().size(); ++a) {
+          rank += svd.singularValues()(a) > 1e-9 * largest;
+        }
+        P -= svd.matrixV().leftCols(rank) * svd.matrixV().leftCols(rank).transpose();
+        EXPECT_EQ(rank, shaper.projector().tangentCodimension());
+        if (k > rank) ++degenerate;
+      }
+      EXPECT_LE((P * v - qr_dot).norm(), 1e-9);
+
+      const auto working = shaper.projector().workingSet();
+      const int kb = static_cast<int>(working.size());
+      if (kb > 0) {
+        Matrix Wb(kb, n);
+        Vector beta(kb);
+        for (int a = 0; a < kb; ++a) {
+          Wb.row(a) = set.normals().row(working[a]);
+          beta(a) = set.tightenedOffsets()(working[a]);
+        }
+        const Matrix gram_inverse = (Wb * Wb.transpose()).inverse();
+        const Matrix Pb = Matrix::Identity(n, n) - Wb.transpose() * gram_inverse * Wb;
+        const Vector eq32 = Pb * qd - Wb.transpose() * gram_inverse * beta;
         EXPECT_LE((eq32 - qr).norm(), 1e-8);
         ++checked;
       }
     }
   }
-  EXPECT_GT(checked, 60);
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(degenerate, 10);  // corners with redundant tight constraints were exercised
 }
 
 TEST(ProjectionRandom, InfeasibilityCertificateIsAFarkasCertificate) {
@@ -263,9 +303,9 @@ TEST(ProjectionRandom, InfeasibilityCertificateIsAFarkasCertificate) {
         combination += weights[k] * W.row(indices[k]).transpose();
         offset += weights[k] * c(indices[k]);
       }
-      EXPECT_LE(combination.norm(), 1e-9 * (1.0 + Eigen::Map<const Eigen::VectorXd>(
-                                                      weights.data(), weights.size())
-                                                      .norm()));
+      EXPECT_LE(
+          combination.norm(),
+          1e-9 * (1.0 + Eigen::Map<const Eigen::VectorXd>(weights.data(), weights.size()).norm()));
       EXPECT_GT(offset, 0.0);
       for (std::size_t k = 1; k < indices.size(); ++k) EXPECT_LT(indices[k - 1], indices[k]);
     }

@@ -20,8 +20,8 @@ using Eigen::Vector3d;
 //   0: w = [1,1,1],    b = -3, delta = 0.1   ->  S: q1 + q2 + q3 <= 2.9
 //   1: w = [-1,-1,-1], b = -3, delta = 0.1   ->  S: q1 + q2 + q3 >= -2.9
 LinearConstraintSet paperConstraints() {
-  return LinearConstraintSet(
-      3, {{Vector3d(1, 1, 1), -3.0, 0.1}, {Vector3d(-1, -1, -1), -3.0, 0.1}});
+  return LinearConstraintSet(3,
+                             {{Vector3d(1, 1, 1), -3.0, 0.1}, {Vector3d(-1, -1, -1), -3.0, 0.1}});
 }
 
 std::vector<int> sortedActive(const ReferenceShaper& shaper) {
@@ -136,9 +136,10 @@ TEST(ReferenceShaperDependent, DuplicateAndScaledDuplicateGiveThePaperPoint) {
   for (int j = 0; j < 3; ++j) EXPECT_NEAR(qr(j), 2.0 - 3.1 / 3.0, 1e-14);
   EXPECT_NEAR(qr_dot(0), 2.0 / 3.0, 1e-14);
   EXPECT_NEAR(qr_ddot(0), -1.0, 1e-14);
-  // One of the three parallel normals is active; the multipliers still reproduce
-  // q_d - q_r = sum_i lambda_i w_i.
-  EXPECT_EQ(shaper.activeCount(), 1);
+  // The three parallel constraints are all tight (A = {0,1,2}), one of them carries the
+  // multiplier; the multipliers still reproduce q_d - q_r = sum_i lambda_i w_i.
+  EXPECT_EQ(sortedActive(shaper), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(shaper.projector().workingSetSize(), 1);
   const double weighted = shaper.multiplier(0) + shaper.multiplier(1) + 2.5 * shaper.multiplier(2);
   EXPECT_NEAR(weighted, 3.1 / 3.0, 1e-14);
   EXPECT_EQ(shaper.multiplier(3), 0.0);
@@ -156,7 +157,10 @@ TEST(ReferenceShaperDependent, ThreeConstraintsThroughOnePointInThePlane) {
     ASSERT_TRUE(isAllFinite(qr) && isAllFinite(qr_dot) && isAllFinite(qr_ddot));
     EXPECT_NEAR(qr(0), 1.0, 1e-14);
     EXPECT_NEAR(qr(1), 1.0, 1e-14);
-    EXPECT_EQ(shaper.activeCount(), 2);  // two independent normals span R^2: P = 0
+    // All three are tight at (1,1) and their normals span R^2, so P = 0 -- even when the
+    // solver reaches (1,1) through q1 + q2 <= 2 alone (q_d = (3,3), (2,2)).
+    EXPECT_EQ(sortedActive(shaper), (std::vector<int>{0, 1, 2}));
+    EXPECT_LE(shaper.projector().workingSetSize(), 2);
     EXPECT_NEAR(qr_dot.norm(), 0.0, 1e-14);
     EXPECT_NEAR(qr_ddot.norm(), 0.0, 1e-14);
     // Stationarity with lambda >= 0.
@@ -176,15 +180,24 @@ TEST(ReferenceShaperDependent, ThreeConstraintsThroughOnePointInThePlane) {
 TEST(ReferenceShaperDependent, PyramidApexWithMoreActiveThanJoints) {
   // Four planes through the apex (0,0,1) of a pyramid in R^3, plus the apex cut
   // q3 <= 1 through the same point: five constraints active at one point, |A| <= 3.
-  std::vector<LinearConstraint> constraints = {
-      {Vector3d(1, 0, 1), -1.0, 0.0},  {Vector3d(-1, 0, 1), -1.0, 0.0},
-      {Vector3d(0, 1, 1), -1.0, 0.0},  {Vector3d(0, -1, 1), -1.0, 0.0},
-      {Vector3d(0, 0, 1), -1.0, 0.0}};
+  std::vector<LinearConstraint> constraints = {{Vector3d(1, 0, 1), -1.0, 0.0},
+                                               {Vector3d(-1, 0, 1), -1.0, 0.0},
+                                               {Vector3d(0, 1, 1), -1.0, 0.0},
+                                               {Vector3d(0, -1, 1), -1.0, 0.0},
+                                               {Vector3d(0, 0, 1), -1.0, 0.0}};
   ReferenceShaper shaper(LinearConstraintSet(3, constraints));
   Vector qr(3);
   ASSERT_EQ(shaper.project(Vector3d(0.1, -0.2, 5.0), qr), Status::kOk);
   EXPECT_NEAR((qr - Vector3d(0, 0, 1)).norm(), 0.0, 1e-14);
-  EXPECT_LE(shaper.activeCount(), 3);
+  EXPECT_EQ(shaper.activeCount(), 5);
+  EXPECT_LE(shaper.projector().workingSetSize(), 3);
+  EXPECT_EQ(shaper.projector().tangentCodimension(), 3);
+  Vector qr_dot(3), qr_ddot(3);
+  ASSERT_EQ(shaper.shape(Vector3d(0.1, -0.2, 5.0), Vector3d(1, 2, 3), Vector3d(-1, 0, 1), qr,
+                         qr_dot, qr_ddot),
+            Status::kOk);
+  EXPECT_EQ(qr_dot, Vector3d::Zero());  // the apex is a vertex: P = 0
+  EXPECT_EQ(qr_ddot, Vector3d::Zero());
 }
 
 TEST(ReferenceShaperDependent, ZeroWidthSlabIsAcceptedAndProjectsOntoThePlane) {
@@ -204,27 +217,27 @@ TEST(ReferenceShaperDependent, ZeroWidthSlabIsAcceptedAndProjectsOntoThePlane) {
 TEST(ReferenceShaperNonFinite, HoldsThePreviousReferenceWithZeroDerivatives) {
   ReferenceShaper shaper(paperConstraints());
   Vector qr(3), qr_dot(3), qr_ddot(3);
-  ASSERT_EQ(shaper.shape(Vector3d(2, 2, 2), Vector3d(1, 0, 0), Vector3d(0, 0, 1), qr, qr_dot,
-                         qr_ddot),
-            Status::kOk);
+  ASSERT_EQ(
+      shaper.shape(Vector3d(2, 2, 2), Vector3d(1, 0, 0), Vector3d(0, 0, 1), qr, qr_dot, qr_ddot),
+      Status::kOk);
   const Vector previous = qr;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
 
-  EXPECT_EQ(shaper.shape(Vector3d(nan, 0, 0), Vector3d(1, 1, 1), Vector3d(1, 1, 1), qr, qr_dot,
-                         qr_ddot),
-            Status::kNonFiniteInput);
+  EXPECT_EQ(
+      shaper.shape(Vector3d(nan, 0, 0), Vector3d(1, 1, 1), Vector3d(1, 1, 1), qr, qr_dot, qr_ddot),
+      Status::kNonFiniteInput);
   EXPECT_EQ(qr, previous);
   EXPECT_EQ(qr_dot, Vector3d::Zero());
   EXPECT_EQ(qr_ddot, Vector3d::Zero());
 
-  EXPECT_EQ(shaper.shape(Vector3d(0, 0, 0), Vector3d(0, inf, 0), Vector3d(0, 0, 0), qr, qr_dot,
-                         qr_ddot),
-            Status::kNonFiniteInput);
+  EXPECT_EQ(
+      shaper.shape(Vector3d(0, 0, 0), Vector3d(0, inf, 0), Vector3d(0, 0, 0), qr, qr_dot, qr_ddot),
+      Status::kNonFiniteInput);
   EXPECT_EQ(qr, previous);
-  EXPECT_EQ(shaper.shape(Vector3d(0, 0, 0), Vector3d(0, 0, 0), Vector3d(-inf, 0, 0), qr, qr_dot,
-                         qr_ddot),
-            Status::kNonFiniteInput);
+  EXPECT_EQ(
+      shaper.shape(Vector3d(0, 0, 0), Vector3d(0, 0, 0), Vector3d(-inf, 0, 0), qr, qr_dot, qr_ddot),
+      Status::kNonFiniteInput);
   EXPECT_EQ(qr, previous);
   EXPECT_EQ(shaper.project(Vector3d(0, nan, 0), qr), Status::kNonFiniteInput);
   EXPECT_EQ(qr, previous);
@@ -267,9 +280,9 @@ TEST(ReferenceShaperNonFinite, WrongSizeReturnsSizeMismatch) {
   EXPECT_EQ(shaper.shape(small, Vector3d(0, 0, 0), Vector3d(0, 0, 0), qr, qr_dot, qr_ddot),
             Status::kSizeMismatch);
   EXPECT_EQ(qr, Vector3d::Zero());
-  EXPECT_EQ(shaper.shape(Vector3d(2, 2, 2), Vector3d(0, 0, 0), Vector3d(0, 0, 0), small, qr_dot,
-                         qr_ddot),
-            Status::kSizeMismatch);
+  EXPECT_EQ(
+      shaper.shape(Vector3d(2, 2, 2), Vector3d(0, 0, 0), Vector3d(0, 0, 0), small, qr_dot, qr_ddot),
+      Status::kSizeMismatch);
   EXPECT_EQ(shaper.project(Vector3d(2, 2, 2), small), Status::kSizeMismatch);
 }
 

@@ -36,8 +36,8 @@ namespace safetwist::model {
 class Planar3rLumped final : public DynamicsModel {
  public:
   /// The paper's lumped parameters th1..th6 [kg m^2].
-  static constexpr std::array<double, 6> kPaperTheta = {1.0425, 0.4398, 0.1788,
-                                                        0.1742, 0.02809, 0.04047};
+  static constexpr std::array<double, 6> kPaperTheta = {
+      1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047};
   /// The paper's viscous friction, the same on every joint [N m s/rad].
   static constexpr double kPaperViscousFriction = 2.6e-4;
 
@@ -95,10 +95,14 @@ class Planar3rLumped final : public DynamicsModel {
 
 /// Free choices for inverting the lumped map (6 equations, 11 physical unknowns).
 struct LumpedToPhysicalChoices {
-  Eigen::Vector3d masses = Eigen::Vector3d(2.0, 1.0, 0.5);  ///< m1, m2, m3 > 0 [kg]
-  double length2 = 0.3;        ///< l2 > 0 [m]; then l1 = l2 th6 / th5
-  double com_fraction1 = 0.5;  ///< lc1 = com_fraction1 * l1, in (0, 1]
-  double length3 = 0.4;        ///< l3 > 0 [m]; does not enter theta (only the tip position)
+  /// m1, m2, m3 > 0 [kg].
+  Eigen::Vector3d masses = Eigen::Vector3d(2.0, 1.0, 0.5);
+  /// l2 > 0 [m]; then l1 = l2 th6 / th5.
+  double length2 = 0.3;
+  /// lc1 = com_fraction1 * l1, in (0, 1].
+  double com_fraction1 = 0.5;
+  /// l3 > 0 [m]; does not enter theta (only the tip position).
+  double length3 = 0.4;
 };
 
 /// Physical parameters of a 3-link PlanarArm (horizontal plane: gravity = 0, no Coulomb

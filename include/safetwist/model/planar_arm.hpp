@@ -28,12 +28,12 @@ namespace safetwist::model {
 
 /// Physical parameters of a PlanarArm with n links (n = masses.size() >= 1). SI units.
 struct PlanarArmParameters {
-  Vector masses;         ///< m_i > 0 [kg], n values.
-  Vector lengths;        ///< l_i > 0 [m], joint i to joint i+1, n values.
+  Vector masses;   ///< m_i > 0 [kg], n values.
+  Vector lengths;  ///< l_i > 0 [m], joint i to joint i+1, n values.
   /// lc_i [m], distance of the COM from joint i along link i, n finite values. Negative
   /// means behind the joint (a counterweight).
   Vector com_distances;
-  Vector inertias;       ///< I_i > 0 [kg m^2], about the COM, z axis, n values.
+  Vector inertias;  ///< I_i > 0 [kg m^2], about the COM, z axis, n values.
   /// Gravitational acceleration in the arm's plane, world frame [m/s^2]: (0, -9.81) for a
   /// vertical plane with y up, (0, 0) for a horizontal plane.
   Eigen::Vector2d gravity = Eigen::Vector2d::Zero();

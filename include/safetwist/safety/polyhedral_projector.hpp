@@ -11,7 +11,7 @@
 /// Method: the dual active-set method of Goldfarb and Idnani (1983, "A numerically stable
 /// dual method for solving strictly convex quadratic programs") specialised to the identity
 /// Hessian, so that their J = L^-T Q is just the orthogonal factor Q of the active normals.
-/// The iterate is always dual feasible: with A the active set and lambda_j >= 0,
+/// The iterate is always dual feasible: with A the working set and lambda_j >= 0,
 ///
 ///     q = q_t - sum_{j in A} lambda_j w_j,      s_j(q) = 0 for j in A.
 ///
@@ -30,20 +30,34 @@
 /// what makes dependent constraints work without ever forming a singular (N^T N)^-1. If
 /// also no r_j > 0, no t makes p feasible: the set is empty, and w_p = N r with r <= 0 is a
 /// Farkas certificate that names the conflicting constraints (see conflictingConstraints()).
-/// The active normals stay linearly independent, so |A| <= n. In exact arithmetic the dual
-/// objective increases strictly at each step, so the method terminates; the iteration count
-/// is still bounded by maxIterations() for real-time use.
+/// The working-set normals stay linearly independent, so |A| <= n. In exact arithmetic the
+/// dual objective increases strictly at each step, so the method terminates; the iteration
+/// count is still bounded by maxIterations() for real-time use.
 ///
-/// The factorisation Q_1 R of the active normals is kept in preallocated n x n buffers by
-/// modified Gram-Schmidt with one re-orthogonalisation pass: a column is appended when a
+/// The factorisation Q_1 R of the working-set normals is kept in preallocated n x n buffers
+/// by modified Gram-Schmidt with one re-orthogonalisation pass: a column is appended when a
 /// constraint is added and the factor is rebuilt (O(n |A|^2)) when one is dropped.
+///
+/// Working set and tight set. The working set A (workingSet()) is independent and carries
+/// the multipliers. The set T of constraints tight at q* (tightIndices()) contains A and is
+/// larger when redundant constraints pass through q* (e.g. q1 <= 1, q2 <= 1, q1 + q2 <= 2 at
+/// q* = (1,1), where the solver may stop with A = {q1 + q2 <= 2} alone). The derivative of
+/// the projection map is the orthogonal projector onto the tangent space of the face q* lies
+/// on, P = I - W_T^+ W_T (eq. 32 with the active set taken as T), which differs from
+/// I - W_A^+ W_A in that case; projectOntoActiveTangent() therefore uses an orthonormal
+/// basis of span{w_i : i in T}. T is empty when the target is feasible (q* = q_t, P = I).
+/// Where q_t - q* lies on the relative boundary of the normal cone the projection is not
+/// differentiable and P is one of its one-sided derivatives.
 ///
 /// Tolerances (relative, see the constants below):
 ///   - constraint i counts as violated when s_i(q) > kViolationTolerance * (|w_i|^T |q| +
 ///     |c_i|), i.e. beyond the rounding error of evaluating s_i itself;
+///   - constraint i counts as tight at q* when s_i(q*) >= -kTightTolerance * (|w_i|^T |q*| +
+///     |c_i|);
 ///   - w_p counts as dependent on the active normals when ||z|| <= kDependenceTolerance *
-///     ||w_p||, and in that case only r_j with r_j ||w_j|| > kDependenceTolerance ||w_p||
-///     count as blocking (and only r_j < -kDependenceTolerance ||w_p|| / ||w_j|| enter the
+///     ||w_p|| (the same test decides which tight normals extend the tangent basis), and in
+///     that case only r_j with r_j ||w_j|| > kDependenceTolerance ||w_p|| count as blocking
+///     (and only r_j with -r_j ||w_j|| > kDependenceTolerance ||w_p|| enter the
 ///     infeasibility certificate).
 ///
 /// Real-time status: the constructor allocates every workspace (sized by n and r); solve()
@@ -62,9 +76,11 @@ class PolyhedralProjector {
  public:
   /// Relative tolerance on s_i(q) for "violated" (see the file comment).
   static constexpr double kViolationTolerance = 1e-12;
+  /// Relative tolerance on s_i(q*) for "tight at the solution" (see the file comment).
+  static constexpr double kTightTolerance = 1e-10;
   /// Relative tolerance on ||z|| / ||w_p|| for "linearly dependent on the active normals".
   static constexpr double kDependenceTolerance = 1e-9;
-  /// maxIterations() = kIterationsPerConstraint * (r + n) + kIterationsPerConstraint.
+  /// maxIterations() = kIterationsPerConstraint * (r + n + 1).
   static constexpr int kIterationsPerConstraint = 10;
 
   /// normals: r x n, row i = w_i^T; offsets: r entries c_i. r = 0 is allowed (q* = q_t).
@@ -80,32 +96,44 @@ class PolyhedralProjector {
   ///   kOk              solution() is the projection (solution() == target exactly if the
   ///                    target is feasible).
   ///   kSizeMismatch    target does not have n entries; nothing is computed.
-  ///   kNonFiniteInput  target holds NaN/Inf; solution() = target, A = {}.
-  ///   kNonFiniteOutput a computed value overflowed; solution() may be non-finite.
+  ///   kNonFiniteInput  target holds NaN/Inf; solution() = target, A = T = {}.
+  ///   kNonFiniteOutput a computed value overflowed; solution() may be non-finite, T = {}.
   ///   kInfeasible      the set is empty (or numerically so); solution() is the last iterate
   ///                    and conflictingConstraints() holds the certificate.
   ///   kIterationLimit  stopped after maxIterations(); solution() is the last iterate (finite,
-  ///                    satisfies the active constraints, may violate others).
+  ///                    satisfies the working-set constraints, may violate others).
   Status solve(ConstVectorRef target) noexcept;
 
-  /// solve(target), then projection = solution() (if projection has n entries). Real-time safe.
+  /// solve(target), then projection = solution(); kSizeMismatch (nothing computed) unless
+  /// projection has n entries. Real-time safe.
   Status solve(ConstVectorRef target, VectorRef projection) noexcept;
 
   /// The last iterate of the last solve() (n entries).
   const Vector& solution() const noexcept { return q_; }
 
-  /// out = P v with P = I - N (N^T N)^-1 N^T = I - Q_1 Q_1^T, the orthogonal projector onto
-  /// the tangent space of the active constraints (eq. 32). v and out have n entries and may
-  /// be the same vector. Real-time safe.
+  /// out = P v with P = I - W_T^+ W_T = I - U U^T, U an orthonormal basis of the normals
+  /// tight at solution(): the orthogonal projector onto the tangent space of the active
+  /// constraints (eq. 32). v and out have n entries and may be the same vector (otherwise
+  /// nothing is written). Real-time safe.
   void projectOntoActiveTangent(ConstVectorRef v, VectorRef out) const noexcept;
 
-  /// |A| after the last solve(), and the active constraint indices (in order of addition).
-  int activeCount() const noexcept { return active_count_; }
-  std::span<const int> activeIndices() const noexcept {
+  /// The working set A after the last solve(): linearly independent normals (|A| <= n), in
+  /// order of addition; the constraints that carry the multipliers.
+  int workingSetSize() const noexcept { return active_count_; }
+  std::span<const int> workingSet() const noexcept {
     return {active_.data(), static_cast<std::size_t>(active_count_)};
   }
-  /// Lagrange multiplier lambda_i >= 0 of constraint i (0 if inactive or i out of range):
-  /// target - solution() = sum_i lambda_i w_i.
+  /// T: the constraints tight at solution() (ascending). Contains A; may exceed n when
+  /// redundant constraints pass through the solution; empty when A is (target feasible).
+  int tightCount() const noexcept { return tight_count_; }
+  std::span<const int> tightIndices() const noexcept {
+    return {tight_.data(), static_cast<std::size_t>(tight_count_)};
+  }
+  /// rank(W_T) = n - rank(P).
+  int tangentCodimension() const noexcept { return tangent_rank_; }
+
+  /// Lagrange multiplier lambda_i >= 0 of constraint i (0 if not in the working set or i out
+  /// of range): target - solution() = sum_i lambda_i w_i.
   double multiplier(int i) const noexcept { return (i >= 0 && i < size()) ? multipliers_(i) : 0.0; }
   /// All r multipliers.
   const Vector& multipliers() const noexcept { return multipliers_; }
@@ -124,8 +152,9 @@ class PolyhedralProjector {
   }
 
  private:
-  // s_i(q) = w_i^T q + c_i at the current iterate.
+  // s_i(q) = w_i^T q + c_i at the current iterate, and its rounding scale |w_i|^T|q| + |c_i|.
   double constraintValue(int i) const noexcept;
+  double constraintScale(int i) const noexcept;
   // The most violated inactive constraint, -1 if none, -2 if a value was not finite.
   int mostViolatedConstraint() const noexcept;
   // z_ = w_p - Q_1 Q_1^T w_p and d_ = Q_1^T w_p (two Gram-Schmidt passes).
@@ -138,8 +167,10 @@ class PolyhedralProjector {
   void dropActive(int position) noexcept;
   // Fills the certificate from p and r_ (p dependent on A, no r_j > 0).
   void recordConflict(int p) noexcept;
-  // Copies the active multipliers into multipliers_.
+  // Copies the working-set multipliers into multipliers_.
   void publishMultipliers() noexcept;
+  // Finds T and an orthonormal basis U of span{w_i : i in T} at the current iterate.
+  void computeTangentSpace() noexcept;
   // The iteration proper, from q_ = target and A = {}.
   Status iterate() noexcept;
 
@@ -156,13 +187,17 @@ class PolyhedralProjector {
   Vector step_direction_;                 // n, z
   Vector projected_normal_;               // n, d = Q_1^T w_p (first |A| entries)
   Vector dual_direction_;                 // n, r (first |A| entries)
-  std::vector<int> active_;               // n, active constraint indices
-  Vector active_multipliers_;             // n, lambda of the active constraints
+  std::vector<int> active_;               // n, working-set indices
+  Vector active_multipliers_;             // n, lambda of the working set
   std::vector<char> is_active_;           // r
   Vector multipliers_;                    // r
+  std::vector<int> tight_;                // r, T
+  Matrix tangent_basis_;                  // n x n, first tangent_rank_ columns = U
   std::vector<int> conflict_indices_;     // n + 1
   std::vector<double> conflict_weights_;  // n + 1
   int active_count_ = 0;
+  int tight_count_ = 0;
+  int tangent_rank_ = 0;
   int conflict_count_ = 0;
   int iterations_ = 0;
 };

@@ -10,15 +10,17 @@
 ///     q_r'  = P q_d',   q_r'' = P q_d'',                   (eq. 32)
 ///     P     = I - W_A^T (W_A W_A^T)^-1 W_A
 ///
-/// with A the set of constraints active at q_r (W_A = rows w_i^T, i in A). Equivalently
-/// q_r = P q_d - W_A^T (W_A W_A^T)^-1 beta_A with beta_i = b_i + delta_i, so w_i^T q_r =
-/// -(b_i + delta_i) exactly for i in A. If q_d is in S, q_r = q_d and q_r' = q_d',
-/// q_r'' = q_d'' bit for bit (A = {}, P = I). The projection is computed by
+/// with A the set of constraints active (tight) at q_r when q_d is outside S (W_A = rows
+/// w_i^T, i in A). Equivalently q_r = P q_d - W_A^T (W_A W_A^T)^-1 beta_A with beta_i = b_i +
+/// delta_i, so w_i^T q_r = -(b_i + delta_i) for i in A. If q_d is in S, q_r = q_d and
+/// q_r' = q_d', q_r'' = q_d'' bit for bit (A = {}, P = I). The projection is computed by
 /// PolyhedralProjector (Goldfarb-Idnani dual active set with identity Hessian), which
-/// handles duplicate and linearly dependent active constraints without NaN; P is applied as
-/// I - Q_1 Q_1^T with Q_1 an orthonormal basis of the (independent) active normals, never
-/// through (W_A W_A^T)^-1. The multipliers satisfy q_d - q_r = sum_i lambda_i w_i, lambda_i
-/// >= 0, lambda_i s_i(q_r) = 0.
+/// handles duplicate and linearly dependent active constraints without NaN. A may hold
+/// dependent normals (duplicates, or more than n constraints through a corner), so P is
+/// applied as I - U U^T with U an orthonormal basis of span{w_i : i in A}, never through
+/// (W_A W_A^T)^-1. The multipliers satisfy q_d - q_r = sum_i lambda_i w_i, lambda_i >= 0,
+/// lambda_i s_i(q_r) = 0; with dependent active normals they are not unique, and the solver
+/// puts them on an independent subset of A (PolyhedralProjector::workingSet()).
 ///
 /// q_r is continuous in q_d; q_r' and q_r'' jump when A changes (method.md section 5).
 ///
@@ -65,11 +67,13 @@ class ReferenceShaper {
   /// shape(). Real-time safe.
   Status project(ConstVectorRef qd, VectorRef qr) noexcept;
 
-  /// |A| after the last call (<= n), and the active constraint indices.
-  int activeCount() const noexcept { return projector_.activeCount(); }
-  std::span<const int> activeIndices() const noexcept { return projector_.activeIndices(); }
-  /// Lagrange multiplier lambda_i of constraint i after the last call (0 if inactive or i out
-  /// of range): q_d - q_r = sum_i lambda_i w_i.
+  /// |A| after the last call, and the active constraint indices (ascending): the
+  /// constraints tight at q_r, empty when q_d was in S. |A| exceeds n only when redundant
+  /// constraints pass through q_r; rank(W_A) <= n always.
+  int activeCount() const noexcept { return projector_.tightCount(); }
+  std::span<const int> activeIndices() const noexcept { return projector_.tightIndices(); }
+  /// Lagrange multiplier lambda_i >= 0 of constraint i after the last call (0 if inactive or
+  /// i out of range): q_d - q_r = sum_i lambda_i w_i.
   double multiplier(int i) const noexcept { return projector_.multiplier(i); }
   /// Add/drop iterations of the last solver run (bounded by the solver's maxIterations()).
   int iterations() const noexcept { return projector_.iterations(); }
@@ -77,6 +81,8 @@ class ReferenceShaper {
   /// The reference used when no valid q_r can be computed (see the file comment).
   const Vector& heldReference() const noexcept { return held_reference_; }
   const LinearConstraintSet& constraints() const noexcept { return constraints_; }
+  /// The solver (working set, tangent rank, infeasibility certificate) of the last call.
+  const PolyhedralProjector& projector() const noexcept { return projector_; }
   int dof() const noexcept { return constraints_.dof(); }
 
  private:

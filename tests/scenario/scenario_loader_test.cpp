@@ -1,0 +1,202 @@
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include <gtest/gtest.h>
+
+#include "safetwist/model/constant_inertia_model.hpp"
+#include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/scenario/scenario.hpp"
+
+namespace safetwist::scenario {
+namespace {
+
+const char* kBase = R"(name: small
+duration: 0.5
+control_rate: 1000
+robot:
+  type: planar3r_lumped
+  theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]
+  viscous_friction: 2.6e-4
+trajectory:
+  type: paper
+  amplitude: [1.5, 0.6, 0.9]
+controller:
+  type: adaptive_super_twisting
+  c: 50
+  alpha: [2, 2, 2]
+  rho: 50
+  kappa: 0.01
+  sigma0: 0.2
+constraints:
+  - {w: [1, 1, 1], b: -3, tolerance: 0.1}
+safety:
+  method: reference_shaping
+)";
+
+/// Expects loading to fail with a message that contains every needle.
+void expectError(const std::string& yaml, const std::vector<std::string>& needles,
+                 const std::vector<std::string>& overrides = {}) {
+  try {
+    loadScenarioFromString(yaml, "test.yaml", overrides);
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    for (const auto& needle : needles) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
+          << "message: " << e.what() << "\nmissing: " << needle;
+    }
+  }
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(ScenarioLoader, LoadsTheBaseScenario) {
+  const Scenario s = loadScenarioFromString(kBase, "test.yaml");
+  EXPECT_EQ(s.name, "small");
+  EXPECT_EQ(s.robot->dof(), 3);
+  EXPECT_EQ(s.settings.q0, Vector::Zero(3));
+  EXPECT_EQ(s.gains.rho, Vector::Constant(3, 50.0));  // a scalar stands for every joint
+  EXPECT_EQ(s.gains.gamma0, Vector::Zero(3));         // default gamma(0) = 0
+  EXPECT_FALSE(s.gains.gamma_min.has_value());        // the law as printed by default
+  EXPECT_EQ(s.safety, SafetyMethod::kReferenceShaping);
+  EXPECT_EQ(s.constraints.size(), 1u);
+  EXPECT_EQ(s.disturbance, nullptr);
+  EXPECT_EQ(s.makeSimulator()->tickCount(), 501);
+}
+
+TEST(ScenarioLoader, MissingKeyIsNamed) {
+  expectError(replace(kBase, "duration: 0.5\n", ""), {"test.yaml:1:1", "duration", "missing"});
+  expectError(replace(kBase, "  c: 50\n", ""), {"controller.c", "missing"});
+}
+
+TEST(ScenarioLoader, UnknownKeyIsAnErrorWithAHint) {
+  expectError(replace(kBase, "control_rate: 1000", "control_rat: 1000\ncontrol_rate: 1000"),
+              {"test.yaml:3:1", "control_rat", "unknown key", "did you mean 'control_rate'"});
+  expectError(replace(kBase, "  sigma0: 0.2", "  sigma0: 0.2\n  sigma_0: 0.2"),
+              {"controller.sigma_0", "unknown key"});
+}
+
+TEST(ScenarioLoader, WronglySizedKeyIsNamedWithExpectedAndFound) {
+  expectError(replace(kBase, "alpha: [2, 2, 2]", "alpha: [2, 2]"),
+              {"test.yaml:14:10", "controller.alpha", "expected 3 values", "got 2"});
+  expectError(replace(kBase, "theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]",
+                      "theta: [1.0425, 0.4398]"),
+              {"robot.theta", "expected 6 values", "got 2"});
+  expectError(replace(kBase, "w: [1, 1, 1]", "w: [1, 1]"), {"constraints[1].w", "got 2"});
+}
+
+TEST(ScenarioLoader, WrongTypesAndRangesAreNamed) {
+  expectError(replace(kBase, "duration: 0.5", "duration: soon"), {"duration", "'soon'"});
+  expectError(replace(kBase, "duration: 0.5", "duration: -1"), {"duration", "> 0"});
+  expectError(replace(kBase, "  c: 50", "  c: 0"), {"controller.c", "> 0"});
+  expectError(replace(kBase, "  kappa: 0.01", "  kappa: -1"), {"kappa", ">= 0"});
+  expectError(replace(kBase, "tolerance: 0.1", "tolerance: -0.1"), {"tolerance", ">= 0"});
+  expectError(replace(kBase, "type: paper", "type: papr"),
+              {"trajectory.type", "expected one of", "did you mean 'paper'"});
+  expectError(replace(kBase, "method: reference_shaping", "method: magic"), {"safety.method"});
+  expectError(replace(kBase, "control_rate: 1000", "control_rate: .nan"), {"control_rate", "finite"});
+}
+
+TEST(ScenarioLoader, EmptyConstraintSetIsRejected) {
+  expectError(replace(kBase, "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}",
+                      "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n"
+                      "  - {w: [-1, -1, -1], b: 3.5, tolerance: 0}"),
+              {"constraints"});
+}
+
+TEST(ScenarioLoader, InitialStateOutsideTheHardSetIsRejected) {
+  expectError(std::string(kBase) + "initial_state: {q: [2, 1, 1]}\n",
+              {"initial_state.q", "violates constraint 1"});
+}
+
+TEST(ScenarioLoader, OverridesApplyBeforeValidation) {
+  const Scenario off = loadScenarioFromString(kBase, "test.yaml", {"safety.method=none"});
+  EXPECT_EQ(off.safety, SafetyMethod::kNone);
+  const Scenario guarded =
+      loadScenarioFromString(kBase, "test.yaml", {"controller.gamma_min=0", "duration=2"});
+  ASSERT_TRUE(guarded.gains.gamma_min.has_value());
+  EXPECT_EQ(*guarded.gains.gamma_min, 0.0);
+  EXPECT_EQ(guarded.settings.duration, 2.0);
+  // A new nested key is created.
+  const Scenario moved = loadScenarioFromString(kBase, "test.yaml", {"initial_state.q=[0.1, 0, 0]"});
+  EXPECT_EQ(moved.settings.q0[0], 0.1);
+  expectError(kBase, {"--set", "KEY=VALUE"}, {"safety.method"});
+  expectError(kBase, {"from --set", "controller.c"}, {"controller.c=-5"});
+  expectError(kBase, {"controller.gain", "unknown key"}, {"controller.gain=3"});
+}
+
+TEST(ScenarioLoader, ControllerModelVariants) {
+  // The authors' crude model: constant diagonal M^ with the robot's bias.
+  const Scenario crude = loadScenarioFromString(
+      std::string(kBase) + "controller_model: {type: constant_inertia, inertia: [0.8, 0.5, 0.35]}\n",
+      "test.yaml");
+  Matrix m(3, 3);
+  crude.controller_model->massMatrix(Vector::Constant(3, 0.4), m);
+  EXPECT_EQ(m, Eigen::Vector3d(0.8, 0.5, 0.35).asDiagonal().toDenseMatrix());
+  Vector bias_model(3), bias_robot(3);
+  const Vector q = Eigen::Vector3d(0.2, -0.3, 0.5), v = Eigen::Vector3d(1.0, -2.0, 0.5);
+  crude.controller_model->bias(q, v, bias_model);
+  crude.robot->bias(q, v, bias_robot);
+  EXPECT_LT((bias_model - bias_robot).norm(), 1e-14);
+
+  // Same robot, masses and inertias scaled by k: M^ = k M.
+  const Scenario scaled = loadScenarioFromString(
+      std::string(kBase) + "controller_model: {inertia_scale: 1.3}\n", "test.yaml");
+  Matrix m_robot(3, 3), m_scaled(3, 3);
+  scaled.robot->massMatrix(q, m_robot);
+  scaled.controller_model->massMatrix(q, m_scaled);
+  EXPECT_LT((m_scaled - 1.3 * m_robot).norm(), 1e-12);
+
+  expectError(std::string(kBase) + "controller_model: {type: constant_inertia, inertia: [0.8, 0.5]}\n",
+              {"controller_model.inertia", "expected 3 values"});
+  expectError(std::string(kBase) +
+                  "controller_model: {type: constant_inertia, inertia: [[1, 2, 0], [0, 1, 0], [0, 0, 1]]}\n",
+              {"controller_model"});
+}
+
+TEST(ScenarioLoader, CsvTrajectoryRelativeToTheScenarioFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "safetwist_scenario_csv_test";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream csv(dir / "traj.csv");
+    csv << "t,q1,q2,q3\n0,0,0,0\n1,0.1,0.2,0.3\n2,0.2,0.4,0.6\n";
+    std::ofstream yaml(dir / "s.yaml");
+    yaml << replace(replace(kBase, "type: paper", "type: csv"), "amplitude: [1.5, 0.6, 0.9]",
+                    "file: traj.csv");
+  }
+  const Scenario s = loadScenario((dir / "s.yaml").string());
+  Vector q(3), v(3), a(3);
+  s.trajectory->sample(1.0, q, v, a);
+  EXPECT_NEAR(q[2], 0.3, 1e-12);
+  std::filesystem::remove(dir / "traj.csv");
+  try {
+    loadScenario((dir / "s.yaml").string());
+    FAIL() << "expected an error for the missing CSV file";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("traj.csv"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ScenarioLoader, MissingFileAndBadYaml) {
+  EXPECT_THROW(loadScenario("/nonexistent/scenario.yaml"), ScenarioError);
+  expectError("duration: [1, 2\n", {"test.yaml:", "not valid YAML"});
+  expectError("", {"empty"});
+  expectError("- 1\n- 2\n", {"expected a map"});
+}
+
+TEST(ScenarioLoader, ShippedScenariosLoad) {
+  for (const char* name : {"paper.yaml", "paper-nominal.yaml"}) {
+    const Scenario s = loadScenario(std::string(SAFETWIST_SOURCE_DIR) + "/scenarios/" + name);
+    EXPECT_EQ(s.robot->dof(), 3) << name;
+    EXPECT_EQ(s.settings.duration, 70.0) << name;
+    EXPECT_EQ(s.constraints.size(), 2u) << name;
+  }
+}
+
+}  // namespace
+}  // namespace safetwist::scenario

@@ -1,0 +1,246 @@
+#include "safetwist/sim/simulator.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "safetwist/common/error.hpp"
+#include "safetwist/model/planar_arm.hpp"
+#include "safetwist/sim/metrics.hpp"
+#include "safetwist/trajectory/paper_trajectory.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace safetwist::sim {
+namespace {
+
+/// A 2-link arm in a vertical plane: a plant with nonlinear dynamics and gravity.
+model::PlanarArmParameters twoLinkArm() {
+  model::PlanarArmParameters p;
+  p.masses = Eigen::Vector2d(1.0, 0.8);
+  p.lengths = Eigen::Vector2d(0.5, 0.4);
+  p.com_distances = Eigen::Vector2d(0.25, 0.2);
+  p.inertias = Eigen::Vector2d(0.02, 0.012);
+  p.gravity = Eigen::Vector2d(0.0, -9.81);
+  p.viscous_friction = Eigen::Vector2d(0.01, 0.01);
+  return p;
+}
+
+struct LoopSetup {
+  Integrator integrator = Integrator::kRk4;
+  int substeps = 1;
+  double duration = 2.0;
+  bool shaping = true;
+  std::vector<safety::LinearConstraint> constraints = {
+      {Eigen::Vector2d(1.0, 1.0), -1.0, 0.05}, {Eigen::Vector2d(-1.0, -1.0), -1.0, 0.05}};
+};
+
+Simulator makeSimulator(const LoopSetup& s) {
+  SimulationSettings settings;
+  settings.duration = s.duration;
+  settings.control_rate = 1000.0;
+  settings.integrator = s.integrator;
+  settings.substeps = s.substeps;
+  settings.q0 = Eigen::Vector2d(0.1, -0.2);
+  settings.q_dot0 = Eigen::Vector2d::Zero();
+  auto controller = std::make_unique<control::AdaptiveSuperTwisting>(
+      std::make_unique<model::PlanarArm>(twoLinkArm()),
+      control::AdaptiveSuperTwistingGains::paper(2));
+  std::vector<SineTerm> terms = {{Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(2.0, 4.0),
+                                  Eigen::Vector2d::Zero()}};
+  return Simulator(std::make_unique<model::PlanarArm>(twoLinkArm()),
+                   std::make_unique<trajectory::PaperTrajectory>(Eigen::Vector2d(0.5, 0.3), 0.2,
+                                                                 M_PI / 2, 2),
+                   safety::LinearConstraintSet(2, s.constraints), s.shaping, std::move(controller),
+                   std::make_unique<SineDisturbance>(2, terms), settings);
+}
+
+Vector finalState(Simulator& sim) {
+  EXPECT_EQ(sim.run(), Status::kOk);
+  Vector x(4);
+  x << sim.position(), sim.velocity();
+  return x;
+}
+
+TEST(Simulator, TicksAndLogLayout) {
+  LoopSetup setup;
+  auto sim = makeSimulator(setup);
+  ASSERT_EQ(sim.run(), Status::kOk);
+  const SimulationLog& log = sim.log();
+  // Ticks at t = 0, 1 ms, ..., 2 s: 2001 rows.
+  ASSERT_EQ(log.rows(), 2001);
+  EXPECT_EQ(log.columns().size(), 1u + 9 * 2 + 2);
+  EXPECT_EQ(log.columns()[log.q()], "q1");
+  EXPECT_EQ(log.columns()[log.qDot() + 1], "dq2");
+  EXPECT_EQ(log.columns()[log.qd()], "qd1");
+  EXPECT_EQ(log.columns()[log.qr() + 1], "qr2");
+  EXPECT_EQ(log.columns()[log.gamma() + 1], "gamma2");
+  EXPECT_EQ(log.columns()[log.phi() + 1], "phi2");
+  EXPECT_DOUBLE_EQ(log.at(1000, log.time()), 1.0);
+  EXPECT_EQ(log.at(0, log.q()), 0.1);
+  EXPECT_EQ(log.at(0, log.q() + 1), -0.2);
+  for (long k : {0L, 500L, 2000L}) {
+    const double s = log.at(k, log.q()) + log.at(k, log.q() + 1);
+    EXPECT_NEAR(log.at(k, log.phi()), s - 1.0, 1e-15);
+    EXPECT_NEAR(log.at(k, log.phi() + 1), -s - 1.0, 1e-15);
+    // e = q - q_r in the log.
+    EXPECT_NEAR(log.at(k, log.error()), log.at(k, log.q()) - log.at(k, log.qr()), 1e-15);
+  }
+}
+
+TEST(Simulator, WithoutShapingTheReferenceIsTheDesiredTrajectory) {
+  LoopSetup setup;
+  setup.shaping = false;
+  auto sim = makeSimulator(setup);
+  ASSERT_EQ(sim.run(), Status::kOk);
+  const auto& log = sim.log();
+  bool outside = false;
+  for (long k = 0; k < log.rows(); ++k) {
+    for (int j = 0; j < 2; ++j) EXPECT_EQ(log.at(k, log.qr() + j), log.at(k, log.qd() + j));
+    outside |= std::abs(log.at(k, log.qd()) + log.at(k, log.qd() + 1)) > 0.95;
+  }
+  EXPECT_TRUE(outside) << "the test trajectory should leave the tightened set";
+  // With shaping, q_r stays in the tightened set |q1 + q2| <= 0.95.
+  LoopSetup shaped;
+  auto sim2 = makeSimulator(shaped);
+  ASSERT_EQ(sim2.run(), Status::kOk);
+  for (long k = 0; k < sim2.log().rows(); ++k) {
+    EXPECT_LE(std::abs(sim2.log().at(k, log.qr()) + sim2.log().at(k, log.qr() + 1)),
+              0.95 + 1e-12);
+  }
+}
+
+TEST(Simulator, Rk4SubstepsConvergeAtFourthOrderAndEulerAtFirst) {
+  // The controller holds tau over each 1 ms period, so refining the plant integration
+  // (substeps) converges to the exact sampled-data closed loop. A reference with 64 RK4
+  // substeps stands for the exact solution. Halving the step divides the RK4 error by
+  // about 2^4 = 16 and the Euler error by about 2.
+  auto run = [](Integrator integrator, int substeps) {
+    LoopSetup s;
+    s.integrator = integrator;
+    s.substeps = substeps;
+    s.duration = 0.5;
+    auto sim = makeSimulator(s);
+    return finalState(sim);
+  };
+  const Vector exact = run(Integrator::kRk4, 64);
+  const double rk1 = (run(Integrator::kRk4, 1) - exact).norm();
+  const double rk2 = (run(Integrator::kRk4, 2) - exact).norm();
+  const double eu4 = (run(Integrator::kEuler, 4) - exact).norm();
+  const double eu8 = (run(Integrator::kEuler, 8) - exact).norm();
+  EXPECT_GT(rk1 / rk2, 10.0);
+  EXPECT_LT(rk1 / rk2, 25.0);
+  EXPECT_GT(eu4 / eu8, 1.6);
+  EXPECT_LT(eu4 / eu8, 2.5);
+  EXPECT_LT(rk1, eu8);
+}
+
+TEST(Simulator, StepAllocatesNothing) {
+  LoopSetup setup;
+  auto sim = makeSimulator(setup);
+  for (int k = 0; k < 10; ++k) sim.step();  // warm-up
+  std::size_t allocations = 0;
+  {
+    testing::AllocationScope scope;
+    for (int k = 0; k < 1500; ++k) sim.step();  // crosses the active-set changes
+    allocations = scope.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+}
+
+TEST(Simulator, RejectsBadSettings) {
+  auto expectThrow = [](auto change, const char* needle) {
+    SimulationSettings settings;
+    settings.q0 = Eigen::Vector2d::Zero();
+    settings.q_dot0 = Eigen::Vector2d::Zero();
+    change(settings);
+    try {
+      Simulator sim(std::make_unique<model::PlanarArm>(twoLinkArm()),
+                    std::make_unique<trajectory::PaperTrajectory>(Eigen::Vector2d(0.5, 0.3)),
+                    safety::LinearConstraintSet(2, {}), false,
+                    std::make_unique<control::AdaptiveSuperTwisting>(
+                        std::make_unique<model::PlanarArm>(twoLinkArm()),
+                        control::AdaptiveSuperTwistingGains::paper(2)),
+                    nullptr, settings);
+      FAIL() << "expected ConfigError about " << needle;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expectThrow([](SimulationSettings& s) { s.duration = 0.0; }, "duration");
+  expectThrow([](SimulationSettings& s) { s.control_rate = -1.0; }, "control_rate");
+  expectThrow([](SimulationSettings& s) { s.substeps = 0; }, "substeps");
+  expectThrow([](SimulationSettings& s) { s.q0 = Vector::Zero(3); }, "initial_state.q");
+  expectThrow([](SimulationSettings& s) { s.q_dot0 = Vector::Zero(1); }, "initial_state.qdot");
+}
+
+TEST(SineDisturbance, SumsTermsByHand) {
+  std::vector<SineTerm> terms = {
+      {Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(2.0, 4.0), Eigen::Vector2d::Zero()},
+      {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(M_PI / 2, 0.0)}};
+  SineDisturbance d(2, terms);
+  Vector tau(2);
+  d.evaluate(0.7, tau);
+  EXPECT_NEAR(tau[0], 0.3 * std::sin(1.4) + std::cos(0.7), 1e-15);
+  EXPECT_NEAR(tau[1], 0.2 * std::sin(2.8), 1e-15);
+  terms[0].omega = Vector::Zero(3);
+  EXPECT_THROW(SineDisturbance(2, terms), ConfigError);
+}
+
+TEST(Metrics, HandMadeLog) {
+  // Two joints, one constraint, four ticks at 1 ms; settle_time = 0.002 keeps ticks 2, 3.
+  SimulationLog log(2, 1, 4);
+  const int cols = static_cast<int>(log.columns().size());
+  auto row = [&](double t, double e1, double e2, double tau1, double tau2, double gamma1,
+                 double phi) {
+    std::vector<double> v(static_cast<std::size_t>(cols), 0.0);
+    v[0] = t;
+    v[static_cast<std::size_t>(log.error())] = e1;
+    v[static_cast<std::size_t>(log.error() + 1)] = e2;
+    v[static_cast<std::size_t>(log.tau())] = tau1;
+    v[static_cast<std::size_t>(log.tau() + 1)] = tau2;
+    v[static_cast<std::size_t>(log.gamma())] = gamma1;
+    v[static_cast<std::size_t>(log.phi())] = phi;
+    ASSERT_TRUE(log.append(v.data()));
+  };
+  row(0.000, 9.0, 9.0, 1.0, 0.0, 0.0, -0.5);
+  row(0.001, 9.0, 9.0, 2.0, 0.0, -1.0, 0.2);
+  row(0.002, 3.0, 0.0, 0.0, 4.0, 2.0, 0.1);
+  row(0.003, 0.0, -4.0, 1.0, 4.0, 0.5, -0.1);
+  EXPECT_FALSE(log.append(std::vector<double>(static_cast<std::size_t>(cols)).data()));
+  safety::LinearConstraintSet constraints(2, {{Eigen::Vector2d(1.0, 0.0), -10.0, 0.0}});
+  const Metrics m = computeMetrics(log, constraints, 0.001, 0.002);
+  EXPECT_DOUBLE_EQ(m.max_constraint_value, 0.2);
+  EXPECT_DOUBLE_EQ(m.violation_time, 0.002);           // ticks 1 and 2
+  EXPECT_DOUBLE_EQ(m.rms_tracking_error, std::sqrt((9.0 + 16.0) / 2.0));
+  EXPECT_DOUBLE_EQ(m.max_tracking_error, 4.0);
+  EXPECT_DOUBLE_EQ(m.rms_tracking_error_per_joint[0], std::sqrt(9.0 / 2.0));
+  EXPECT_DOUBLE_EQ(m.max_tracking_error_per_joint[0], 3.0);
+  EXPECT_DOUBLE_EQ(m.rms_torque, std::sqrt((1.0 + 4.0 + 16.0 + 1.0 + 16.0) / 4.0));
+  // |2-1| + |0-2| + |1-0| on joint 1, |4-0| on joint 2, over 0.003 s.
+  EXPECT_NEAR(m.torque_variation, 8.0 / 0.003, 1e-9);
+  EXPECT_DOUBLE_EQ(m.gamma_max, 2.0);
+  EXPECT_DOUBLE_EQ(m.gamma_min, -1.0);
+  EXPECT_DOUBLE_EQ(m.gamma_final[0], 0.5);
+  // q_d = 0 in every row: phi(q_d) = -10.
+  EXPECT_DOUBLE_EQ(m.max_desired_constraint_value, -10.0);
+}
+
+TEST(Metrics, HighFrequencyShareSeparatesSlowFromFastTorque) {
+  // tau1 = sin(2 pi 1 t) (1 Hz) + 0.5 sin(2 pi 200 t): power ratio 0.25 / 1.25 = 0.2 above
+  // a 50 Hz cut-off.
+  const long ticks = 4096;
+  SimulationLog log(1, 0, ticks);
+  std::vector<double> v(log.columns().size(), 0.0);
+  for (long k = 0; k < ticks; ++k) {
+    const double t = 1e-3 * static_cast<double>(k);
+    v[0] = t;
+    v[static_cast<std::size_t>(log.tau())] =
+        std::sin(2 * M_PI * 1.0 * t) + 0.5 * std::sin(2 * M_PI * 200.0 * t);
+    log.append(v.data());
+  }
+  const Metrics m = computeMetrics(log, safety::LinearConstraintSet(1, {}), 1e-3, 0.0, 50.0);
+  EXPECT_NEAR(m.torque_high_frequency_share, 0.2, 0.02);
+}
+
+}  // namespace
+}  // namespace safetwist::sim
