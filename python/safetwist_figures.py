@@ -95,7 +95,9 @@ def main(argv):
     e, gamma, tau = block(log, "e", n), block(log, "gamma", n), block(log, "tau", n)
     constraints = summary.get("constraints", [])
     os.makedirs(out_dir, exist_ok=True)
-    title = f"{summary['scenario']} (safety: {summary['safety']})"
+    gamma_min = summary.get("gains", {}).get("gamma_min")
+    law = "law as printed" if gamma_min is None else f"gamma >= {gamma_min:g}"
+    title = f"{summary['scenario']} (safety: {summary['safety']}, {law})"
 
     # Where q_d leaves the tightened set S: s_i(q_d) = w_i^T q_d + b_i + delta_i > 0.
     outside = np.zeros(len(t), dtype=bool)

@@ -54,6 +54,10 @@ PolyhedralProjector::PolyhedralProjector(Matrix normals, Vector offsets)
   is_active_.assign(r, 0);
   multipliers_ = Vector::Zero(r);
   tight_.assign(r, -1);
+  is_ignored_.assign(r, 0);
+  target_ = Vector::Zero(dof_);
+  refined_ = Vector::Zero(dof_);
+  refinement_work_ = Vector::Zero(dof_);
   tangent_basis_ = Matrix::Zero(dof_, dof_);
   conflict_indices_.assign(dof_ + 1, -1);
   conflict_weights_.assign(dof_ + 1, 0.0);
@@ -75,6 +79,8 @@ Status PolyhedralProjector::solve(ConstVectorRef target) noexcept {
   tight_count_ = 0;
   tangent_rank_ = 0;
   iterations_ = 0;
+  for (int i = 0; i < size(); ++i) is_ignored_[i] = 0;
+  target_ = target;
   q_ = target;
   for (int j = 0; j < dof_; ++j) {
     if (!std::isfinite(q_(j))) {
@@ -89,19 +95,29 @@ Status PolyhedralProjector::solve(ConstVectorRef target) noexcept {
 }
 
 Status PolyhedralProjector::iterate() noexcept {
+  int steps_since_refinement = 0;
   while (true) {
-    // Step 1: choose the most violated constraint p; none means q is the projection.
+    // Step 1: choose the most violated constraint p. None: q is the projection, up to the
+    // rounding accumulated by the steps, which one refinement removes (see refine()).
     const int p = mostViolatedConstraint();
     if (p == kNonFiniteValue) return Status::kNonFiniteOutput;
-    if (p == kNoViolation) return Status::kOk;
+    if (p == kNoViolation) {
+      if (steps_since_refinement > 0 && refine()) {
+        steps_since_refinement = 0;
+        continue;  // the refined point may (rarely) violate another constraint
+      }
+      return Status::kOk;
+    }
     const auto w_p = normals_transposed_.col(p);
     const double norm_p = normal_norms_(p);
     double lambda_p = 0.0;  // multiplier of p while it is being added
 
     // Step 2: move towards s_p = 0, dropping blocking constraints, until p is added.
-    while (true) {
+    bool p_done = false;
+    while (!p_done) {
       if (iterations_ >= max_iterations_) return Status::kIterationLimit;
       ++iterations_;
+      ++steps_since_refinement;
       orthogonalize(p);
       solveDualDirection();
       const bool dependent = step_direction_.norm() <= kDependenceTolerance * norm_p;
@@ -120,13 +136,26 @@ Status PolyhedralProjector::iterate() noexcept {
         }
       }
 
-      if (dependent) {
-        // w_p = N r: no primal step can reduce s_p. Without a blocking constraint, r <= 0 is
-        // a Farkas certificate that the set is empty; otherwise take the pure dual step.
-        if (blocking < 0) {
-          recordConflict(p);
-          return Status::kInfeasible;
+      if (dependent && blocking < 0) {
+        // w_p = N r with r <= 0: sum_j (-r_j) s_j + s_p is the same for every q, so s_p > 0
+        // cannot be reduced without violating A. Either s_p is rounding error of that
+        // combination (p touches the face from outside: keep q, ignore p for this solve) or
+        // the certificate proves the set empty.
+        if (isRoundingOfCombination(p)) {
+          for (int j = 0; j < active_count_; ++j) {  // fold lambda_p w_p = lambda_p N r into A
+            active_multipliers_(j) =
+                std::max(0.0, active_multipliers_(j) + lambda_p * dual_direction_(j));
+          }
+          is_ignored_[p] = 1;
+          p_done = true;
+          continue;
         }
+        recordConflict(p);
+        return Status::kInfeasible;
+      }
+      if (dependent) {
+        // Pure dual step: q does not move, the multipliers shift from the blocking
+        // constraint to p.
         for (int j = 0; j < active_count_; ++j) {
           active_multipliers_(j) = std::max(0.0, active_multipliers_(j) - t1 * dual_direction_(j));
         }
@@ -136,7 +165,7 @@ Status PolyhedralProjector::iterate() noexcept {
       }
 
       // Full step t2 makes s_p(q - t2 z) = s_p(q) - t2 w_p^T z = 0.
-      const double t2 = constraintValue(p) / w_p.dot(step_direction_);
+      const double t2 = constraintValue(p, q_) / w_p.dot(step_direction_);
       if (!std::isfinite(t2)) return Status::kNonFiniteOutput;
       const double t = std::min(t1, t2);
       q_ -= t * step_direction_;
@@ -146,20 +175,73 @@ Status PolyhedralProjector::iterate() noexcept {
       lambda_p += t;
       if (t2 <= t1) {
         addActive(p, lambda_p);
-        break;
+        p_done = true;
+      } else {
+        dropActive(blocking);
       }
-      dropActive(blocking);
     }
   }
 }
 
-double PolyhedralProjector::constraintValue(int i) const noexcept {
-  return normals_transposed_.col(i).dot(q_) + offsets_(i);
+bool PolyhedralProjector::isRoundingOfCombination(int p) const noexcept {
+  // Rounding scale of s_p + sum_j (-r_j) s_j, the combination the certificate would use.
+  double scale = constraintScale(p, q_);
+  for (int j = 0; j < active_count_; ++j) {
+    if (dual_direction_(j) < 0.0) scale -= dual_direction_(j) * constraintScale(active_[j], q_);
+  }
+  return constraintValue(p, q_) <= kViolationTolerance * scale;
 }
 
-double PolyhedralProjector::constraintScale(int i) const noexcept {
+bool PolyhedralProjector::refine() noexcept {
+  // With N = Q_1 R the working-set normals, the affine hull {q : N^T q + c_A = 0} is
+  // {q : Q_1^T q = y} with R^T y = -c_A. The projection of q_t onto it is q = q_t - Q_1 g,
+  // g = Q_1^T q_t - y, with multipliers R lambda = g (eq. 32 for the working set). This
+  // removes the drift that many steps leave in ill-conditioned working sets; it is accepted
+  // only if lambda >= 0 and the working set stays tight.
+  const int k = active_count_;
+  if (k == 0) return false;
+  for (int a = 0; a < k; ++a) {  // forward substitution R^T y = -c_A
+    double value = -offsets_(active_[a]);
+    for (int b = 0; b < a; ++b) value -= triangular_(b, a) * refinement_work_(b);
+    refinement_work_(a) = value / triangular_(a, a);
+  }
+  for (int a = 0; a < k; ++a) {
+    refinement_work_(a) = orthogonal_.col(a).dot(target_) - refinement_work_(a);
+  }
+  refined_ = target_;
+  for (int a = 0; a < k; ++a) refined_ -= refinement_work_(a) * orthogonal_.col(a);
+  for (int a = k - 1; a >= 0; --a) {  // back substitution R lambda = g
+    double value = refinement_work_(a);
+    for (int b = a + 1; b < k; ++b) value -= triangular_(a, b) * dual_direction_(b);
+    dual_direction_(a) = value / triangular_(a, a);
+  }
+  const double distance = refinement_work_.head(k).norm();  // ||q_t - q|| (Q_1 orthonormal)
+  if (!std::isfinite(distance)) return false;
+  for (int a = 0; a < k; ++a) {
+    const int i = active_[a];
+    if (!std::isfinite(dual_direction_(a)) ||
+        dual_direction_(a) * normal_norms_(i) < -kDependenceTolerance * distance) {
+      return false;
+    }
+    if (std::abs(constraintValue(i, refined_)) > kTightTolerance * constraintScale(i, refined_)) {
+      return false;
+    }
+  }
+  for (int j = 0; j < dof_; ++j) {
+    if (!std::isfinite(refined_(j))) return false;
+  }
+  q_ = refined_;
+  for (int a = 0; a < k; ++a) active_multipliers_(a) = std::max(0.0, dual_direction_(a));
+  return true;
+}
+
+double PolyhedralProjector::constraintValue(int i, const Vector& q) const noexcept {
+  return normals_transposed_.col(i).dot(q) + offsets_(i);
+}
+
+double PolyhedralProjector::constraintScale(int i, const Vector& q) const noexcept {
   double scale = std::abs(offsets_(i));
-  for (int j = 0; j < dof_; ++j) scale += std::abs(normals_transposed_(j, i) * q_(j));
+  for (int j = 0; j < dof_; ++j) scale += std::abs(normals_transposed_(j, i) * q(j));
   return scale;
 }
 
@@ -168,7 +250,7 @@ int PolyhedralProjector::mostViolatedConstraint() const noexcept {
   double largest_distance = 0.0;
   const int r = size();
   for (int i = 0; i < r; ++i) {
-    if (is_active_[i]) continue;
+    if (is_active_[i] || is_ignored_[i]) continue;
     double value = offsets_(i);
     double magnitude = std::abs(offsets_(i));  // |w_i|^T |q| + |c_i|: rounding scale of s_i
     for (int j = 0; j < dof_; ++j) {
@@ -278,8 +360,8 @@ void PolyhedralProjector::computeTangentSpace() noexcept {
   const int r = size();
   for (int i = 0; i < r; ++i) {
     if (!is_active_[i]) {
-      const double value = constraintValue(i);
-      if (!(value >= -kTightTolerance * constraintScale(i))) continue;
+      const double value = constraintValue(i, q_);
+      if (!(value >= -kTightTolerance * constraintScale(i, q_))) continue;
       if (tangent_rank_ < dof_) {
         step_direction_ = normals_transposed_.col(i);
         for (int pass = 0; pass < 2; ++pass) {

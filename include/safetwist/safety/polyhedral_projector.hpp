@@ -29,7 +29,10 @@
 /// combination), t2 = inf and the step is purely dual (q does not move) and drops l; this is
 /// what makes dependent constraints work without ever forming a singular (N^T N)^-1. If
 /// also no r_j > 0, no t makes p feasible: the set is empty, and w_p = N r with r <= 0 is a
-/// Farkas certificate that names the conflicting constraints (see conflictingConstraints()).
+/// Farkas certificate that names the conflicting constraints (see conflictingConstraints()),
+/// unless s_p is within the rounding of the certificate's combination sum_j (-r_j) s_j + s_p
+/// (p touches the current face from outside, e.g. a zero-width slab or a combination row
+/// through a corner): then p counts as satisfied for this solve.
 /// The working-set normals stay linearly independent, so |A| <= n. In exact arithmetic the
 /// dual objective increases strictly at each step, so the method terminates; the iteration
 /// count is still bounded by maxIterations() for real-time use.
@@ -37,6 +40,13 @@
 /// The factorisation Q_1 R of the working-set normals is kept in preallocated n x n buffers
 /// by modified Gram-Schmidt with one re-orthogonalisation pass: a column is appended when a
 /// constraint is added and the factor is rebuilt (O(n |A|^2)) when one is dropped.
+///
+/// Refinement. Many steps in an ill-conditioned working set (nearly parallel normals) let
+/// rounding drift q away from the projection of q_t onto the working set's affine hull. When
+/// no constraint is violated, q is therefore recomputed once from the factorisation,
+/// q = q_t - Q_1 (Q_1^T q_t - y), R^T y = -c_A, with lambda = R^-1 (Q_1^T q_t - y); the result
+/// is accepted if lambda >= 0 (to tolerance) and the working set stays tight, and the
+/// violation check is repeated.
 ///
 /// Working set and tight set. The working set A (workingSet()) is independent and carries
 /// the multipliers. The set T of constraints tight at q* (tightIndices()) contains A and is
@@ -51,7 +61,11 @@
 ///
 /// Tolerances (relative, see the constants below):
 ///   - constraint i counts as violated when s_i(q) > kViolationTolerance * (|w_i|^T |q| +
-///     |c_i|), i.e. beyond the rounding error of evaluating s_i itself;
+///     |c_i|), i.e. beyond the rounding error of evaluating s_i itself (and, for a p that
+///     depends on A with r <= 0, beyond kViolationTolerance times the same scale summed
+///     over the certificate's combination);
+///   - a refined multiplier counts as nonnegative when lambda_j ||w_j|| >=
+///     -kDependenceTolerance ||q_t - q||;
 ///   - constraint i counts as tight at q* when s_i(q*) >= -kTightTolerance * (|w_i|^T |q*| +
 ///     |c_i|);
 ///   - w_p counts as dependent on the active normals when ||z|| <= kDependenceTolerance *
@@ -152,9 +166,14 @@ class PolyhedralProjector {
   }
 
  private:
-  // s_i(q) = w_i^T q + c_i at the current iterate, and its rounding scale |w_i|^T|q| + |c_i|.
-  double constraintValue(int i) const noexcept;
-  double constraintScale(int i) const noexcept;
+  // s_i(q) = w_i^T q + c_i, and its rounding scale |w_i|^T|q| + |c_i|.
+  double constraintValue(int i, const Vector& q) const noexcept;
+  double constraintScale(int i, const Vector& q) const noexcept;
+  // True if s_p(q) > 0 is within the rounding of s_p + sum_j (-r_j) s_j (p dependent on A).
+  bool isRoundingOfCombination(int p) const noexcept;
+  // Re-projects q_t onto the affine hull of the working set (see the .cpp); false if that
+  // point is rejected (negative multiplier, or the working set would not stay tight).
+  bool refine() noexcept;
   // The most violated inactive constraint, -1 if none, -2 if a value was not finite.
   int mostViolatedConstraint() const noexcept;
   // z_ = w_p - Q_1 Q_1^T w_p and d_ = Q_1^T w_p (two Gram-Schmidt passes).
@@ -181,7 +200,10 @@ class PolyhedralProjector {
   Vector normal_norms_;        // r, ||w_i||
 
   // Workspace and results of the last solve(), all sized in the constructor.
+  Vector target_;                         // n, q_t
   Vector q_;                              // n, current iterate
+  Vector refined_;                        // n, candidate of refine()
+  Vector refinement_work_;                // n, y then g of refine()
   Matrix orthogonal_;                     // n x n, first |A| columns = Q_1
   Matrix triangular_;                     // n x n, leading |A| x |A| block = R (upper)
   Vector step_direction_;                 // n, z
@@ -190,6 +212,7 @@ class PolyhedralProjector {
   std::vector<int> active_;               // n, working-set indices
   Vector active_multipliers_;             // n, lambda of the working set
   std::vector<char> is_active_;           // r
+  std::vector<char> is_ignored_;          // r, violated by rounding only (this solve)
   Vector multipliers_;                    // r
   std::vector<int> tight_;                // r, T
   Matrix tangent_basis_;                  // n x n, first tangent_rank_ columns = U
