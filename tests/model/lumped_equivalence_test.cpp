@@ -26,16 +26,12 @@
 #include "safetwist/common/error.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+#include "support/random.hpp"
 
 namespace safetwist::model {
 namespace {
 
-Vector uniform(std::mt19937& rng, int n, double low, double high) {
-  std::uniform_real_distribution<double> dist(low, high);
-  Vector x(n);
-  for (int i = 0; i < n; ++i) x[i] = dist(rng);
-  return x;
-}
+using safetwist::testing::uniform;
 
 double maxAbs(const Matrix& x) { return x.cwiseAbs().maxCoeff(); }
 

@@ -8,16 +8,12 @@
 #include <Eigen/Eigenvalues>
 
 #include "safetwist/common/error.hpp"
+#include "support/random.hpp"
 
 namespace safetwist::model {
 namespace {
 
-Vector uniform(std::mt19937& rng, int n, double low, double high) {
-  std::uniform_real_distribution<double> dist(low, high);
-  Vector x(n);
-  for (int i = 0; i < n; ++i) x[i] = dist(rng);
-  return x;
-}
+using safetwist::testing::uniform;
 
 Matrix massAt(DynamicsModel& model, const Vector& q) {
   Matrix mass(model.dof(), model.dof());

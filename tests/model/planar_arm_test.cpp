@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "safetwist/common/error.hpp"
+#include "support/random.hpp"
 
 namespace safetwist::model {
 namespace {
@@ -15,12 +16,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kG = 9.81;
 
-Vector uniform(std::mt19937& rng, int n, double low, double high) {
-  std::uniform_real_distribution<double> dist(low, high);
-  Vector x(n);
-  for (int i = 0; i < n; ++i) x[i] = dist(rng);
-  return x;
-}
+using safetwist::testing::uniform;
 
 // A random but physically sensible arm: COMs inside the links, I_i of the order of a rod's
 // m l^2 / 12, vertical plane.
