@@ -73,11 +73,13 @@ std::string describeConflict(const std::vector<LinearConstraint>& constraints,
                              std::span<const int> indices, std::span<const double> weights) {
   double hard_sum = 0.0;
   double tolerance_sum = 0.0;
+  double tightened_sum = 0.0;  // sum_i y_i (b_i + tolerance_i), term by term
   std::string weight_text;
   for (std::size_t k = 0; k < indices.size(); ++k) {
     const LinearConstraint& constraint = constraints[indices[k]];
     hard_sum += weights[k] * constraint.b;
     tolerance_sum += weights[k] * constraint.tolerance;
+    tightened_sum += weights[k] * (constraint.b + constraint.tolerance);
     if (k > 0) weight_text += ", ";
     weight_text += formatNumber(weights[k]);
   }
@@ -86,7 +88,7 @@ std::string describeConflict(const std::vector<LinearConstraint>& constraints,
       "LinearConstraintSet: the tightened constraints s_i(q) = w_i^T q + b_i + tolerance_i "
       "<= 0 have no common point (the safe set S is empty): constraints " +
       list + " (0-based) conflict. With weights y = (" + weight_text +
-      "), sum_i y_i w_i = 0, so sum_i y_i s_i(q) = " + formatNumber(hard_sum + tolerance_sum) +
+      "), sum_i y_i w_i = 0, so sum_i y_i s_i(q) = " + formatNumber(tightened_sum) +
       " > 0 for every q. Hint: ";
   if (hard_sum > 0.0) {
     message += "the hard constraints " + list +

@@ -1,5 +1,6 @@
 #include "safetwist/safety/polyhedral_projector.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -137,12 +138,16 @@ Status PolyhedralProjector::iterate() noexcept {
       }
 
       if (dependent && blocking < 0) {
-        // w_p = N r with r <= 0: sum_j (-r_j) s_j + s_p is the same for every q, so s_p > 0
-        // cannot be reduced without violating A. Either s_p is rounding error of that
-        // combination (p touches the face from outside: keep q, ignore p for this solve) or
-        // the certificate proves the set empty.
-        if (isRoundingOfCombination(p)) {
-          for (int j = 0; j < active_count_; ++j) {  // fold lambda_p w_p = lambda_p N r into A
+        // w_p = N r + z with r <= 0 and z ~ 0: y = (1, -r) gives sum_i y_i s_i(q) = z^T q +
+        // sum_i y_i c_i, and s_j(q) = 0 on A, so s_p(q) cannot be reduced without violating
+        // A unless z matters. Three cases:
+        const CombinationTest test = testCombination(p);
+        const bool z_is_zero = step_direction_.squaredNorm() == 0.0;
+        if (test == CombinationTest::kRounding ||
+            (test == CombinationTest::kResidual && z_is_zero)) {
+          // s_p is rounding of the combination (p touches the face from outside): keep q,
+          // fold lambda_p w_p = lambda_p N r into A and ignore p for this solve.
+          for (int j = 0; j < active_count_; ++j) {
             active_multipliers_(j) =
                 std::max(0.0, active_multipliers_(j) + lambda_p * dual_direction_(j));
           }
@@ -150,10 +155,15 @@ Status PolyhedralProjector::iterate() noexcept {
           p_done = true;
           continue;
         }
-        recordConflict(p);
-        return Status::kInfeasible;
-      }
-      if (dependent) {
+        if (test == CombinationTest::kCertificate) {
+          // sum_i y_i c_i > 0: the certificate proves the set empty.
+          recordConflict(p);
+          return Status::kInfeasible;
+        }
+        // Otherwise the violation is z^T q with z != 0 (nearly parallel normals, e.g. a thin
+        // wedge; |A| < n here): take the ordinary full step below; it moves q by about
+        // |z^T q| / ||z|| <= ||q||.
+      } else if (dependent) {
         // Pure dual step: q does not move, the multipliers shift from the blocking
         // constraint to p.
         for (int j = 0; j < active_count_; ++j) {
@@ -183,13 +193,21 @@ Status PolyhedralProjector::iterate() noexcept {
   }
 }
 
-bool PolyhedralProjector::isRoundingOfCombination(int p) const noexcept {
-  // Rounding scale of s_p + sum_j (-r_j) s_j, the combination the certificate would use.
+PolyhedralProjector::CombinationTest PolyhedralProjector::testCombination(int p) const noexcept {
+  // Rounding scale of s_p + sum_j (-r_j) s_j, and the certificate's constant part
+  // c_p + sum_j (-r_j) c_j (only r_j < 0 enter, as in recordConflict()).
   double scale = constraintScale(p, q_);
+  double constant = offsets_(p);
   for (int j = 0; j < active_count_; ++j) {
-    if (dual_direction_(j) < 0.0) scale -= dual_direction_(j) * constraintScale(active_[j], q_);
+    if (dual_direction_(j) < 0.0) {
+      scale -= dual_direction_(j) * constraintScale(active_[j], q_);
+      constant -= dual_direction_(j) * offsets_(active_[j]);
+    }
   }
-  return constraintValue(p, q_) <= kViolationTolerance * scale;
+  const double noise = kViolationTolerance * scale;
+  if (constraintValue(p, q_) <= noise) return CombinationTest::kRounding;
+  if (constant > noise) return CombinationTest::kCertificate;
+  return CombinationTest::kResidual;
 }
 
 bool PolyhedralProjector::refine() noexcept {
@@ -273,6 +291,11 @@ int PolyhedralProjector::mostViolatedConstraint() const noexcept {
 void PolyhedralProjector::orthogonalize(int p) noexcept {
   step_direction_ = normals_transposed_.col(p);
   for (int j = 0; j < active_count_; ++j) projected_normal_(j) = 0.0;
+  if (active_count_ == dof_) {  // Q_1 spans R^n: z = 0 exactly, d = Q_1^T w_p
+    for (int j = 0; j < dof_; ++j) projected_normal_(j) = orthogonal_.col(j).dot(step_direction_);
+    step_direction_.setZero();
+    return;
+  }
   // Modified Gram-Schmidt, twice ("twice is enough"): z = w_p - Q_1 Q_1^T w_p, d = Q_1^T w_p.
   for (int pass = 0; pass < 2; ++pass) {
     for (int j = 0; j < active_count_; ++j) {
@@ -294,6 +317,7 @@ void PolyhedralProjector::solveDualDirection() noexcept {
 
 void PolyhedralProjector::addActive(int p, double lambda) noexcept {
   const int k = active_count_;
+  if (k >= dof_) return;  // unreachable: a full working set makes every w_p dependent
   const double norm_z = step_direction_.norm();
   orthogonal_.col(k) = step_direction_ / norm_z;
   for (int j = 0; j < k; ++j) triangular_(j, k) = projected_normal_(j);

@@ -1,70 +1,31 @@
 // No heap allocation in the real-time path of the safety layer.
 //
-// This file replaces the global allocation functions of the whole test_safety program:
-// operator new/new[] (all forms) and, because Eigen allocates through std::malloc rather than
-// operator new, malloc/calloc/realloc/memalign/posix_memalign/aligned_alloc as well (glibc
-// supports replacing malloc in the executable; the replacements forward to __libc_*). Every
-// call is counted, but only while the counter is armed by an AllocationCounter scope, so the
-// other tests in the program are unaffected. The sanity tests below show the counter catches
-// both a plain `new` and an Eigen::VectorXd temporary, so a zero count is meaningful.
+// Counting uses the shared counter of tests/support, which interposes malloc and its
+// relatives, so it sees Eigen's allocations (std::malloc) as well as operator new's. The
+// sanity tests below show it catches both a plain `new` and an Eigen::VectorXd temporary, so
+// a zero count is meaningful.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cerrno>
-#include <cstddef>
-#include <cstdlib>
-#include <new>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void __libc_free(void* pointer);
-}
+#include "support/allocation_counter.hpp"
 
 namespace {
-
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-inline void noteAllocation() noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-  }
-}
-
-void* allocateOrThrow(std::size_t size) {
-  noteAllocation();
-  void* pointer = __libc_malloc(size == 0 ? 1 : size);
-  if (pointer == nullptr) throw std::bad_alloc();
-  return pointer;
-}
-
-void* allocateAlignedOrThrow(std::size_t size, std::align_val_t alignment) {
-  noteAllocation();
-  void* pointer = __libc_memalign(static_cast<std::size_t>(alignment), size == 0 ? 1 : size);
-  if (pointer == nullptr) throw std::bad_alloc();
-  return pointer;
-}
 
 // Counts the allocations made while it is alive.
 class AllocationCounter {
  public:
-  AllocationCounter() {
-    g_allocations.store(0);
-    g_counting.store(true);
-  }
-  ~AllocationCounter() { g_counting.store(false); }
+  AllocationCounter() { safetwist::testing::armAllocationCounter(); }
+  ~AllocationCounter() { safetwist::testing::disarmAllocationCounter(); }
   long stop() {
-    g_counting.store(false);
-    return g_allocations.load();
+    safetwist::testing::disarmAllocationCounter();
+    return static_cast<long>(safetwist::testing::allocationCount());
   }
 };
 
@@ -75,68 +36,6 @@ void escape(T* pointer) {
 }
 
 }  // namespace
-
-// ---- replacements of the C allocation functions --------------------------------------
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_realloc(pointer, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  noteAllocation();
-  void* pointer = __libc_memalign(alignment, size);
-  if (pointer == nullptr) return ENOMEM;
-  *out = pointer;
-  return 0;
-}
-void free(void* pointer) noexcept { __libc_free(pointer); }
-}
-
-// ---- replacements of the C++ allocation functions ------------------------------------
-void* operator new(std::size_t size) { return allocateOrThrow(size); }
-void* operator new[](std::size_t size) { return allocateOrThrow(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  noteAllocation();
-  return __libc_malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  noteAllocation();
-  return __libc_malloc(size == 0 ? 1 : size);
-}
-void* operator new(std::size_t size, std::align_val_t alignment) {
-  return allocateAlignedOrThrow(size, alignment);
-}
-void* operator new[](std::size_t size, std::align_val_t alignment) {
-  return allocateAlignedOrThrow(size, alignment);
-}
-void operator delete(void* pointer) noexcept { __libc_free(pointer); }
-void operator delete[](void* pointer) noexcept { __libc_free(pointer); }
-void operator delete(void* pointer, std::size_t) noexcept { __libc_free(pointer); }
-void operator delete[](void* pointer, std::size_t) noexcept { __libc_free(pointer); }
-void operator delete(void* pointer, std::align_val_t) noexcept { __libc_free(pointer); }
-void operator delete[](void* pointer, std::align_val_t) noexcept { __libc_free(pointer); }
-void operator delete(void* pointer, std::size_t, std::align_val_t) noexcept {
-  __libc_free(pointer);
-}
-void operator delete[](void* pointer, std::size_t, std::align_val_t) noexcept {
-  __libc_free(pointer);
-}
 
 namespace safetwist::safety {
 namespace {

@@ -10,11 +10,18 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <ostream>
 #include <random>
 #include <vector>
 
 #include "safetwist/safety/polyhedral_projector.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
+
+namespace safetwist {
+// Readable Status values in gtest failure messages.
+inline void PrintTo(Status status, std::ostream* os) { *os << toString(status); }
+}  // namespace safetwist
 
 namespace safetwist::safety {
 namespace {
@@ -230,8 +237,11 @@ TEST(ProjectionRandom, DerivativeProjectorIsTheTangentProjectorOfTheActiveSet) {
       const auto active = shaper.activeIndices();
       for (int i = 0; i < set.size(); ++i) {
         const bool is_active = std::find(active.begin(), active.end(), i) != active.end();
-        if (is_active) EXPECT_GE(s(i), -1e-9) << i;
-        if (!is_active && shaper.activeCount() > 0) EXPECT_LT(s(i), -1e-12) << i;
+        if (is_active) {
+          EXPECT_GE(s(i), -1e-9) << i;
+        } else if (shaper.activeCount() > 0) {
+          EXPECT_LT(s(i), -1e-12) << i;
+        }
       }
 
       const int k = shaper.activeCount();
@@ -270,6 +280,84 @@ TEST(ProjectionRandom, DerivativeProjectorIsTheTangentProjectorOfTheActiveSet) {
   }
   EXPECT_GT(checked, 100);
   EXPECT_GT(degenerate, 10);  // corners with redundant tight constraints were exercised
+}
+
+TEST(ProjectionRandom, SafeSetThatIsASinglePointIsAcceptedAndFound) {
+  // w_1^T q + c_1 <= 0, w_2^T q + c_2 <= 0 and -(w_1 + w_2)^T q - (c_1 + c_2) <= 0 through one
+  // point q0 of R^2: S = {q0}. The third row is the reversed sum of the first two, so at q0
+  // its value is pure rounding of that combination: neither the constructor nor the solver
+  // may call the set empty.
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Vector2d q0(uniform(rng, -2.0, 2.0), uniform(rng, -2.0, 2.0));
+    // w_1 and w_2 nearly antiparallel: the third normal -(w_1 + w_2) is ~1e6 times shorter
+    // than they are, so rounding in its value at q0 exceeds its own relative tolerance.
+    const double spread = std::exp(uniform(rng, 0.0, 14.0));  // up to ~1e6
+    const Eigen::Vector2d w1(spread, uniform(rng, 0.5, 2.0));
+    const Eigen::Vector2d w2(-spread * (1.0 + uniform(rng, -1e-6, 1e-6)), uniform(rng, 0.5, 2.0));
+    const double c1 = -w1.dot(q0), c2 = -w2.dot(q0);
+    std::vector<LinearConstraint> constraints = {
+        {w1, c1, 0.0}, {w2, c2, 0.0}, {-(w1 + w2), -(c1 + c2), 0.0}};
+    std::unique_ptr<ReferenceShaper> shaper;
+    ASSERT_NO_THROW(shaper = std::make_unique<ReferenceShaper>(LinearConstraintSet(2, constraints)))
+        << "trial " << trial;
+    Vector qr(2);
+    for (int sample = 0; sample < 5; ++sample) {
+      const Eigen::Vector2d qd(uniform(rng, -5.0, 5.0), uniform(rng, -5.0, 5.0));
+      ASSERT_EQ(shaper->project(qd, qr), Status::kOk) << "trial " << trial;
+      EXPECT_LE((qr - q0).norm(), 1e-9 * (1.0 + spread)) << "trial " << trial;
+    }
+  }
+}
+
+TEST(ProjectionRandom, NearlyParallelConstraintsStillSatisfyKkt) {
+  // Rows that are perturbed copies of earlier rows (relative angle 1e-6..1e-4) make the
+  // working set ill-conditioned (multipliers up to ~1e6); without the final refinement the
+  // rounding of many steps leaves q_r visibly off the projection.
+  std::mt19937 rng(5150);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  double worst_stationarity = 0.0;
+  for (int problem_index = 0; problem_index < 300; ++problem_index) {
+    const int n = 3 + problem_index % 6;
+    const int r = n + 2 + problem_index % 9;
+    RandomProblem problem = makeProblem(rng, n, r);
+    // Replace every third row by a near-copy of an earlier row through the same point q0.
+    for (int i = 2; i < r; i += 3) {
+      const int k = std::uniform_int_distribution<int>(0, i - 1)(rng);
+      LinearConstraint& c = problem.constraints[i];
+      c.w = problem.constraints[k].w;
+      const double angle = std::exp(uniform(rng, std::log(1e-6), std::log(1e-4)));
+      for (int j = 0; j < n; ++j) c.w(j) += angle * c.w.norm() * normal(rng);
+      c.b = -c.w.dot(problem.feasible_point) - c.tolerance;
+    }
+    const LinearConstraintSet set(n, problem.constraints);
+    ReferenceShaper shaper(set);
+    const Matrix& W = set.normals();
+    const Vector& c = set.tightenedOffsets();
+    for (int sample = 0; sample < 10; ++sample) {
+      Vector qd(n);
+      for (int j = 0; j < n; ++j) qd(j) = problem.feasible_point(j) + 3.0 * normal(rng);
+      Vector qr(n);
+      ASSERT_EQ(shaper.project(qd, qr), Status::kOk);
+      const Vector s = W * qr + c;
+      Vector residual = qd - qr;
+      double multiplier_scale = 0.0;
+      for (int i = 0; i < r; ++i) {
+        const double lambda = shaper.multiplier(i);
+        EXPECT_LE(s(i), 1e-9);
+        EXPECT_GE(lambda, 0.0);
+        EXPECT_LE(std::abs(lambda * s(i)), 1e-9 * (1.0 + lambda * W.row(i).norm()));
+        residual -= lambda * W.row(i).transpose();
+        multiplier_scale += lambda * W.row(i).norm();
+      }
+      // Stationarity relative to the size of the terms that cancel in sum_i lambda_i w_i.
+      const double stationarity = residual.norm() / (1.0 + qd.norm() + multiplier_scale);
+      worst_stationarity = std::max(worst_stationarity, stationarity);
+      EXPECT_LE(stationarity, 1e-12) << "problem " << problem_index;
+    }
+  }
+  std::printf("[ info ] nearly parallel rows: worst relative stationarity %.3g\n",
+              worst_stationarity);
 }
 
 TEST(ProjectionRandom, InfeasibilityCertificateIsAFarkasCertificate) {

@@ -8,7 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <ostream>
 #include <vector>
+
+namespace safetwist {
+// Readable Status values in gtest failure messages.
+inline void PrintTo(Status status, std::ostream* os) { *os << toString(status); }
+}  // namespace safetwist
 
 namespace safetwist::safety {
 namespace {
@@ -367,7 +373,9 @@ TEST(ReferenceShaperDerivatives, ReferenceIsContinuousWhenTheActiveSetChanges) {
     const DesiredSample s = sineTrajectory(t, amplitude, frequency, phase);
     ASSERT_EQ(shaper.shape(s.q, s.q_dot, s.q_ddot, qr, qr_dot, qr_ddot), Status::kOk);
     // The projection is 1-Lipschitz: |q_r(t+dt) - q_r(t)| <= |q_d(t+dt) - q_d(t)| <= dt max|q_d'|.
-    if (!first) EXPECT_LE((qr - previous).norm(), dt * 4.0);
+    if (!first) {
+      EXPECT_LE((qr - previous).norm(), dt * 4.0);
+    }
     previous = qr;
     first = false;
   }

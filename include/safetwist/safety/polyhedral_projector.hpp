@@ -30,9 +30,11 @@
 /// what makes dependent constraints work without ever forming a singular (N^T N)^-1. If
 /// also no r_j > 0, no t makes p feasible: the set is empty, and w_p = N r with r <= 0 is a
 /// Farkas certificate that names the conflicting constraints (see conflictingConstraints()),
-/// unless s_p is within the rounding of the certificate's combination sum_j (-r_j) s_j + s_p
-/// (p touches the current face from outside, e.g. a zero-width slab or a combination row
-/// through a corner): then p counts as satisfied for this solve.
+/// unless (a) s_p is within the rounding of the certificate's combination s_p + sum_j (-r_j)
+/// s_j (p touches the current face from outside, e.g. a zero-width slab or a combination row
+/// through a corner): then p counts as satisfied for this solve; or (b) the certificate's
+/// constant part c_p + sum_j (-r_j) c_j is not positive, so that s_p > 0 comes from the tiny
+/// residual z (nearly parallel normals): then the ordinary full step is taken.
 /// The working-set normals stay linearly independent, so |A| <= n. In exact arithmetic the
 /// dual objective increases strictly at each step, so the method terminates; the iteration
 /// count is still bounded by maxIterations() for real-time use.
@@ -169,8 +171,11 @@ class PolyhedralProjector {
   // s_i(q) = w_i^T q + c_i, and its rounding scale |w_i|^T|q| + |c_i|.
   double constraintValue(int i, const Vector& q) const noexcept;
   double constraintScale(int i, const Vector& q) const noexcept;
-  // True if s_p(q) > 0 is within the rounding of s_p + sum_j (-r_j) s_j (p dependent on A).
-  bool isRoundingOfCombination(int p) const noexcept;
+  // For p dependent on A with no blocking constraint: is s_p(q) > 0 rounding of the
+  // combination s_p + sum_j (-r_j) s_j, a valid certificate (its constant part > 0), or due
+  // to the residual z^T q of nearly parallel normals?
+  enum class CombinationTest { kRounding, kCertificate, kResidual };
+  CombinationTest testCombination(int p) const noexcept;
   // Re-projects q_t onto the affine hull of the working set (see the .cpp); false if that
   // point is rejected (negative multiplier, or the working set would not stay tight).
   bool refine() noexcept;

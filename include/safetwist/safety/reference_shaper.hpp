@@ -24,6 +24,13 @@
 ///
 /// q_r is continuous in q_d; q_r' and q_r'' jump when A changes (method.md section 5).
 ///
+/// Tolerances and limits (PolyhedralProjector): violated means s_i > 1e-12 (|w_i|^T|q| +
+/// |b_i + delta_i|); tight means s_i >= -1e-10 times the same scale; normals within a relative
+/// 1e-9 of the span of others are treated as dependent. Feasibility of the returned q_r is
+/// to rounding (s_i <= ~1e-12 relative). Sets whose normals are parallel to within that
+/// 1e-9 and whose faces meet at such a sliver are at the limit of double precision: there the
+/// solver may report kInfeasible (q_r then violates one constraint by about 1e-8 relative).
+///
 /// The held reference: the last q_r of a call that returned kOk (initially the point of S
 /// nearest to the origin, i.e. the origin itself when it is in S). When no valid reference
 /// can be computed (non-finite input or output) the outputs are set to the held reference
