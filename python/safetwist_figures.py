@@ -81,6 +81,22 @@ def shade(ax, t, mask, label=None):
         ax.axvspan(t[s], t[e], color="0.85", zorder=0, label=label if k == 0 else None)
 
 
+def per_joint_figure(t, values, name, unit, color, width, title, path):
+    """One subplot per joint of values (ticks x n) against t."""
+    n = values.shape[1]
+    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.0 * n + 0.6), squeeze=False)
+    for i in range(n):
+        ax = axes[i, 0]
+        ax.plot(t, values[:, i], color, lw=width)
+        ax.set_ylabel(f"{name}{i + 1} [{unit}]")
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def main(argv):
     if len(argv) != 4:
         print(__doc__, file=sys.stderr)
@@ -165,33 +181,14 @@ def main(argv):
     fig.savefig(os.path.join(out_dir, "fig3_gamma.png"), dpi=120)
     plt.close(fig)
 
-    # Fig. 4: tracking error.
-    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.0 * n + 0.6), squeeze=False)
-    for i in range(n):
-        ax = axes[i, 0]
-        ax.plot(t, e[:, i], "C2", lw=1.0)
-        ax.set_ylabel(f"e{i + 1} [rad]")
-        ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("t [s]")
-    fig.suptitle(f"Fig. 4: tracking error e = q - q_r — {title}\n"
-                 f"rms (t >= {summary['settle_time']:g} s) = "
-                 f"{summary['rms_tracking_error']:.3g} rad", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "fig4_tracking_error.png"), dpi=120)
-    plt.close(fig)
-
-    # Fig. 5: torque.
-    fig, axes = plt.subplots(n, 1, sharex=True, figsize=(8, 2.0 * n + 0.6), squeeze=False)
-    for i in range(n):
-        ax = axes[i, 0]
-        ax.plot(t, tau[:, i], "C4", lw=0.8)
-        ax.set_ylabel(f"tau{i + 1} [N m]")
-        ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("t [s]")
-    fig.suptitle(f"Torque — {title}", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "fig5_torque.png"), dpi=120)
-    plt.close(fig)
+    # Fig. 4: tracking error; Fig. 5: torque.
+    per_joint_figure(t, e, "e", "rad", "C2", 1.0,
+                     f"Fig. 4: tracking error e = q - q_r — {title}\n"
+                     f"rms (t >= {summary['settle_time']:g} s) = "
+                     f"{summary['rms_tracking_error']:.3g} rad",
+                     os.path.join(out_dir, "fig4_tracking_error.png"))
+    per_joint_figure(t, tau, "tau", "N m", "C4", 0.8, f"Torque — {title}",
+                     os.path.join(out_dir, "fig5_torque.png"))
     return 0
 
 

@@ -9,11 +9,6 @@
 namespace safetwist::model {
 namespace {
 
-std::string describe(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 // Throws unless bias_model is non-null; returns its dof for the base constructor.
 int checkedDof(const std::unique_ptr<DynamicsModel>& bias_model) {
@@ -38,7 +33,7 @@ Matrix checkedMass(const Matrix& mass, int n) {
   // Relative 1e-12 admits matrices symmetric up to rounding (e.g. M(q0) of another model).
   if (asymmetry > 1e-12 * scale) {
     throw ConfigError("constant_inertia.mass: expected a symmetric matrix, got max |M - M^T| = " +
-                      describe(asymmetry) + " (max |M| = " + describe(scale) + ")");
+                      formatNumber(asymmetry) + " (max |M| = " + formatNumber(scale) + ")");
   }
   Matrix symmetric = 0.5 * (mass + mass.transpose());
   Eigen::LLT<Matrix> factor(symmetric);
@@ -92,10 +87,7 @@ std::unique_ptr<DynamicsModel> ConstantInertiaModel::clone() const {
 }
 
 ConstantInertiaModel ConstantInertiaModel::withScaledMassMatrix(double k) const {
-  if (!std::isfinite(k) || k <= 0.0) {
-    throw ConfigError("constant_inertia.withScaledMassMatrix: expected a finite factor > 0, got " +
-                      describe(k));
-  }
+  requirePositiveFactor("constant_inertia.withScaledMassMatrix", k);
   return ConstantInertiaModel(k * mass_, bias_model_->clone());
 }
 

@@ -11,11 +11,6 @@
 namespace safetwist::model {
 namespace {
 
-std::string describe(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 }  // namespace
 
@@ -31,13 +26,13 @@ Planar3rLumped::Planar3rLumped(const std::array<double, 6>& theta,
     if (!std::isfinite(theta[i]) || (must_be_positive && theta[i] <= 0.0)) {
       throw ConfigError("planar3r_lumped.theta[" + std::to_string(i) + "] (th" +
                         std::to_string(i + 1) + "): expected a finite value" +
-                        (must_be_positive ? " > 0" : "") + ", got " + describe(theta[i]));
+                        (must_be_positive ? " > 0" : "") + ", got " + formatNumber(theta[i]));
     }
   }
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(viscous_friction[i]) || viscous_friction[i] < 0.0) {
       throw ConfigError("planar3r_lumped.viscous_friction[" + std::to_string(i) +
-                        "]: expected a finite value >= 0, got " + describe(viscous_friction[i]));
+                        "]: expected a finite value >= 0, got " + formatNumber(viscous_friction[i]));
     }
   }
   // M depends on q2, q3 only; check positive definiteness on a 5-degree grid.
@@ -53,7 +48,7 @@ Planar3rLumped::Planar3rLumped(const std::array<double, 6>& theta,
         throw ConfigError(
             "planar3r_lumped.theta: the mass matrix is not positive definite at "
             "q2 = " +
-            describe(q2) + ", q3 = " + describe(q3) +
+            formatNumber(q2) + ", q3 = " + formatNumber(q3) +
             " rad; theta does not describe a physical arm");
       }
     }
@@ -158,10 +153,7 @@ std::unique_ptr<DynamicsModel> Planar3rLumped::clone() const {
 }
 
 Planar3rLumped Planar3rLumped::withScaledInertia(double k) const {
-  if (!std::isfinite(k) || k <= 0.0) {
-    throw ConfigError("planar3r_lumped.withScaledInertia: expected a finite factor > 0, got " +
-                      describe(k));
-  }
+  requirePositiveFactor("planar3r_lumped.withScaledInertia", k);
   std::array<double, 6> scaled = theta_;
   for (double& th : scaled) th *= k;
   return Planar3rLumped(scaled, viscous_friction_);
@@ -198,7 +190,7 @@ PlanarArmParameters planarArmFromLumped(const std::array<double, 6>& theta,
                                         const LumpedToPhysicalChoices& choices) {
   const auto require = [](bool ok, const std::string& what, double value, const std::string& hint) {
     if (!ok) {
-      throw ConfigError("planarArmFromLumped: " + what + ", got " + describe(value) + hint);
+      throw ConfigError("planarArmFromLumped: " + what + ", got " + formatNumber(value) + hint);
     }
   };
   for (int i = 0; i < 6; ++i) {

@@ -17,11 +17,6 @@ inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) noexcept
 // e rotated by +90 degrees: d/dphi (cos phi, sin phi) = (-sin phi, cos phi).
 inline Eigen::Vector2d perpendicular(const Eigen::Vector2d& e) noexcept { return {-e.y(), e.x()}; }
 
-std::string describe(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 void checkLinkVector(const std::string& what, const Vector& values, long n) {
   if (values.size() != n) {
@@ -43,7 +38,7 @@ void checkEntries(const std::string& what, const Vector& values, Sign sign) {
                              : sign == Sign::kNonNegative ? "a finite value >= 0"
                                                           : "a finite value";
       throw ConfigError("planar_arm." + what + "[" + std::to_string(i) + "]: expected " + expected +
-                        ", got " + describe(x));
+                        ", got " + formatNumber(x));
     }
   }
 }
@@ -65,7 +60,7 @@ PlanarArmParameters validated(const PlanarArmParameters& p) {
   checkEntries("inertias", p.inertias, Sign::kPositive);
   if (!p.gravity.allFinite()) {
     throw ConfigError("planar_arm.gravity: expected 2 finite values, got (" +
-                      describe(p.gravity.x()) + ", " + describe(p.gravity.y()) + ")");
+                      formatNumber(p.gravity.x()) + ", " + formatNumber(p.gravity.y()) + ")");
   }
   PlanarArmParameters out = p;
   if (out.viscous_friction.size() == 0) out.viscous_friction = Vector::Zero(n);
@@ -222,10 +217,7 @@ Eigen::Vector2d PlanarArm::endEffectorPosition(ConstVectorRef q) const noexcept 
 }
 
 PlanarArm PlanarArm::withScaledInertia(double k) const {
-  if (!std::isfinite(k) || k <= 0.0) {
-    throw ConfigError("planar_arm.withScaledInertia: expected a finite factor > 0, got " +
-                      describe(k));
-  }
+  requirePositiveFactor("planar_arm.withScaledInertia", k);
   PlanarArmParameters scaled = parameters_;
   scaled.masses *= k;
   scaled.inertias *= k;

@@ -121,13 +121,13 @@ class MapReader {
   }
   double positive(const std::string& name) {
     const double v = number(name);
-    if (!(v > 0.0)) context_.fail(node_[name], key(name), "expected a number > 0, got " + num(v));
+    if (!(v > 0.0)) context_.fail(node_[name], key(name), "expected a number > 0, got " + formatNumber(v));
     return v;
   }
   double nonNegative(const std::string& name, double fallback) {
     const double v = number(name, fallback);
     if (!(v >= 0.0)) {
-      context_.fail(node_[name], key(name), "expected a number >= 0, got " + num(v));
+      context_.fail(node_[name], key(name), "expected a number >= 0, got " + formatNumber(v));
     }
     return v;
   }
@@ -135,7 +135,7 @@ class MapReader {
     if (!has(name)) return fallback;
     const double v = toNumber(node_[name], key(name));
     if (v != std::floor(v)) {
-      context_.fail(node_[name], key(name), "expected a whole number, got " + num(v));
+      context_.fail(node_[name], key(name), "expected a whole number, got " + formatNumber(v));
     }
     return static_cast<long>(v);
   }
@@ -252,11 +252,6 @@ class MapReader {
     }
     return best.empty() ? "" : "did you mean '" + best + "'?";
   }
-  static std::string num(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  }
 
  private:
   const Context& context_;
@@ -344,12 +339,12 @@ BuiltModel buildControllerModel(const Context& ctx, const YAML::Node& node,
       const double k = in.number("inertia_scale", 1.0);
       if (!(k > 0.0)) {
         ctx.fail(node["inertia_scale"], "controller_model.inertia_scale",
-                 "expected a number > 0, got " + MapReader::num(k));
+                 "expected a number > 0, got " + formatNumber(k));
       }
       in.finish();
       if (k == 1.0) return {robot.clone(), "same as robot"};
       BuiltModel scaled = scaledCopy(robot, k);
-      scaled.description = "robot with masses and inertias scaled by " + MapReader::num(k);
+      scaled.description = "robot with masses and inertias scaled by " + formatNumber(k);
       return scaled;
     }
     if (type == "constant_inertia") {
@@ -612,7 +607,7 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
       if (phi[i] > 0.0) {
         ctx.fail(root["initial_state"], "initial_state.q",
                  "violates constraint " + std::to_string(i + 1) + " (w^T q + b = " +
-                     MapReader::num(phi[i]) + " > 0)",
+                     formatNumber(phi[i]) + " > 0)",
                  "start inside the constraint set");
       }
     }

@@ -17,4 +17,11 @@ class ConfigError : public std::invalid_argument {
 /// Throws ConfigError("<what>: expected <expected> values, got <got>") unless got == expected.
 void checkSize(const std::string& what, long got, long expected);
 
+/// A number as it reads in messages (stream formatting: "0.25", "1e-09", "nan").
+std::string formatNumber(double value);
+
+/// Throws ConfigError("<what>: expected a finite factor > 0, got <k>") unless k is finite
+/// and positive.
+void requirePositiveFactor(const std::string& what, double k);
+
 }  // namespace safetwist
