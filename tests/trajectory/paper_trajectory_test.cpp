@@ -7,6 +7,7 @@
 #include <random>
 
 #include "safetwist/common/error.hpp"
+#include "support/trajectory_sample.hpp"
 
 namespace safetwist::trajectory {
 namespace {
@@ -16,15 +17,8 @@ constexpr double kOmega = kPi / 8.0;  // paper: omega = pi/8, half period 8 s
 
 Vector paperAmplitude() { return (Vector(3) << 1.5, 0.6, 0.9).finished(); }
 
-struct Sample {
-  Vector q, v, a;
-};
-
-Sample sampleAt(const Trajectory& trajectory, double t) {
-  Sample s{Vector(trajectory.dof()), Vector(trajectory.dof()), Vector(trajectory.dof())};
-  trajectory.sample(t, s.q, s.v, s.a);
-  return s;
-}
+using safetwist::testing::Sample;
+using safetwist::testing::sampleAt;
 
 void expectVectorNear(const Vector& actual, const Vector& expected, double tolerance,
                       const char* what, double t) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "safetwist/common/error.hpp"
+#include "support/trajectory_sample.hpp"
 
 namespace safetwist::trajectory {
 namespace {
@@ -19,15 +20,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 using Interpolation = TabulatedTrajectory::Interpolation;
 
-struct Sample {
-  Vector q, v, a;
-};
-
-Sample sampleAt(const Trajectory& trajectory, double t) {
-  Sample s{Vector(trajectory.dof()), Vector(trajectory.dof()), Vector(trajectory.dof())};
-  trajectory.sample(t, s.q, s.v, s.a);
-  return s;
-}
+using safetwist::testing::Sample;
+using safetwist::testing::sampleAt;
 
 // K strictly increasing, non-uniform times in [begin, end] (fixed seed).
 Vector randomTimes(int count, double begin, double end, unsigned seed) {
