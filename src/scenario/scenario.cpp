@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -440,8 +440,11 @@ void readController(const Context& ctx, const YAML::Node& node, int n, Scenario&
   in.finish();
 }
 
-void readConstraints(const Context& ctx, const YAML::Node& node, int n, Scenario& s) {
-  if (!node.IsDefined() || node.IsNull()) return;
+/// Reads `constraints` into s.constraints and returns the validated set (none if absent).
+std::optional<safety::LinearConstraintSet> readConstraints(const Context& ctx,
+                                                           const YAML::Node& node, int n,
+                                                           Scenario& s) {
+  if (!node.IsDefined() || node.IsNull()) return std::nullopt;
   if (!node.IsSequence()) {
     ctx.fail(node, "constraints", "expected a list of {w, b, tolerance}, got " + describe(node));
   }
@@ -455,7 +458,7 @@ void readConstraints(const Context& ctx, const YAML::Node& node, int n, Scenario
     s.constraints.push_back(std::move(c));
   }
   try {
-    safety::LinearConstraintSet check(n, s.constraints);
+    return safety::LinearConstraintSet(n, s.constraints);
   } catch (const ConfigError& e) {
     ctx.fail(node, "constraints", e.what());
   }
@@ -582,7 +585,8 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
     ctx.fail(root["controller"], "controller", e.what());
   }
 
-  readConstraints(ctx, top.optional("constraints"), n, s);
+  const std::optional<safety::LinearConstraintSet> constraint_set =
+      readConstraints(ctx, top.optional("constraints"), n, s);
   s.safety = SafetyMethod::kNone;
   if (top.has("safety")) {
     MapReader safety(ctx, top.optional("safety"), "safety");
@@ -599,8 +603,8 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   top.finish();
 
   // The initial state must lie in the hard set: the promise is phi(q(t)) <= 0 for all t.
-  if (!s.constraints.empty()) {
-    safety::LinearConstraintSet set(n, s.constraints);
+  if (constraint_set) {
+    const safety::LinearConstraintSet& set = *constraint_set;
     Vector phi(set.size());
     set.hardValues(s.settings.q0, phi);
     for (int i = 0; i < set.size(); ++i) {

@@ -34,10 +34,10 @@ void fft(std::vector<std::complex<double>>& x) {
   }
 }
 
-/// Share of the signal's power (mean removed) at frequencies above `cutoff` [Hz], from the
-/// periodogram of the zero-padded signal sampled every `period` seconds.
-double highFrequencyShare(const std::vector<double>& signal, double period, double cutoff,
-                          double& total_power, double& high_power) {
+/// Adds the signal's power (mean removed) to total_power, and the part above `cutoff` [Hz]
+/// to high_power, from the periodogram of the zero-padded signal sampled every `period` s.
+void accumulateSpectralPower(const std::vector<double>& signal, double period, double cutoff,
+                             double& total_power, double& high_power) {
   std::size_t size = 1;
   while (size < signal.size()) size <<= 1;
   double mean = 0.0;
@@ -52,7 +52,6 @@ double highFrequencyShare(const std::vector<double>& signal, double period, doub
     total_power += p;
     if (static_cast<double>(k) * df > cutoff) high_power += p;
   }
-  return total_power > 0.0 ? high_power / total_power : 0.0;
 }
 
 }  // namespace
@@ -130,7 +129,7 @@ Metrics computeMetrics(const SimulationLog& log, const safety::LinearConstraintS
     for (int j = 0; j < n; ++j) {
       std::vector<double> signal(static_cast<std::size_t>(rows));
       for (long k = 0; k < rows; ++k) signal[static_cast<std::size_t>(k)] = log.at(k, log.tau() + j);
-      highFrequencyShare(signal, control_period, high_frequency_cutoff, total, high);
+      accumulateSpectralPower(signal, control_period, high_frequency_cutoff, total, high);
     }
     m.torque_high_frequency_share = total > 0.0 ? high / total : 0.0;
   }

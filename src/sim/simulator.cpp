@@ -1,5 +1,6 @@
 #include "safetwist/sim/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -21,14 +22,15 @@ SimulationLog::SimulationLog(int dof, int constraints, long rows)
   data_.resize(rows, static_cast<Eigen::Index>(columns_.size()));
 }
 
-Eigen::Ref<const Vector> SimulationLog::rowBlock(long row, int offset, int size) const {
-  return data_.row(row).segment(offset, size).transpose();
+double* SimulationLog::appendRow() noexcept {
+  if (rows_used_ >= data_.rows()) return nullptr;
+  return data_.row(rows_used_++).data();
 }
 
 bool SimulationLog::append(const double* values) noexcept {
-  if (rows_used_ >= data_.rows()) return false;
-  for (Eigen::Index j = 0; j < data_.cols(); ++j) data_(rows_used_, j) = values[j];
-  ++rows_used_;
+  double* row = appendRow();
+  if (!row) return false;
+  std::copy(values, values + data_.cols(), row);
   return true;
 }
 
@@ -107,7 +109,6 @@ Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
   rk_q_ = rk_v_ = k1q_ = k1v_ = k2q_ = k2v_ = k3q_ = k3v_ = k4q_ = k4v_ = total_torque_ =
       Vector::Zero(n_);
   phi_ = Vector::Zero(r);
-  row_.assign(log_.columns().size(), 0.0);
 }
 
 Status Simulator::derivative(double t, ConstVectorRef q, ConstVectorRef q_dot,
@@ -176,26 +177,23 @@ Status Simulator::step() noexcept {
   // 3. controller gives tau
   const Status control_status = controller_->step(
       control::TrackingInput{q_, q_dot_, qr_, qr_dot_, qr_ddot_}, dt_, tau_);
-  if (control_status != Status::kOk) status = control_status;
 
-  // 4. log the tick
+  // 4. log the tick, straight into its preallocated row (layout: SimulationLog's offsets)
   constraints_.hardValues(q_, phi_);
-  double* row = row_.data();
-  *row++ = t;
-  auto put = [&row](const Vector& v) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) *row++ = v[i];
-  };
-  put(q_);
-  put(q_dot_);
-  put(qd_);
-  put(qr_);
-  put(qr_dot_);
-  put(controller_->trackingError());
-  put(controller_->slidingVariable());
-  put(controller_->gammaUsed());
-  put(tau_);
-  put(phi_);
-  log_.append(row_.data());
+  if (double* row = log_.appendRow()) {
+    auto put = [row](int offset, const Vector& v) { std::copy(v.begin(), v.end(), row + offset); };
+    row[log_.time()] = t;
+    put(log_.q(), q_);
+    put(log_.qDot(), q_dot_);
+    put(log_.qd(), qd_);
+    put(log_.qr(), qr_);
+    put(log_.qrDot(), qr_dot_);
+    put(log_.error(), controller_->trackingError());
+    put(log_.sigma(), controller_->slidingVariable());
+    put(log_.gamma(), controller_->gammaUsed());
+    put(log_.tau(), tau_);
+    put(log_.phi(), phi_);
+  }
 
   // 5. the plant advances one control period (not after the last tick)
   ++k_;

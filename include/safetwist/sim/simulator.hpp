@@ -66,9 +66,11 @@ class SimulationLog {
   int phi() const noexcept { return 1 + 9 * dof_; }
 
   double at(long row, int column) const noexcept { return data_(row, column); }
-  Eigen::Ref<const Vector> rowBlock(long row, int offset, int size) const;
 
-  /// Appends a row; returns false (and writes nothing) when the log is full.
+  /// Claims the next row and returns it (columns().size() entries, to be filled by the
+  /// caller), or nullptr when the log is full. Real-time safe.
+  double* appendRow() noexcept;
+  /// Appends a copy of `values` (columns().size() entries); false when the log is full.
   bool append(const double* values) noexcept;
   /// Writes a CSV with a header line; throws std::runtime_error on I/O failure.
   void writeCsv(const std::string& path) const;
@@ -136,7 +138,6 @@ class Simulator {
   // State and per-tick workspace, all sized at construction.
   Vector q_, q_dot_, qd_, qd_dot_, qd_ddot_, qr_, qr_dot_, qr_ddot_, tau_, tau_d_, phi_;
   Vector rk_q_, rk_v_, k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, total_torque_;
-  std::vector<double> row_;
 };
 
 }  // namespace safetwist::sim
