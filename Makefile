@@ -33,7 +33,7 @@ build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 demo: build
-	$(BUILD_DIR)/bin/safetwist run scenarios/paper.yaml --out out/paper
+	$(BUILD_DIR)/bin/safetwist run scenarios/paper.yaml --out out/paper --force
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)

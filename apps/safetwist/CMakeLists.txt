@@ -1,6 +1,6 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   find_package(CLI11 REQUIRED)
-  add_executable(safetwist_cli main.cpp)
+  add_executable(safetwist_cli main.cpp output_directory.cpp)
   set_target_properties(safetwist_cli PROPERTIES OUTPUT_NAME safetwist
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   target_link_libraries(safetwist_cli PRIVATE safetwist::safetwist CLI11::CLI11)

@@ -10,8 +10,12 @@
 //                    [--high B] [--steps K] [--set KEY=VALUE]...
 //   safetwist check SCENARIO.yaml [--set KEY=VALUE]...
 //
-// Exit status: 0 success; 1 the run failed (non-finite state, figures could not be drawn);
-// 2 bad input (a scenario or argument error), in which case nothing is written.
+// Every command that writes takes --force to replace an existing DIR (output_directory.hpp).
+//
+// Exit status: 0 success; 1 the run failed (non-finite state, a write failed, figures could
+// not be drawn): the partial output is then in DIR.failed with the reason in FAILED.txt
+// (figures: DIR is complete but for them); 2 bad input (a scenario or argument error), in
+// which case nothing is written.
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -37,11 +41,13 @@
 #include "safetwist/scenario/sweep.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
+#include "output_directory.hpp"
 
 extern char** environ;
 
 namespace fs = std::filesystem;
 using safetwist::Status;
+using safetwist::cli::OutputDirectory;
 
 namespace {
 
@@ -81,39 +87,13 @@ void writeFile(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error("failed writing " + path.string());
 }
 
-/// Moves the finished temporary directory to DIR. An existing DIR is replaced only if it
-/// is a previous safetwist output (it holds summary.json or comparison.csv) or empty.
-void commitOutput(const fs::path& temporary, const fs::path& out) {
-  if (fs::exists(out)) {
-    const bool ours = fs::exists(out / "summary.json") || fs::exists(out / "comparison.csv");
-    if (!fs::is_directory(out) || (!ours && !fs::is_empty(out))) {
-      throw std::runtime_error(out.string() +
-                               " exists and is not a safetwist output directory; not replacing it");
-    }
-    fs::remove_all(out);
-  }
-  fs::rename(temporary, out);
-}
-
-/// --out must name a directory of its own.
-bool validOutput(const std::string& out_dir, fs::path& out) {
-  out = fs::path(out_dir).lexically_normal();
-  if (out.empty() || out == "." || out == "/") {
-    std::cerr << "safetwist: error: --out: refusing to write into '" << out_dir << "'\n";
-    return false;
-  }
-  return true;
-}
-
-/// The temporary directory beside DIR that becomes DIR when everything is written.
-fs::path temporaryBeside(const fs::path& out) {
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  const fs::path temporary =
-      parent / ("." + out.filename().string() + ".partial-" + std::to_string(getpid()));
-  fs::create_directories(parent);
-  fs::remove_all(temporary);
-  fs::create_directories(temporary);
-  return temporary;
+/// Checks --out (and --force) before anything runs; prints the usage error and returns false
+/// if DIR may not be written.
+bool validOutput(const std::string& out_dir, bool force) {
+  const std::string problem = OutputDirectory::check(out_dir, force);
+  if (problem.empty()) return true;
+  std::cerr << "safetwist: error: " << problem << "\n";
+  return false;
 }
 
 /// Runs a figure script with `args`; on failure, warns that the other outputs (`complete`)
@@ -128,15 +108,20 @@ bool drawFigures(const std::string& script_name, std::vector<std::string> args,
   return false;
 }
 
-/// Removes the temporary directory of a write that failed, and reports why.
-int abandonOutput(const fs::path& temporary, const std::exception& e) {
-  std::error_code ignored;
-  if (!temporary.empty()) fs::remove_all(temporary, ignored);
-  std::cerr << "safetwist: error: " << e.what() << "\n";
+/// A command that could not finish: its partial output moves to DIR.failed, with the reason
+/// in DIR.failed/FAILED.txt, and DIR is left as it was.
+int failOutput(OutputDirectory& output, const std::string& reason) {
+  std::cerr << "safetwist: error: " << reason << "\n";
+  const fs::path kept = output.fail(reason);
+  if (!kept.empty()) {
+    std::cerr << "safetwist: the partial output is in " << kept.string() << "/ (reason in "
+              << OutputDirectory::kReasonFile << "); " << output.path().string()
+              << " was not written\n";
+  }
   return kExitRunFailed;
 }
 
-int commandRun(const std::string& scenario_path, const std::string& out_dir,
+int commandRun(const std::string& scenario_path, const std::string& out_dir, bool force,
                const std::vector<std::string>& overrides, bool figures, bool quiet) {
   // 1. Load and validate everything before anything is written.
   safetwist::scenario::Scenario scenario;
@@ -148,28 +133,32 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir,
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  fs::path out;
-  if (!validOutput(out_dir, out)) return kExitBadInput;
+  if (!validOutput(out_dir, force)) return kExitBadInput;
+  OutputDirectory output(out_dir, force);
 
   // 2. Run.
   const Status status = simulator->run();
   const auto& log = simulator->log();
   const double stopped_at = log.rows() > 0 ? log.at(log.rows() - 1, log.time()) : 0.0;
+  std::string stop_reason;  // empty: the run finished
   if (status != Status::kOk) {
-    std::cerr << "safetwist: the simulation stopped at t = " << stopped_at
-              << " s: " << safetwist::toString(status) << "\n";
+    std::ostringstream reason;
+    reason << "the simulation stopped at t = " << stopped_at
+           << " s: " << safetwist::toString(status);
+    stop_reason = reason.str();
   }
   const safetwist::sim::Metrics metrics = safetwist::sim::computeMetrics(
       log, simulator->constraints(), simulator->controlPeriod());
 
-  // 3. Write into a temporary directory beside DIR, then move it into place.
-  int exit_code = status == Status::kOk ? 0 : kExitRunFailed;
-  fs::path temporary;
+  // 3. Write into a temporary directory beside DIR, then move it into place; a run that
+  // stopped early goes to DIR.failed instead, with the log up to the stop.
+  int exit_code = 0;
   try {
-    temporary = temporaryBeside(out);
+    const fs::path& temporary = output.begin();
     log.writeCsv((temporary / "log.csv").string());
     writeFile(temporary / "summary.json",
               safetwist::scenario::summaryJson(scenario, metrics, status, stopped_at));
+    if (!stop_reason.empty()) return failOutput(output, stop_reason);
     if (figures) {
       fs::create_directories(temporary / "figures");
       if (!drawFigures("safetwist_figures.py",
@@ -179,13 +168,13 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir,
         exit_code = kExitRunFailed;
       }
     }
-    commitOutput(temporary, out);
+    output.commit();
   } catch (const std::exception& e) {
-    return abandonOutput(temporary, e);
+    return failOutput(output, e.what());
   }
   if (!quiet) {
     std::cout << safetwist::scenario::summaryText(scenario, metrics, status)
-              << "  output                 " << out.string() << "/\n";
+              << "  output                 " << output.path().string() << "/\n";
   }
   return exit_code;
 }
@@ -245,14 +234,13 @@ int writeSweep(const fs::path& temporary, const safetwist::scenario::SweepIdenti
 /// `compare --runs N`: every method over the same N runs of a sweep.
 int compareOverSweep(const std::vector<std::pair<safetwist::scenario::ComparisonMethod,
                                                  safetwist::scenario::Scenario>>& prepared,
-                     const safetwist::scenario::Scenario& base, const fs::path& out,
+                     const safetwist::scenario::Scenario& base, OutputDirectory& output,
                      const safetwist::scenario::SweepOptions& options, bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
   std::vector<sc::ComparisonSweepRow> rows;
   int exit_code = 0;
-  fs::path temporary;
   try {
-    temporary = temporaryBeside(out);
+    const fs::path& temporary = output.begin();
     for (const auto& [method, scenario] : prepared) {
       sc::ComparisonSweepRow row{method.name, scenario.controller_type,
                                  sc::toString(scenario.safety), sc::runSweep(scenario, options)};
@@ -267,23 +255,23 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
                          sc::comparisonSweepMarkdown(rows, base, options.seed), figures)) {
       exit_code = kExitRunFailed;
     }
-    commitOutput(temporary, out);
-  } catch (const safetwist::ConfigError& e) {
+    output.commit();
+  } catch (const safetwist::ConfigError& e) {  // a drawn model was invalid: bad input
     std::error_code ignored;
-    if (!temporary.empty()) fs::remove_all(temporary, ignored);
+    fs::remove_all(output.temporary(), ignored);
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
-    return abandonOutput(temporary, e);
+    return failOutput(output, e.what());
   }
   if (!quiet) {
     std::cout << sc::comparisonSweepMarkdown(rows, base, options.seed) << "  output: "
-              << out.string() << "/\n";
+              << output.path().string() << "/\n";
   }
   return exit_code;
 }
 
-int commandCompare(const std::string& scenario_path, const std::string& out_dir,
+int commandCompare(const std::string& scenario_path, const std::string& out_dir, bool force,
                    const std::string& method_list, const std::vector<std::string>& overrides,
                    bool logs, bool figures, bool quiet, const safetwist::scenario::SweepOptions& sweep) {
   namespace sc = safetwist::scenario;
@@ -314,20 +302,19 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  fs::path out;
-  if (!validOutput(out_dir, out)) return kExitBadInput;
+  if (!validOutput(out_dir, force)) return kExitBadInput;
+  OutputDirectory output(out_dir, force);
   if (sweep.runs < 1 || sweep.jobs < 1) {
     std::cerr << "safetwist: error: --runs and --jobs: expected whole numbers >= 1\n";
     return kExitBadInput;
   }
-  if (sweep.runs > 1) return compareOverSweep(prepared, base, out, sweep, figures, quiet);
+  if (sweep.runs > 1) return compareOverSweep(prepared, base, output, sweep, figures, quiet);
 
   // 2. Run each method, writing its outputs into the temporary directory as it finishes.
   std::vector<sc::ComparisonRow> rows;
   int exit_code = 0;
-  fs::path temporary;
   try {
-    temporary = temporaryBeside(out);
+    const fs::path& temporary = output.begin();
     for (auto& [method, scenario] : prepared) {
       auto simulator = scenario.makeSimulator();
       const Status status = simulator->run();
@@ -363,11 +350,14 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
                          figures)) {
       exit_code = kExitRunFailed;
     }
-    commitOutput(temporary, out);
+    output.commit();
   } catch (const std::exception& e) {
-    return abandonOutput(temporary, e);
+    return failOutput(output, e.what());
   }
-  if (!quiet) std::cout << sc::comparisonMarkdown(rows, base) << "  output: " << out.string() << "/\n";
+  if (!quiet) {
+    std::cout << sc::comparisonMarkdown(rows, base) << "  output: " << output.path().string()
+              << "/\n";
+  }
   return exit_code;
 }
 
@@ -414,7 +404,7 @@ bool parseShard(const std::string& text, int& index, int& count) {
   }
 }
 
-int commandSweep(const std::string& scenario_path, const std::string& out_dir,
+int commandSweep(const std::string& scenario_path, const std::string& out_dir, bool force,
                  const std::vector<std::string>& overrides, long runs, std::uint64_t seed,
                  int jobs, const std::string& shard, bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
@@ -426,8 +416,8 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir,
     std::cerr << "safetwist: error: --shard: expected K/M (e.g. 3/8), got '" << shard << "'\n";
     return kExitBadInput;
   }
-  fs::path out;
-  if (!validOutput(out_dir, out)) return kExitBadInput;
+  if (!validOutput(out_dir, force)) return kExitBadInput;
+  OutputDirectory output(out_dir, force);
   sc::Scenario scenario;
   try {
     scenario = sc::loadScenario(scenario_path, overrides);
@@ -451,30 +441,29 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir,
     return kExitBadInput;
   }
   const sc::SweepIdentity id{scenario.name, runs, seed, options.shard_index, options.shard_count};
-  fs::path temporary;
   int exit_code = 0;
   try {
-    temporary = temporaryBeside(out);
-    exit_code = writeSweep(temporary, id, sc::runsCsv(results), figures);
-    commitOutput(temporary, out);
+    exit_code = writeSweep(output.begin(), id, sc::runsCsv(results), figures);
+    output.commit();
   } catch (const std::exception& e) {
-    return abandonOutput(temporary, e);
+    return failOutput(output, e.what());
   }
   if (!quiet) {
     long held = 0;
     for (const auto& r : results) held += r.metrics.max_constraint_value <= 0.0;
     std::cout << "sweep " << scenario.name << ": " << results.size() << " runs (shard "
               << options.shard_index << "/" << options.shard_count << " of " << runs
-              << "), hard constraints held in " << held << "\n  output " << out.string() << "/\n";
+              << "), hard constraints held in " << held << "\n  output "
+              << output.path().string() << "/\n";
   }
   return exit_code;
 }
 
 int commandMerge(const std::vector<std::string>& inputs, const std::string& out_dir,
-                 bool figures, bool quiet) {
+                 bool force, bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
-  fs::path out;
-  if (!validOutput(out_dir, out)) return kExitBadInput;
+  if (!validOutput(out_dir, force)) return kExitBadInput;
+  OutputDirectory output(out_dir, force);
   sc::SweepIdentity merged;
   sc::RunsTable table;
   try {
@@ -489,28 +478,26 @@ int commandMerge(const std::vector<std::string>& inputs, const std::string& out_
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  fs::path temporary;
   int exit_code = 0;
   try {
-    temporary = temporaryBeside(out);
-    exit_code = writeSweep(temporary, merged, table.text(), figures);
-    commitOutput(temporary, out);
+    exit_code = writeSweep(output.begin(), merged, table.text(), figures);
+    output.commit();
   } catch (const std::exception& e) {
-    return abandonOutput(temporary, e);
+    return failOutput(output, e.what());
   }
   if (!quiet) {
     std::cout << "merged " << inputs.size() << " shards: " << table.rows.size() << " runs\n"
-              << "  output " << out.string() << "/\n";
+              << "  output " << output.path().string() << "/\n";
   }
   return exit_code;
 }
 
-int commandMargin(const std::string& scenario_path, const std::string& out_dir,
+int commandMargin(const std::string& scenario_path, const std::string& out_dir, bool force,
                   const std::vector<std::string>& overrides,
                   const safetwist::scenario::MarginOptions& options, bool quiet) {
   namespace sc = safetwist::scenario;
-  fs::path out;
-  if (!validOutput(out_dir, out)) return kExitBadInput;
+  if (!validOutput(out_dir, force)) return kExitBadInput;
+  OutputDirectory output(out_dir, force);
   sc::Scenario scenario;
   sc::MarginResult result;
   try {
@@ -520,9 +507,8 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir,
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  fs::path temporary;
   try {
-    temporary = temporaryBeside(out);
+    const fs::path& temporary = output.begin();
     writeFile(temporary / "margin.csv", sc::marginCsv(result));
     writeFile(temporary / "summary.json", sc::marginSummaryJson(scenario, options, result));
     for (std::size_t k = 0; k < result.steps.size(); ++k) {
@@ -532,9 +518,9 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir,
       fs::create_directories(dir);
       writeFile(dir / "runs.csv", sc::runsCsv(result.steps[k].runs));
     }
-    commitOutput(temporary, out);
+    output.commit();
   } catch (const std::exception& e) {
-    return abandonOutput(temporary, e);
+    return failOutput(output, e.what());
   }
   if (!quiet) {
     std::cout << "margin " << scenario.name << " (" << sc::toString(scenario.safety) << ", "
@@ -547,7 +533,7 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir,
     } else {
       std::cout << "no delta up to --high " << options.high << " kept every run\n";
     }
-    std::cout << "  output " << out.string() << "/\n";
+    std::cout << "  output " << output.path().string() << "/\n";
   }
   return 0;
 }
@@ -575,12 +561,13 @@ int main(int argc, char** argv) {
 
   std::string scenario_path, out_dir;
   std::vector<std::string> overrides;
-  bool no_figures = false, quiet = false;
+  bool no_figures = false, quiet = false, force = false;
 
   CLI::App* run = app.add_subcommand("run", "Run a scenario and write log.csv, summary.json "
                                             "and figures/ to --out");
   run->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   run->add_option("--out,-o", out_dir, "Output directory")->required();
+  run->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
   run->add_option("--set", overrides, "Override a scenario key: KEY=VALUE, e.g. "
                                       "safety.method=none (repeatable)");
   run->add_flag("--no-figures", no_figures, "Do not draw the figures");
@@ -595,6 +582,7 @@ int main(int argc, char** argv) {
                  "comparison.csv, comparison.md, figures/ and methods/<name>/ to --out");
   compare->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   compare->add_option("--out,-o", out_dir, "Output directory")->required();
+  compare->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
   compare->add_option("--methods,-m", methods,
                       "Comma-separated methods, e.g. adaptive_super_twisting+reference_shaping,"
                       "pd+cbf_qp (default: the scenario's compare.methods or the built-in list; "
@@ -619,6 +607,7 @@ int main(int argc, char** argv) {
   sweep->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   sweep->add_option("--runs,-n", runs, "Number of runs N of the whole sweep")->required();
   sweep->add_option("--out,-o", out_dir, "Output directory")->required();
+  sweep->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
   sweep->add_option("--seed", seed, "Seed S of the sweep (run i uses a seed derived from S and i)");
   sweep->add_option("--jobs,-j", jobs, "Threads (the runs do not depend on it)");
   sweep->add_option("--shard", shard, "K/M: run only shard K of M (runs i with i mod M = K-1)");
@@ -631,6 +620,7 @@ int main(int argc, char** argv) {
       "merge", "Join the outputs of the shards of one sweep into what the unsharded sweep writes");
   merge->add_option("dirs", shard_dirs, "Shard output directories")->required();
   merge->add_option("--out,-o", out_dir, "Output directory")->required();
+  merge->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
   merge->add_flag("--no-figures", no_figures, "Do not draw the figures");
   merge->add_flag("--quiet,-q", quiet, "No summary");
 
@@ -642,6 +632,7 @@ int main(int argc, char** argv) {
   margin->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   margin->add_option("--runs,-n", margin_options.sweep.runs, "Runs per tested delta")->required();
   margin->add_option("--out,-o", out_dir, "Output directory")->required();
+  margin->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
   margin->add_option("--seed", margin_options.sweep.seed, "Seed of the sweeps");
   margin->add_option("--jobs,-j", margin_options.sweep.jobs, "Threads");
   margin->add_option("--low", margin_options.low, "Lower end of the bracket of delta (default 0)");
@@ -666,20 +657,22 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   }
-  if (*run) return commandRun(scenario_path, out_dir, overrides, !no_figures, quiet);
+  if (*run) return commandRun(scenario_path, out_dir, force, overrides, !no_figures, quiet);
   if (*sweep) {
-    return commandSweep(scenario_path, out_dir, overrides, runs, seed, jobs, shard, !no_figures,
-                        quiet);
+    return commandSweep(scenario_path, out_dir, force, overrides, runs, seed, jobs, shard,
+                        !no_figures, quiet);
   }
-  if (*merge) return commandMerge(shard_dirs, out_dir, !no_figures, quiet);
-  if (*margin) return commandMargin(scenario_path, out_dir, overrides, margin_options, quiet);
+  if (*merge) return commandMerge(shard_dirs, out_dir, force, !no_figures, quiet);
+  if (*margin) {
+    return commandMargin(scenario_path, out_dir, force, overrides, margin_options, quiet);
+  }
   if (*compare) {
     safetwist::scenario::SweepOptions options;
     options.runs = compare_runs;
     options.seed = seed;
     options.jobs = jobs;
-    return commandCompare(scenario_path, out_dir, methods, overrides, logs, !no_figures, quiet,
-                          options);
+    return commandCompare(scenario_path, out_dir, force, methods, overrides, logs, !no_figures,
+                          quiet, options);
   }
   return commandCheck(scenario_path, overrides);
 }

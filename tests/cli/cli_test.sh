@@ -70,16 +70,52 @@ case $case_name in
       grep -q "\"$key\":" "$work/out/summary.json" || fail "summary.json lacks $key"
     done
     grep -q "max constraint value" <<<"$out" || fail "no summary on stdout: $out"
-    # A second run replaces the previous output; no temporary directory is left behind.
+    # An existing DIR is not overwritten without --force (exit 2, DIR unchanged).
     run run "$work/short.yaml" --out "$work/out" --no-figures --set safety.method=none
-    [ $rc -eq 0 ] || fail "second run: exit $rc: $err"
+    [ $rc -eq 2 ] || fail "existing DIR without --force: exit $rc, expected 2"
+    grep -q -- "--force" <<<"$err" || fail "existing DIR: message does not mention --force: $err"
+    grep -q '"safety": "reference_shaping"' "$work/out/summary.json" || fail "DIR changed without --force"
+    # With --force a second run replaces it; no temporary directory is left behind.
+    run run "$work/short.yaml" --out "$work/out" --no-figures --set safety.method=none --force
+    [ $rc -eq 0 ] || fail "second run with --force: exit $rc: $err"
     grep -q '"safety": "none"' "$work/out/summary.json" || fail "second run did not replace output"
     [ -z "$(ls -A "$work" | grep partial)" ] || fail "temporary directory left: $(ls -A "$work")"
-    # A directory that is not a safetwist output is not replaced.
+    # A directory that is not a safetwist output is not replaced, even with --force.
     mkdir -p "$work/precious" && echo keep >"$work/precious/file.txt"
-    run run "$work/short.yaml" --out "$work/precious" --no-figures
-    [ $rc -ne 0 ] || fail "overwrote a foreign directory"
+    run run "$work/short.yaml" --out "$work/precious" --no-figures --force
+    [ $rc -eq 2 ] || fail "foreign directory with --force: exit $rc, expected 2"
+    grep -q "not a safetwist output" <<<"$err" || fail "foreign directory: message: $err"
     [ -f "$work/precious/file.txt" ] || fail "foreign file removed"
+    # Neither is a file.
+    echo x >"$work/afile"
+    run run "$work/short.yaml" --out "$work/afile" --no-figures --force
+    [ $rc -eq 2 ] || fail "--out names a file: exit $rc, expected 2"
+    grep -q "not a directory" <<<"$err" || fail "--out names a file: message: $err"
+    ;;
+  failed_run_keeps_partial_output)
+    short_scenario
+    # A good earlier output in DIR; then a run that diverges (alpha = 1e9: gamma overflows).
+    run run "$work/short.yaml" --out "$work/out" --no-figures
+    [ $rc -eq 0 ] || fail "first run: exit $rc: $err"
+    cp "$work/out/summary.json" "$work/good.json"
+    run run "$work/short.yaml" --out "$work/out" --no-figures --force --set controller.alpha=1e9
+    [ $rc -eq 1 ] || fail "diverging run: exit $rc, expected 1"
+    grep -q "stopped at t = " <<<"$err" || fail "diverging run: no reason on stderr: $err"
+    grep -q "out.failed" <<<"$err" || fail "diverging run: message does not say where: $err"
+    # DIR keeps the earlier, complete output; the partial one is in DIR.failed with the reason.
+    cmp -s "$work/good.json" "$work/out/summary.json" || fail "a failed run changed DIR"
+    [ -f "$work/out.failed/FAILED.txt" ] || fail "no DIR.failed/FAILED.txt"
+    grep -q "reason: the simulation stopped at t = " "$work/out.failed/FAILED.txt" ||
+      fail "FAILED.txt: $(cat "$work/out.failed/FAILED.txt")"
+    grep -q '"status": "non_finite' "$work/out.failed/summary.json" || fail "partial summary.json status"
+    rows=$(($(wc -l <"$work/out.failed/log.csv") - 1))
+    [ $rows -ge 1 ] && [ $rows -lt 2001 ] || fail "partial log: $rows rows"
+    [ -z "$(ls -A "$work" | grep partial)" ] || fail "temporary directory left: $(ls -A "$work")"
+    # A write that fails (the parent of DIR is a file) exits 1 and leaves nothing that looks done.
+    echo x >"$work/afile"
+    run run "$work/short.yaml" --out "$work/afile/sub" --no-figures
+    [ $rc -eq 1 ] || fail "write into a file: exit $rc, expected 1"
+    grep -q "error" <<<"$err" || fail "write into a file: no message"
     ;;
   figures)
     short_scenario
