@@ -26,7 +26,7 @@ AdaptiveSuperTwisting::AdaptiveSuperTwisting(std::unique_ptr<model::DynamicsMode
   requireJointGains("controller.rho", gains_.rho, n, GainBound::kNonNegative);
   requireGain("controller.kappa", gains_.kappa, GainBound::kNonNegative);
   requireGain("controller.sigma0", gains_.sigma0, GainBound::kNonNegative);
-  requireJointGains("controller.gamma0", gains_.gamma0, n, GainBound::kAny);
+  requireJointGains("controller.gamma0", gains_.gamma0, n, GainBound::kNonNegative);
   if (gains_.gamma_min) {
     requireGain("controller.gamma_min", *gains_.gamma_min, GainBound::kAny);
     requireJointGainsAtLeast("controller.gamma0", gains_.gamma0, *gains_.gamma_min,

@@ -28,6 +28,11 @@
 namespace safetwist::scenario {
 namespace {
 
+/// Upper bounds that keep a typo from exhausting memory or time: 2e7 ticks (5.5 h at 1 kHz;
+/// the log holds every tick, ~10 GB at 60 columns) and 10^4 plant steps per tick.
+constexpr double kMaxTicks = 2e7;
+constexpr long kMaxSubsteps = 10000;
+
 using detail::Context;
 using detail::MapReader;
 using detail::describe;
@@ -382,12 +387,23 @@ const std::vector<std::string> kSafetyMethods = {"reference_shaping", "reference
 
 /// `velocity_limit` and `acceleration_limit` of reference_governor and cbf_qp.
 void readJointLimits(MapReader& in, int n, Scenario& s) {
+  const auto positive = [&](const char* name, const Vector& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      if (!(v[i] > 0.0)) {
+        in.context().fail(in.node()[name], in.key(name) + "[" + std::to_string(i + 1) + "]",
+                          "expected a limit > 0, got " + formatNumber(v[i]),
+                          "omit the key for no limit");
+      }
+    }
+  };
   if (in.has("velocity_limit")) {
     s.reference_velocity_limit = in.vector("velocity_limit", n, true, "rad/s, one per joint");
+    positive("velocity_limit", s.reference_velocity_limit);
   }
   if (in.has("acceleration_limit")) {
     s.reference_acceleration_limit =
         in.vector("acceleration_limit", n, true, "rad/s^2, one per joint");
+    positive("acceleration_limit", s.reference_acceleration_limit);
   }
 }
 
@@ -432,6 +448,12 @@ void readSafety(const Context& ctx, const YAML::Node& node, Scenario& s) {
   const bool has_limits =
       s.reference_velocity_limit.size() > 0 || s.reference_acceleration_limit.size() > 0;
   const bool general = s.safety == SafetyMethod::kReferenceGovernor || s.safety == SafetyMethod::kCbfQp;
+  if (!s.workspace.empty() && !general && s.safety != SafetyMethod::kNone) {
+    ctx.fail(node["method"], "safety.method",
+             "workspace constraints are kept by reference_governor and cbf_qp (" + method +
+                 " projects onto linear constraints only)",
+             "set safety.method: reference_governor or cbf_qp, or remove workspace");
+  }
   if (s.safety != SafetyMethod::kNone && s.constraints.empty() &&
       !(general && (has_limits || !s.workspace.empty()))) {
     ctx.fail(node, "safety.method", method + " needs at least one entry in 'constraints'",
@@ -531,9 +553,15 @@ void applyOverride(YAML::Node& root, const std::string& assignment, const std::s
 
 Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::string& stem) {
   MapReader top(ctx, root, "");
+  top.declare({"name", "duration", "control_rate", "integrator", "robot", "controller_model",
+               "initial_state", "trajectory", "controller", "constraints", "workspace", "safety",
+               "compare", "disturbance", "measurement", "actuation", "seed", "uncertainty"});
   Scenario s;
   s.source_path = ctx.file;
   s.name = top.text("name", stem);
+  if (s.name.empty() || s.name.find_first_of("/\\\n") != std::string::npos) {
+    ctx.fail(root["name"], "name", "expected a non-empty name without '/', got '" + s.name + "'");
+  }
 
   // Robot first: its number of joints sizes every other key.
   BuiltModel robot = buildRobotSection(ctx, top.required("robot"), "robot", 0);
@@ -547,6 +575,15 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
 
   s.settings.duration = top.positive("duration");
   s.settings.control_rate = top.positive("control_rate");
+  // The log keeps one row per tick in memory: bound the tick count before anything is
+  // allocated (a typo such as control_rate: 1e9 must be an error, not an out-of-memory kill).
+  const double ticks = std::floor(s.settings.duration * s.settings.control_rate) + 1.0;
+  if (ticks > kMaxTicks) {
+    ctx.fail(root["duration"], "duration",
+             "duration x control_rate = " + formatNumber(ticks) + " ticks; expected at most " +
+                 formatNumber(kMaxTicks) + " (the log keeps every tick in memory)",
+             "shorten duration or lower control_rate");
+  }
   if (top.has("integrator")) {
     MapReader integrator(ctx, top.optional("integrator"), "integrator");
     static const std::string kRk4 = "rk4";
@@ -561,19 +598,22 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
       s.mujoco_plant = true;
     }
     const long substeps = integrator.integer("substeps", 1);
-    if (substeps < 1) {
-      ctx.fail(integrator.node()["substeps"], "integrator.substeps", "expected >= 1, got " +
-               std::to_string(substeps));
+    if (substeps < 1 || substeps > kMaxSubsteps) {
+      ctx.fail(integrator.node()["substeps"], "integrator.substeps",
+               "expected a whole number in [1, " + std::to_string(kMaxSubsteps) + "], got " +
+                   std::to_string(substeps));
     }
     s.settings.substeps = static_cast<int>(substeps);
     integrator.finish();
   }
   s.settings.q0 = Vector::Zero(n);
   s.settings.q_dot0 = Vector::Zero(n);
+  bool allow_outside = false;  // initial_state.allow_outside
   if (top.has("initial_state")) {
     MapReader initial(ctx, top.optional("initial_state"), "initial_state");
     s.settings.q0 = initial.vector("q", n, true, "rad, one per joint", s.settings.q0);
     s.settings.q_dot0 = initial.vector("qdot", n, true, "rad/s, one per joint", s.settings.q_dot0);
+    allow_outside = initial.boolean("allow_outside", false);
     initial.finish();
   }
 
@@ -587,13 +627,6 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
       readConstraints(ctx, top.optional("constraints"), n, s);
   readWorkspace(ctx, top.optional("workspace"), n, s);
   readSafety(ctx, top.optional("safety"), s);
-  if (!s.workspace.empty() &&
-      (s.safety == SafetyMethod::kReferenceShaping || s.safety == SafetyMethod::kClamp)) {
-    ctx.fail(root["safety"], "safety.method",
-             "workspace constraints are kept by reference_governor and cbf_qp (" +
-                 toString(s.safety) + " projects onto linear constraints only)",
-             "set safety.method: reference_governor or cbf_qp, or remove workspace");
-  }
   try {  // validates the stage's settings (against the controller's model for cbf_qp)
     const safety::LinearConstraintSet set =
         constraint_set ? *constraint_set : safety::LinearConstraintSet(n, {});
@@ -616,7 +649,8 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   top.finish();
 
   // The initial state must lie in the hard set: the promise is phi(q(t)) <= 0 for all t.
-  if (constraint_set) {
+  // A scenario that studies recovery from outside says so with initial_state.allow_outside.
+  if (constraint_set && !allow_outside) {
     const safety::LinearConstraintSet& set = *constraint_set;
     Vector phi(set.size());
     set.hardValues(s.settings.q0, phi);
@@ -625,8 +659,17 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
         ctx.fail(root["initial_state"], "initial_state.q",
                  "violates constraint " + std::to_string(i + 1) + " (w^T q + b = " +
                      formatNumber(phi[i]) + " > 0)",
-                 "start inside the constraint set");
+                 "start inside the constraint set, or set initial_state.allow_outside: true");
       }
+    }
+  }
+  for (std::size_t i = 0; i < s.workspace.size() && !allow_outside; ++i) {
+    const double h = s.settings.measured_barriers[i]->value(s.settings.q0);
+    if (!(h >= 0.0)) {  // h(q) >= 0 is inside (position_barrier.hpp)
+      ctx.fail(root["initial_state"], "initial_state.q",
+               "puts the tip outside workspace[" + std::to_string(i + 1) + "] (h(q) = " +
+                   formatNumber(h) + " < 0)",
+               "start inside the workspace, or set initial_state.allow_outside: true");
     }
   }
   return s;
@@ -635,7 +678,8 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
 Scenario loadFromNode(YAML::Node root, const Context& ctx, const std::string& stem,
                       const std::vector<std::string>& overrides) {
   if (!root.IsDefined() || root.IsNull()) {
-    throw ScenarioError(ctx.file + ": the file is empty (hint: see scenarios/paper.yaml)");
+    throw ScenarioError(ctx.file + ": the file has no content (empty, or not YAML text) "
+                        "(hint: see scenarios/paper.yaml)");
   }
   Context with_overrides = ctx;
   for (const std::string& o : overrides) {
@@ -648,6 +692,9 @@ Scenario loadFromNode(YAML::Node root, const Context& ctx, const std::string& st
 }  // namespace
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  if (std::filesystem::is_directory(path)) {
+    throw ScenarioError(path + ": is a directory, expected a scenario file (YAML)");
+  }
   if (!std::filesystem::is_regular_file(path)) {
     throw ScenarioError(path + ": no such scenario file");
   }

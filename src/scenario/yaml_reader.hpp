@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -79,6 +80,23 @@ class MapReader {
       context_.fail(node_, path_.empty() ? "scenario" : path_,
                     "expected a map of keys, got " + describe(node_));
     }
+    // YAML forbids repeated keys, but yaml-cpp keeps the first silently: a second
+    // `duration:` must not be ignored without a word.
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& entry : node_) {
+      if (!entry.first.IsScalar()) {
+        context_.fail(entry.first, path_.empty() ? "scenario" : path_,
+                      "expected a key name, got " + describe(entry.first));
+      }
+      const std::string name = entry.first.Scalar();
+      const auto [first, inserted] = seen.emplace(name, entry.first.Mark());
+      if (!inserted) {
+        context_.fail(entry.first, key(name),
+                      "duplicate key (first given on line " +
+                          std::to_string(first->second.line + 1) + ")",
+                      "keep one of the two");
+      }
+    }
   }
   MapReader(const MapReader&) = delete;
 
@@ -98,7 +116,9 @@ class MapReader {
       // A misspelt key is the usual cause: name it.
       for (const auto& entry : node_) {
         const std::string written = entry.first.Scalar();
-        if (written != name && editDistance(written, name) < 3) {
+        const std::size_t d = editDistance(written, name);
+        // A close spelling, not merely another short key (w for a missing b).
+        if (written != name && d < 3 && 2 * d < name.size()) {
           context_.fail(entry.first, key(written), "unknown key, and '" + name + "' is missing",
                         "did you mean '" + name + "'?");
         }
@@ -221,6 +241,13 @@ class MapReader {
     }
     if (!std::isfinite(value)) context_.fail(v, where, "expected a finite number, got '" + s + "'");
     return value;
+  }
+
+  /// Declares every key this map may have and rejects the others now, before any value is
+  /// read (so that a misspelt top-level key is reported before what its absence causes).
+  void declare(const std::vector<std::string>& names) {
+    known_.insert(names.begin(), names.end());
+    finish();
   }
 
   /// Rejects every key of the map that was not read.
