@@ -54,6 +54,21 @@ namespace {
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 
+/// --seed: digits only, below 2^64 (CLI11 would otherwise wrap -1 to 2^64 - 1).
+const CLI::Validator kSeedValidator(
+    [](std::string& text) -> std::string {
+      if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+        return "expected a whole number >= 0, got '" + text + "'";
+      }
+      try {
+        (void)std::stoull(text);
+      } catch (const std::out_of_range&) {
+        return "expected a whole number below 2^64, got '" + text + "'";
+      }
+      return "";
+    },
+    "UINT");
+
 /// A figure script: in $SAFETWIST_SCRIPTS_DIR, else the source tree's, else the installed.
 std::string figuresScript(const std::string& name) {
   if (const char* env = std::getenv("SAFETWIST_SCRIPTS_DIR")) return (fs::path(env) / name).string();
@@ -594,7 +609,8 @@ int main(int argc, char** argv) {
   compare->add_option("--runs,-n", compare_runs,
                       "Compare over N runs of a sweep (the scenario's uncertainty block), the "
                       "same runs for every method");
-  compare->add_option("--seed", seed, "Seed of the sweep (with --runs)");
+  compare->add_option("--seed", seed, "Seed of the sweep (with --runs)")
+      ->check(kSeedValidator);
   compare->add_option("--jobs,-j", jobs, "Threads (with --runs)");
   compare->add_flag("--no-figures", no_figures, "Do not draw the figures");
   compare->add_flag("--quiet,-q", quiet, "No progress on stderr, no table on stdout");
@@ -608,7 +624,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--runs,-n", runs, "Number of runs N of the whole sweep")->required();
   sweep->add_option("--out,-o", out_dir, "Output directory")->required();
   sweep->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
-  sweep->add_option("--seed", seed, "Seed S of the sweep (run i uses a seed derived from S and i)");
+  sweep->add_option("--seed", seed, "Seed S of the sweep (run i uses a seed derived from S and i)")
+      ->check(kSeedValidator);
   sweep->add_option("--jobs,-j", jobs, "Threads (the runs do not depend on it)");
   sweep->add_option("--shard", shard, "K/M: run only shard K of M (runs i with i mod M = K-1)");
   sweep->add_option("--set", overrides, "Override a scenario key: KEY=VALUE (repeatable)");
@@ -633,7 +650,8 @@ int main(int argc, char** argv) {
   margin->add_option("--runs,-n", margin_options.sweep.runs, "Runs per tested delta")->required();
   margin->add_option("--out,-o", out_dir, "Output directory")->required();
   margin->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
-  margin->add_option("--seed", margin_options.sweep.seed, "Seed of the sweeps");
+  margin->add_option("--seed", margin_options.sweep.seed, "Seed of the sweeps")
+      ->check(kSeedValidator);
   margin->add_option("--jobs,-j", margin_options.sweep.jobs, "Threads");
   margin->add_option("--low", margin_options.low, "Lower end of the bracket of delta (default 0)");
   margin->add_option("--high", margin_options.high, "Upper end of the bracket (default 0.2)");

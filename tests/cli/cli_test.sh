@@ -298,7 +298,14 @@ PY
     run sweep "$work/short.yaml" --runs 3 --out "$work/s4" --set 'uncertainty={controller_model: {relative: 2}}'
     [ $rc -eq 2 ] || fail "relative 2: exit $rc"
     grep -q "uncertainty.controller_model.relative" <<<"$err" || fail "message: $err"
-    for d in s1 s2 s3 s4; do [ ! -e "$work/$d" ] || fail "$d written on bad input"; done
+    run sweep "$work/short.yaml" --runs 3 --seed -1 --out "$work/s5"
+    [ $rc -eq 2 ] || fail "--seed -1: exit $rc (it must not wrap to 2^64 - 1)"
+    grep -q -- "--seed" <<<"$err" || fail "message does not name --seed: $err"
+    run sweep "$work/short.yaml" --runs 3 --seed 18446744073709551616 --out "$work/s6"
+    [ $rc -eq 2 ] || fail "--seed 2^64: exit $rc"
+    run sweep "$work/short.yaml" --runs 1e3 --out "$work/s7"
+    [ $rc -eq 2 ] || fail "--runs 1e3: exit $rc"
+    for d in s1 s2 s3 s4 s5 s6 s7; do [ ! -e "$work/$d" ] || fail "$d written on bad input"; done
     ;;
   *) fail "unknown case $case_name" ;;
 esac
