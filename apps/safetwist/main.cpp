@@ -154,13 +154,12 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
   // 2. Run.
   const Status status = simulator->run();
   const auto& log = simulator->log();
-  const double stopped_at = log.rows() > 0 ? log.at(log.rows() - 1, log.time()) : 0.0;
+  const double stopped_at = simulator->stoppedAt();
   std::string stop_reason;  // empty: the run finished
   if (status != Status::kOk) {
-    std::ostringstream reason;
-    reason << "the simulation stopped at t = " << stopped_at
-           << " s: " << safetwist::toString(status);
-    stop_reason = reason.str();
+    // "the simulation stopped at t = 12.345 s (tick 12345): the controller (...) returned
+    // non_finite_output: ..." (Simulator::stopReason(), sim::describe())
+    stop_reason = "the simulation " + simulator->stopDescription();
   }
   const safetwist::sim::Metrics metrics = safetwist::sim::computeMetrics(
       log, simulator->constraints(), simulator->controlPeriod());
@@ -172,7 +171,8 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
     const fs::path& temporary = output.begin();
     log.writeCsv((temporary / "log.csv").string());
     writeFile(temporary / "summary.json",
-              safetwist::scenario::summaryJson(scenario, metrics, status, stopped_at));
+              safetwist::scenario::summaryJson(scenario, metrics, status, stopped_at,
+                                               simulator->stopDescription()));
     if (!stop_reason.empty()) return failOutput(output, stop_reason);
     if (figures) {
       fs::create_directories(temporary / "figures");
@@ -339,19 +339,19 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
       row.controller_type = scenario.controller_type;
       row.safety_method = sc::toString(scenario.safety);
       row.status = status;
-      row.stopped_at = log.rows() > 0 ? log.at(log.rows() - 1, log.time()) : 0.0;
+      row.stopped_at = simulator->stoppedAt();
       row.safety_warnings = simulator->safetyWarnings();
       row.metrics = safetwist::sim::computeMetrics(log, simulator->constraints(),
                                                    simulator->controlPeriod());
       if (status != Status::kOk) {
-        std::cerr << "safetwist: method '" << row.method << "' stopped at t = " << row.stopped_at
-                  << " s: " << safetwist::toString(status) << "\n";
+        std::cerr << "safetwist: method '" << row.method << "' " << simulator->stopDescription()
+                  << "\n";
         exit_code = kExitRunFailed;
       }
       const fs::path dir = temporary / "methods" / row.method;
       fs::create_directories(dir);
-      writeFile(dir / "summary.json",
-                sc::summaryJson(scenario, row.metrics, status, row.stopped_at));
+      writeFile(dir / "summary.json", sc::summaryJson(scenario, row.metrics, status,
+                                                      row.stopped_at, simulator->stopDescription()));
       writeTrace(dir / "trace.csv", log, simulator->constraints());
       if (logs) log.writeCsv((dir / "log.csv").string());
       if (!quiet) {

@@ -92,7 +92,8 @@ CbfQpFilter::CbfQpFilter(const CbfQpFilter& other)
       barrier_(other.barrier_),
       gradient_(other.gradient_),
       infeasible_count_(other.infeasible_count_),
-      singular_count_(other.singular_count_) {}
+      singular_count_(other.singular_count_),
+      non_finite_events_(other.non_finite_events_) {}
 
 std::unique_ptr<TorqueStage> CbfQpFilter::clone() const {
   return std::unique_ptr<TorqueStage>(new CbfQpFilter(*this));
@@ -116,6 +117,7 @@ Status CbfQpFilter::filter(ConstVectorRef q, ConstVectorRef q_dot, ConstVectorRe
   }
   if (!q.allFinite() || !q_dot.allFinite() || !tau_nominal.allFinite()) {
     writeFallback(tau_nominal, tau);
+    ++non_finite_events_;
     return Status::kNonFiniteInput;
   }
   target_ = tau_nominal;  // tau may alias tau_nominal
@@ -126,6 +128,7 @@ Status CbfQpFilter::filter(ConstVectorRef q, ConstVectorRef q_dot, ConstVectorRe
   model_->bias(q, q_dot, bias_);
   if (!bias_.allFinite()) {
     writeFallback(target_, tau);
+    ++non_finite_events_;
     return Status::kNonFiniteOutput;
   }
   Status model_status = Status::kOk;
@@ -189,6 +192,7 @@ Status CbfQpFilter::filter(ConstVectorRef q, ConstVectorRef q_dot, ConstVectorRe
       break;
     default:  // a row, bound or solver value overflowed
       writeFallback(target_, tau);
+      ++non_finite_events_;
       return Status::kNonFiniteOutput;
   }
   if (in_acceleration) {
@@ -199,6 +203,11 @@ Status CbfQpFilter::filter(ConstVectorRef q, ConstVectorRef q_dot, ConstVectorRe
     tau = target_ + column_;
   } else {
     tau = qp_.solution();
+  }
+  if (!tau.allFinite()) {  // overflow in tau_nom + M (a - a_nom): never output it
+    writeFallback(target_, tau);
+    ++non_finite_events_;
+    return Status::kNonFiniteOutput;
   }
   if (qp_status == Status::kInfeasible) ++infeasible_count_;
   return model_status != Status::kOk ? model_status : qp_status;

@@ -18,12 +18,14 @@ Status ReferenceClamp::shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstVect
   }
   if (!qd_dot.allFinite() || !qd_ddot.allFinite()) {
     shaper_.writeHeld(qr, qr_dot, qr_ddot);
+    ++non_finite_events_;
     return Status::kNonFiniteInput;
   }
   // q_r: the projection of q_d onto S (or the held reference), exactly as the shaper's.
   const Status status = shaper_.project(qd, qr);
   if (status == Status::kNonFiniteInput || status == Status::kNonFiniteOutput) {
     shaper_.writeHeld(qr, qr_dot, qr_ddot);
+    ++non_finite_events_;
     return status;
   }
   // The naive part: the derivatives are passed through untouched.

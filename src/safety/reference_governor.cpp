@@ -119,6 +119,7 @@ void ReferenceGovernor::reset() noexcept {
   synchronized_ = false;
   relaxed_ = false;
   active_count_ = 0;
+  non_finite_events_ = 0;
   q_.setZero();
   v_.setZero();
   a_.setZero();
@@ -219,6 +220,7 @@ Status ReferenceGovernor::shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstV
       qr.setZero();
       qr_dot.setZero();
       qr_ddot.setZero();
+      ++non_finite_events_;
       return Status::kNonFiniteInput;
     }
     q_ = qd_;
@@ -244,6 +246,7 @@ Status ReferenceGovernor::shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstV
       a_.setZero();
       active_count_ = 0;
       writeState(qr, qr_dot, qr_ddot);
+      ++non_finite_events_;
       return Status::kNonFiniteOutput;
     }
   }
@@ -277,6 +280,9 @@ Status ReferenceGovernor::shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstV
     status = Status::kNonFiniteInput;
   }
   writeState(qr, qr_dot, qr_ddot);
+  if (status == Status::kNonFiniteInput || status == Status::kNonFiniteOutput) {
+    ++non_finite_events_;
+  }
   return status;
 }
 

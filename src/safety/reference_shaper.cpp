@@ -43,12 +43,14 @@ Status ReferenceShaper::shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstVec
   }
   if (!isAllFinite(qd) || !isAllFinite(qd_dot) || !isAllFinite(qd_ddot)) {
     writeHeld(qr, qr_dot, qr_ddot);
+    ++non_finite_events_;
     return Status::kNonFiniteInput;
   }
   // q_r = projection of q_d onto S (eq. 32, via the dual active-set solver).
   const Status status = projector_.solve(qd);
   if (status == Status::kNonFiniteOutput || !isAllFinite(projector_.solution())) {
     writeHeld(qr, qr_dot, qr_ddot);
+    ++non_finite_events_;
     return Status::kNonFiniteOutput;
   }
   // q_r' = P q_d', q_r'' = P q_d'' with P the tangent projector of the active set (eq. 32).
@@ -56,6 +58,7 @@ Status ReferenceShaper::shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstVec
   projector_.projectOntoActiveTangent(qd_ddot, qr_ddot);
   if (!isAllFinite(qr_dot) || !isAllFinite(qr_ddot)) {
     writeHeld(qr, qr_dot, qr_ddot);
+    ++non_finite_events_;
     return Status::kNonFiniteOutput;
   }
   qr = projector_.solution();
@@ -71,11 +74,13 @@ Status ReferenceShaper::project(ConstVectorRef qd, VectorRef qr) noexcept {
   }
   if (!isAllFinite(qd)) {
     writeHeld(qr);
+    ++non_finite_events_;
     return Status::kNonFiniteInput;
   }
   const Status status = projector_.solve(qd);
   if (status == Status::kNonFiniteOutput || !isAllFinite(projector_.solution())) {
     writeHeld(qr);
+    ++non_finite_events_;
     return Status::kNonFiniteOutput;
   }
   qr = projector_.solution();

@@ -7,12 +7,13 @@
 namespace safetwist::scenario {
 
 std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
-                        double stopped_at) {
+                        double stopped_at, const std::string& stop_reason) {
   sim::JsonWriter j;
   j.beginObject();
   j.key("scenario").value(s.name);
   j.key("source").value(s.source_path);
   j.key("status").value(std::string(toString(status)));
+  if (!stop_reason.empty()) j.key("stop_reason").value(stop_reason);
   j.key("stopped_at").value(stopped_at);
   j.key("dof").value(s.robot->dof());
   j.key("robot").value(s.robot_description);

@@ -103,7 +103,7 @@ std::vector<SweepRun> runSweep(const Scenario& scenario, const SweepOptions& o) 
       r.drawn = variations[k].drawn;
       r.status = simulator->run();
       const auto& log = simulator->log();
-      r.stopped_at = log.rows() > 0 ? log.at(log.rows() - 1, log.time()) : 0.0;
+      r.stopped_at = simulator->stoppedAt();
       r.safety_warnings = simulator->safetyWarnings();
       r.metrics = sim::computeMetrics(log, simulator->constraints(), simulator->controlPeriod());
       if (o.progress) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
@@ -56,6 +57,76 @@ void SimulationLog::writeCsv(const std::string& path) const {
   }
   out.flush();
   if (!out) throw std::runtime_error("failed writing " + path);
+}
+
+// ---- StopReason ------------------------------------------------------------------------
+
+namespace {
+
+// "nan", "inf", "-inf" or the shortest round-trip form.
+std::string valueText(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::string out;
+  appendShortestDouble(out, v);
+  return out;
+}
+
+// What a status means, said of the part that returned it.
+const char* statusMeaning(Status s) noexcept {
+  switch (s) {
+    case Status::kNonFiniteInput: return "its input was not finite";
+    case Status::kNonFiniteOutput: return "a value it computed was not finite";
+    case Status::kSingularMatrix: return "a mass matrix was not positive definite or not finite";
+    case Status::kSizeMismatch: return "a vector had the wrong number of entries";
+    case Status::kInfeasible: return "its constraints had no feasible point";
+    case Status::kIterationLimit: return "its solver stopped at its iteration limit";
+    case Status::kOk: return "ok";
+  }
+  return "unknown status";
+}
+
+}  // namespace
+
+std::string describe(const StopReason& r) {
+  if (r.part == LoopPart::kNone) return "";
+  char head[96];
+  std::snprintf(head, sizeof head, "stopped at t = %.9g s (tick %ld): ", r.time, r.tick);
+  std::string text = head;
+  const std::string status(toString(r.status));
+  const std::string name = r.component ? std::string(" (") + r.component + ")" : "";
+  switch (r.part) {
+    case LoopPart::kTrajectory:
+      text += "the trajectory's output was not finite";
+      break;
+    case LoopPart::kMeasurement:
+      text += "the measured state was not finite";
+      break;
+    case LoopPart::kReferenceStage:
+      text += "the reference stage" + name + " returned " + status + ": " + statusMeaning(r.status);
+      break;
+    case LoopPart::kController:
+      text += "the controller" + name + " returned " + status + ": ";
+      text += r.status == Status::kNonFiniteOutput ? "the torque it computed was not finite"
+                                                   : statusMeaning(r.status);
+      break;
+    case LoopPart::kTorqueStage:
+      text += "the torque stage" + name + " returned " + status + ": " + statusMeaning(r.status);
+      break;
+    case LoopPart::kPlant:
+      text += "the plant's step from this tick returned " + status + ": ";
+      text += r.status == Status::kNonFiniteOutput ? "its state was not finite"
+                                                   : statusMeaning(r.status);
+      break;
+    case LoopPart::kNone:
+      break;
+  }
+  if (r.quantity) {
+    text += std::string(" (") + r.quantity + " joint " + std::to_string(r.joint + 1) + " = " +
+            valueText(r.value) + ")";
+  }
+  if (r.part == LoopPart::kController) text += "; it output tau = 0";
+  return text;
 }
 
 // ---- Simulator -------------------------------------------------------------------------
@@ -121,6 +192,10 @@ Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
     throw ConfigError("integrator.substeps: expected >= 1, got " +
                       std::to_string(settings_.substeps));
   }
+  if (settings_.log_decimation < 1) {
+    throw ConfigError("log_decimation: expected a whole number >= 1 (log every m-th tick), got " +
+                      std::to_string(settings_.log_decimation));
+  }
   // Measurement and actuation faults (issue 4).
   const MeasurementSettings& m = settings_.measurement;
   position_noise_ = nonNegativePerJoint("measurement.position_noise", m.position_noise, n_);
@@ -153,7 +228,7 @@ Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
     if (!barrier) throw ConfigError("simulator: a measured barrier is null");
     checkSize("measured barrier (joints)", barrier->dof(), n_);
   }
-  log_ = SimulationLog(n_, r, ticks_);
+  log_ = SimulationLog(n_, r, (ticks_ - 1) / settings_.log_decimation + 1);
   q_ = settings_.q0;
   q_dot_ = settings_.q_dot0;
   qd_ = qd_dot_ = qd_ddot_ = qr_ = qr_dot_ = qr_ddot_ = tau_nominal_ = tau_ = tau_d_ =
@@ -241,6 +316,7 @@ Status Simulator::advancePlant(double t) noexcept {
       const Status st = stepper_->step(h, total_torque_, q_, q_dot_);
       if (st != Status::kOk) return st;
     }
+    if (!q_.allFinite() || !q_dot_.allFinite()) return Status::kNonFiniteOutput;
     return Status::kOk;
   }
   for (int s = 0; s < settings_.substeps; ++s) {
@@ -273,22 +349,59 @@ Status Simulator::advancePlant(double t) noexcept {
   return Status::kOk;
 }
 
+Status Simulator::stop(LoopPart part, Status status, long tick, double t,
+                       const char* component) noexcept {
+  stop_ = StopReason{};
+  stop_.part = part;
+  stop_.status = status;
+  stop_.tick = tick;
+  stop_.time = t;
+  stop_.component = component;
+  return status;
+}
+
+bool Simulator::locateNonFinite(const char* name, const Vector& v) noexcept {
+  if (stop_.quantity) return true;
+  for (Eigen::Index j = 0; j < v.size(); ++j) {
+    if (!std::isfinite(v[j])) {
+      stop_.quantity = name;
+      stop_.joint = static_cast<int>(j);
+      stop_.value = v[j];
+      return true;
+    }
+  }
+  return false;
+}
+
 Status Simulator::step() noexcept {
+  if (stopped()) return stop_.status;
   if (done()) return Status::kOk;
   const double t = static_cast<double>(k_) * dt_;
   Status status = Status::kOk;
 
   // 0. the controller and the safety stages see the measured state
   measure();
+  if (!q_m_.allFinite() || !q_dot_m_.allFinite()) {
+    stop(LoopPart::kMeasurement, Status::kNonFiniteOutput, k_, t);
+    if (!locateNonFinite("q_m", q_m_)) locateNonFinite("q_m'", q_dot_m_);
+    return stop_.status;
+  }
   // 1. trajectory gives q_d
   trajectory_->sample(t, qd_, qd_dot_, qd_ddot_);
-  // 2. the reference stage gives q_r
+  if (!qd_.allFinite() || !qd_dot_.allFinite() || !qd_ddot_.allFinite()) {
+    stop(LoopPart::kTrajectory, Status::kNonFiniteOutput, k_, t);
+    if (!locateNonFinite("q_d", qd_) && !locateNonFinite("q_d'", qd_dot_)) {
+      locateNonFinite("q_d''", qd_ddot_);
+    }
+    return stop_.status;
+  }
+  // 2. the reference stage gives q_r (its outputs are finite, whatever it returns)
   if (safety_.reference) {
     status = safety_.reference->shape(qd_, qd_dot_, qd_ddot_, qr_, qr_dot_, qr_ddot_);
     if (isWarning(status)) {
       ++safety_warnings_;
     } else if (status != Status::kOk) {
-      return status;
+      return stop(LoopPart::kReferenceStage, status, k_, t, safety_.reference->methodName());
     }
   } else {
     qr_ = qd_;
@@ -296,15 +409,26 @@ Status Simulator::step() noexcept {
     qr_ddot_ = qd_ddot_;
   }
   // 3. the controller gives tau_nom, the torque stage tau
-  Status control_status = controller_->step(
+  const Status control_status = controller_->step(
       control::TrackingInput{q_m_, q_dot_m_, qr_, qr_dot_, qr_ddot_}, dt_, tau_nominal_);
-  if (safety_.torque && control_status == Status::kOk) {
+  if (control_status != Status::kOk) {
+    tau_ = tau_nominal_;  // the controller's safe torque (0), for computedTorque()
+    stop(LoopPart::kController, control_status, k_, t, controller_->typeName());
+    if (control_status == Status::kNonFiniteInput) {
+      const Vector* inputs[] = {&q_m_, &q_dot_m_, &qr_, &qr_dot_, &qr_ddot_};
+      const char* names[] = {"q_m", "q_m'", "q_r", "q_r'", "q_r''"};
+      for (int i = 0; i < 5 && !locateNonFinite(names[i], *inputs[i]); ++i) {
+      }
+    }
+    return stop_.status;
+  }
+  if (safety_.torque) {
     const Status filter_status = safety_.torque->filter(q_m_, q_dot_m_, tau_nominal_, tau_);
     if (isWarning(filter_status)) {
       ++safety_warnings_;
       if (status == Status::kOk) status = filter_status;
-    } else {
-      control_status = filter_status;
+    } else if (filter_status != Status::kOk) {
+      return stop(LoopPart::kTorqueStage, filter_status, k_, t, safety_.torque->methodName());
     }
   } else {
     tau_ = tau_nominal_;
@@ -313,39 +437,48 @@ Status Simulator::step() noexcept {
   // 4. saturation and delay give the applied torque
   actuate();
 
-  // 5. log the tick, straight into its preallocated row (layout: SimulationLog's offsets);
-  // q, q', e and phi from the true state, tau as applied
-  constraints_.hardValues(q_, phi_.head(constraints_.size()));
-  for (std::size_t j = 0; j < settings_.measured_barriers.size(); ++j) {
-    phi_[constraints_.size() + static_cast<Eigen::Index>(j)] = -settings_.measured_barriers[j]->value(q_);
-  }
-  error_ = q_ - qr_;
-  if (double* row = log_.appendRow()) {
-    auto put = [row](int offset, const Vector& v) { std::copy(v.begin(), v.end(), row + offset); };
-    row[log_.time()] = t;
-    put(log_.q(), q_);
-    put(log_.qDot(), q_dot_);
-    put(log_.qd(), qd_);
-    put(log_.qr(), qr_);
-    put(log_.qrDot(), qr_dot_);
-    put(log_.error(), error_);
-    put(log_.sigma(), controller_->slidingVariable());
-    put(log_.gamma(), controller_->gainUsed());
-    put(log_.tau(), tau_applied_);
-    put(log_.phi(), phi_);
+  // 5. log the tick (every log_decimation-th), straight into its preallocated row (layout:
+  // SimulationLog's offsets); q, q', e and phi from the true state, tau as applied
+  if (k_ % settings_.log_decimation == 0) {
+    if (double* row = log_.appendRow()) {
+      constraints_.hardValues(q_, phi_.head(constraints_.size()));
+      for (std::size_t j = 0; j < settings_.measured_barriers.size(); ++j) {
+        phi_[constraints_.size() + static_cast<Eigen::Index>(j)] =
+            -settings_.measured_barriers[j]->value(q_);
+      }
+      error_ = q_ - qr_;
+      auto put = [row](int offset, const Vector& v) {
+        std::copy(v.begin(), v.end(), row + offset);
+      };
+      row[log_.time()] = t;
+      put(log_.q(), q_);
+      put(log_.qDot(), q_dot_);
+      put(log_.qd(), qd_);
+      put(log_.qr(), qr_);
+      put(log_.qrDot(), qr_dot_);
+      put(log_.error(), error_);
+      put(log_.sigma(), controller_->slidingVariable());
+      put(log_.gamma(), controller_->gainUsed());
+      put(log_.tau(), tau_applied_);
+      put(log_.phi(), phi_);
+    }
   }
 
   // 6. the plant advances one control period (not after the last tick)
   ++k_;
-  if (control_status != Status::kOk) return control_status;
   if (!done()) {
     const Status plant_status = advancePlant(t);
-    if (plant_status != Status::kOk) return plant_status;
+    if (plant_status != Status::kOk) {
+      stop(LoopPart::kPlant, plant_status, k_ - 1, t);
+      if (!locateNonFinite("q", q_)) locateNonFinite("q'", q_dot_);
+      return stop_.status;
+    }
   }
   return status;
 }
 
 Status Simulator::run() noexcept {
+  if (stopped()) return stop_.status;
   while (!done()) {
     const Status s = step();
     if (s != Status::kOk && !isWarning(s)) return s;

@@ -1,6 +1,8 @@
 // The contract every tracking law shares through ComputedTorqueController
 // (tracking_controller.hpp), run on each law of issue 3 on the paper's 3R arm: reset(),
-// clone(), the non-finite contract, size checks and the no-allocation rule of step().
+// clone(), the non-finite contract (NaN, +Inf and -Inf at every entry of every input, and
+// in every entry of the model's output: issue 7), size checks and the no-allocation rule
+// of step().
 
 #include <gtest/gtest.h>
 
@@ -18,6 +20,7 @@
 #include "safetwist/control/sliding_mode_controller.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/poisoned.hpp"
 #include "support/random.hpp"
 
 namespace safetwist::control {
@@ -29,7 +32,10 @@ std::unique_ptr<model::DynamicsModel> robot() {
 
 struct Law {
   std::string type;
-  std::function<std::unique_ptr<TrackingController>()> make;
+  /// The law on the given controller model.
+  std::function<std::unique_ptr<TrackingController>(std::unique_ptr<model::DynamicsModel>)> build;
+  /// The law on the paper's arm.
+  std::unique_ptr<TrackingController> make() const { return build(robot()); }
 };
 
 std::ostream& operator<<(std::ostream& out, const Law& law) { return out << law.type; }
@@ -37,34 +43,34 @@ std::ostream& operator<<(std::ostream& out, const Law& law) { return out << law.
 std::vector<Law> allLaws() {
   return {
       {"adaptive_super_twisting",
-       [] {
+       [](std::unique_ptr<model::DynamicsModel> m) {
          auto g = AdaptiveSuperTwistingGains::paper(3);
          g.gamma0.setConstant(0.5);
-         return std::make_unique<AdaptiveSuperTwisting>(robot(), g);
+         return std::make_unique<AdaptiveSuperTwisting>(std::move(m), g);
        }},
       {"super_twisting",
-       [] {
+       [](std::unique_ptr<model::DynamicsModel> m) {
          auto g = AdaptiveSuperTwistingGains::paper(3);
          g.adapt = false;
          g.gamma0.setConstant(3.0);
-         return std::make_unique<AdaptiveSuperTwisting>(robot(), g);
+         return std::make_unique<AdaptiveSuperTwisting>(std::move(m), g);
        }},
       {"shtessel_adaptive_super_twisting",
-       [] {
+       [](std::unique_ptr<model::DynamicsModel> m) {
          return std::make_unique<ShtesselAdaptiveSuperTwisting>(
-             robot(), ShtesselAdaptiveSuperTwistingGains::suggested(3));
+             std::move(m), ShtesselAdaptiveSuperTwistingGains::suggested(3));
        }},
       {"sliding_mode",
-       [] {
+       [](std::unique_ptr<model::DynamicsModel> m) {
          SlidingModeGains g{Vector::Constant(3, 50.0), Vector::Constant(3, 5.0),
                             Vector::Constant(3, 0.05)};
          g.phi[1] = 0.0;  // one joint with the pure sgn law
-         return std::make_unique<SlidingModeController>(robot(), g);
+         return std::make_unique<SlidingModeController>(std::move(m), g);
        }},
       {"pd",
-       [] {
+       [](std::unique_ptr<model::DynamicsModel> m) {
          return std::make_unique<ComputedTorquePd>(
-             robot(),
+             std::move(m),
              ComputedTorquePdGains{Vector::Constant(3, 2500.0), Vector::Constant(3, 100.0)});
        }},
   };
@@ -147,7 +153,7 @@ TEST_P(TrackingControllerContract, NonFiniteInputGivesZeroTorqueAndLeavesTheStat
   const double inf = std::numeric_limits<double>::infinity();
   for (int field = 0; field < 5; ++field) {
     for (double bad : {nan, inf, -inf}) {
-      for (int joint : {0, 2}) {
+      for (int joint : {0, 1, 2}) {
         auto controller = GetParam().make();
         auto twin = GetParam().make();
         Inputs inputs(3);
@@ -162,6 +168,7 @@ TEST_P(TrackingControllerContract, NonFiniteInputGivesZeroTorqueAndLeavesTheStat
         EXPECT_EQ(controller->nonFiniteEvents(), 1);
         EXPECT_EQ(controller->gainUsed(), gain);
         EXPECT_EQ(controller->slidingVariable(), sigma);
+        EXPECT_TRUE(controller->trackingError().allFinite());
         inputs.field(1, field)[joint] = good;
         // The next good tick is the one the twin, which never saw the bad input, gives.
         EXPECT_EQ(run(*controller, inputs, 1, 3), run(*twin, inputs, 1, 3))
@@ -205,6 +212,40 @@ TEST_P(TrackingControllerContract, NonFiniteTorqueIsReplacedByZeroAndDiscardsThe
   EXPECT_EQ(run(*controller, inputs, 1, 3), run(*twin, inputs, 1, 3));
 }
 
+TEST_P(TrackingControllerContract, NonFiniteModelOutputGivesZeroTorqueAndDiscardsTheTick) {
+  // The controller's model returns NaN, +Inf or -Inf in one entry of its inverse dynamics
+  // (issue 7: "a model that outputs NaN"), at every entry.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int entry = 0; entry < 3; ++entry) {
+    for (double bad : {nan, inf, -inf}) {
+      auto poison = std::make_shared<testing::Poison>();
+      poison->entry = entry;
+      poison->value = bad;
+      auto controller = GetParam().build(
+          std::make_unique<testing::PoisonedModel>(robot(), poison,
+                                                   testing::PoisonedOutput::kInverseDynamics));
+      const Inputs inputs(4);
+      run(*controller, inputs, 0, 1);
+      const Vector gain = controller->gainUsed();
+      poison->on = true;
+      Vector tau = Vector::Constant(3, 7.0);
+      EXPECT_EQ(controller->step(inputs[1], 1e-3, tau), Status::kNonFiniteOutput);
+      poison->on = false;
+      EXPECT_EQ(tau, Vector::Zero(3));
+      EXPECT_EQ(controller->nonFiniteEvents(), 1);
+      EXPECT_EQ(controller->gainUsed(), gain);
+      EXPECT_TRUE(controller->slidingVariable().allFinite());
+      // The law's state did not advance: the next ticks are those of a controller that
+      // skipped tick 1.
+      auto reference = GetParam().make();
+      run(*reference, inputs, 0, 1);
+      EXPECT_EQ(run(*controller, inputs, 2, 4), run(*reference, inputs, 2, 4))
+          << "entry " << entry << " value " << bad;
+    }
+  }
+}
+
 TEST_P(TrackingControllerContract, WrongSizesAreRejected) {
   auto controller = GetParam().make();
   const Vector three = Vector::Constant(3, 0.1), two = Vector::Constant(2, 0.1);
@@ -239,7 +280,7 @@ TEST_P(TrackingControllerContract, StepAndResetAllocateNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllLaws, TrackingControllerContract, ::testing::ValuesIn(allLaws()),
-                         [](const ::testing::TestParamInfo<Law>& info) { return info.param.type; });
+                         [](const ::testing::TestParamInfo<Law>& law) { return law.param.type; });
 
 }  // namespace
 }  // namespace safetwist::control

@@ -87,7 +87,10 @@
 /// kNonFiniteInput (nothing can be checked without the state). A non-finite bias, row or
 /// solver value: the same output, kNonFiniteOutput. Wrong sizes: kSizeMismatch, tau (if it
 /// has n entries) as for kNonFiniteInput. barrierValues(), multipliers() and activeCount()
-/// describe the last call that reached the QP.
+/// describe the last call that reached the QP. The kNonFiniteInput / kNonFiniteOutput calls
+/// are counted (nonFiniteEvents()). Recovery: the only state a call carries to the next is
+/// the fallback factor of M, which a failed call does not change, so the first valid call
+/// after one gives exactly what a fresh filter (with the same last factor) gives.
 ///
 /// Units: G tau and g are accelerations along w_i (w_i^T q''); k1 [1/s], k0 [1/s^2].
 ///
@@ -164,6 +167,8 @@ class CbfQpFilter final : public TorqueStage {
   const char* methodName() const noexcept override { return "cbf_qp"; }
   /// Conditions (3) tight at the last solution (of (5) when relaxed); 0 when tau = tau_nom.
   int activeCount() const noexcept override { return qp_.activeCount(); }
+  /// filter() calls that returned kNonFiniteInput or kNonFiniteOutput since construction.
+  long nonFiniteEvents() const noexcept override { return non_finite_events_; }
   /// An independent copy (the model is cloned). Allocates.
   std::unique_ptr<TorqueStage> clone() const override;
 
@@ -218,6 +223,7 @@ class CbfQpFilter final : public TorqueStage {
   Vector gradient_;                     // n, grad h of a barrier; a unit row of a limit
   long infeasible_count_ = 0;
   long singular_count_ = 0;
+  long non_finite_events_ = 0;
 };
 
 }  // namespace safetwist::safety

@@ -16,7 +16,9 @@
 /// class wraps one): on kSizeMismatch, kNonFiniteInput (q_d, q_d' or q_d'' not finite) and
 /// kNonFiniteOutput the outputs are the held reference with zero q_r', q_r''; on the
 /// warnings kIterationLimit and kInfeasible q_r is the solver's last finite iterate and the
-/// derivatives pass through. Outputs are always finite.
+/// derivatives pass through. Outputs are always finite. The non-finite calls are counted
+/// (nonFiniteEvents()); as for the shaper, the first valid call after one gives exactly
+/// what a fresh clamp gives.
 ///
 /// Real-time status: the constructor and clone() allocate; shape() and every accessor are
 /// noexcept and allocation-free. One instance must not be used from two threads at once.
@@ -47,6 +49,8 @@ class ReferenceClamp final : public ReferenceStage {
   const char* methodName() const noexcept override { return "clamp"; }
   /// Constraints tight at q_r in the last shape() (0 when q_d was in S).
   int activeCount() const noexcept override { return shaper_.activeCount(); }
+  /// shape() calls that returned kNonFiniteInput or kNonFiniteOutput since construction.
+  long nonFiniteEvents() const noexcept override { return non_finite_events_; }
   std::unique_ptr<ReferenceStage> clone() const override;
 
   /// The projection machinery: active indices, multipliers, held reference, constraints.
@@ -54,6 +58,7 @@ class ReferenceClamp final : public ReferenceStage {
 
  private:
   ReferenceShaper shaper_;
+  long non_finite_events_ = 0;
 };
 
 }  // namespace safetwist::safety

@@ -117,7 +117,11 @@
 /// kNonFiniteInput; no snap. Before the first valid input the outputs are zero and the
 /// state stays uninitialised. If a computed value overflows (huge finite inputs, a barrier
 /// returning NaN), the reference holds: q_r unchanged, q_r' = a_r = 0 (a safe state),
-/// status kNonFiniteOutput. Outputs are always finite.
+/// status kNonFiniteOutput. Outputs are always finite. Both are counted (nonFiniteEvents()).
+/// Recovery: the reference is a state, so it goes on from where the failed tick left it:
+/// the next valid call advances (G1) from the outputs of the failed call (q_r, q_r', a_r),
+/// then follows q_d again by (G2) and, once within the tolerances, snaps back onto it (G6)
+/// exactly; the tests check both.
 ///
 /// As a ReferenceStage (safety_stage.hpp) its methodName() is "reference_governor".
 ///
@@ -173,7 +177,8 @@ class ReferenceGovernor final : public ReferenceStage {
   Status shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstVectorRef qd_ddot, VectorRef qr,
                VectorRef qr_dot, VectorRef qr_ddot) noexcept override;
 
-  /// Forgets the state: the next shape() starts again at q_r = q_d, q_r' = q_d'.
+  /// Forgets the state and zeroes nonFiniteEvents(): the next shape() starts again at
+  /// q_r = q_d, q_r' = q_d'.
   void reset() noexcept;
 
   int dof() const noexcept override { return constraints_.dof(); }
@@ -181,6 +186,9 @@ class ReferenceGovernor final : public ReferenceStage {
   const char* methodName() const noexcept override { return "reference_governor"; }
   /// Rows of (G3)-(G5) tight at a_r in the last shape() (0 while following q_d freely).
   int activeCount() const noexcept override { return active_count_; }
+  /// shape() calls that returned kNonFiniteInput or kNonFiniteOutput since the last reset()
+  /// (or construction).
+  long nonFiniteEvents() const noexcept override { return non_finite_events_; }
   std::unique_ptr<ReferenceStage> clone() const override;
 
   /// Whether the last shape() started from the snapped state (q_d, q_d') (G6).
@@ -225,6 +233,7 @@ class ReferenceGovernor final : public ReferenceStage {
   Vector q_next_, v_next_;        // n, (G1)
   Vector a_nominal_;              // n
   int active_count_ = 0;
+  long non_finite_events_ = 0;
   bool initialized_ = false;
   bool synchronized_ = false;
   bool relaxed_ = false;

@@ -35,6 +35,9 @@
 /// nearest to the origin, i.e. the origin itself when it is in S). When no valid reference
 /// can be computed (non-finite input or output) the outputs are set to the held reference
 /// with zero velocity and acceleration: the reference stops at a safe point, never NaN.
+/// Such calls are counted (nonFiniteEvents()). Recovery: the projection has no state but
+/// the held reference, so the first valid call after a failure gives exactly what a fresh
+/// shaper gives for the same input.
 ///
 /// As a ReferenceStage (safety_stage.hpp) its methodName() is "reference_shaping".
 ///
@@ -88,6 +91,9 @@ class ReferenceShaper final : public ReferenceStage {
   double multiplier(int i) const noexcept { return projector_.multiplier(i); }
   /// Add/drop iterations of the last solver run (bounded by the solver's maxIterations()).
   int iterations() const noexcept { return projector_.iterations(); }
+  /// shape() and project() calls that returned kNonFiniteInput or kNonFiniteOutput since
+  /// construction.
+  long nonFiniteEvents() const noexcept override { return non_finite_events_; }
 
   /// The reference used when no valid q_r can be computed (see the file comment).
   const Vector& heldReference() const noexcept { return held_reference_; }
@@ -110,6 +116,7 @@ class ReferenceShaper final : public ReferenceStage {
   LinearConstraintSet constraints_;
   PolyhedralProjector projector_;
   Vector held_reference_;  // n
+  long non_finite_events_ = 0;
 };
 
 }  // namespace safetwist::safety

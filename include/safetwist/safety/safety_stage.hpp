@@ -11,6 +11,20 @@
 ///
 /// Real-time status: shape() and filter() are noexcept, allocation-free, and always write
 /// finite outputs; construction and clone() allocate.
+///
+/// Non-finite input or output (issue 7). A stage that sees NaN/Inf in an input, or computes
+/// a non-finite value (overflow, a model or barrier returning NaN), returns kNonFiniteInput
+/// or kNonFiniteOutput, writes its documented safe output and counts the call in
+/// nonFiniteEvents(), like TrackingController::step(). The safe outputs:
+///   ReferenceShaper, ReferenceClamp: q_r = the held reference (the last valid q_r), q_r' =
+///     q_r'' = 0;
+///   ReferenceGovernor: non-finite input: the reference brakes (a_r = -Kd q_r' under the
+///     same constraint rows, the state keeps integrating); non-finite output: it holds
+///     (q_r unchanged, q_r' = q_r'' = 0); before its first valid input: zeros;
+///   CbfQpFilter: tau = tau_nominal if that is finite, else 0 (a non-finite mass matrix is
+///     kSingularMatrix instead: the last positive-definite factor of M is used, counted in
+///     singularCount()).
+/// Each header says how the stage goes on from there (recovery).
 
 #include <memory>
 
@@ -32,6 +46,9 @@ class ReferenceStage {
                        VectorRef qr, VectorRef qr_dot, VectorRef qr_ddot) noexcept = 0;
   /// Number of constraints active in the last shape() (for the log).
   virtual int activeCount() const noexcept = 0;
+  /// shape() calls that returned kNonFiniteInput or kNonFiniteOutput since construction
+  /// (the governor: since its last reset()).
+  virtual long nonFiniteEvents() const noexcept = 0;
   virtual std::unique_ptr<ReferenceStage> clone() const = 0;
 };
 
@@ -50,6 +67,8 @@ class TorqueStage {
                         VectorRef tau) noexcept = 0;
   /// Number of safety conditions active (binding) in the last filter().
   virtual int activeCount() const noexcept = 0;
+  /// filter() calls that returned kNonFiniteInput or kNonFiniteOutput since construction.
+  virtual long nonFiniteEvents() const noexcept = 0;
   virtual std::unique_ptr<TorqueStage> clone() const = 0;
 };
 

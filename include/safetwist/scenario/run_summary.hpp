@@ -13,9 +13,10 @@
 namespace safetwist::scenario {
 
 /// summary.json. `status` is the simulator's final status; `stopped_at` the time [s] of
-/// the last logged tick.
+/// the last logged tick; `stop_reason` (Simulator::stopDescription()) is written as
+/// "stop_reason" after "status" when it is not empty (a run that stopped early).
 std::string summaryJson(const Scenario& scenario, const sim::Metrics& metrics, Status status,
-                        double stopped_at);
+                        double stopped_at, const std::string& stop_reason = {});
 
 /// A few lines for stdout.
 std::string summaryText(const Scenario& scenario, const sim::Metrics& metrics, Status status);

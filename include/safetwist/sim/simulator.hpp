@@ -27,8 +27,19 @@
 /// that is on. Deterministic in the seed, allocation-free, and independent of everything
 /// else in the run (each other, the disturbance, the model draws).
 ///
+/// Stopping (issue 7). The episode stops at the first part of the loop that fails: the
+/// trajectory or the measurement giving a non-finite value (checked by the simulator), a
+/// safety stage or the controller returning an error status (anything but kOk and the
+/// warnings kIterationLimit, kInfeasible), or the plant's step failing (its forward
+/// dynamics' status, or a non-finite state after the step). stopReason() then says which
+/// part, its status, the tick and the time, and where it could tell the first non-finite
+/// entry (which vector, which joint, its value); describe() turns that into a sentence
+/// after the run. The log holds every tick that completed, all of it finite: on a stop at
+/// tick k, rows 0..k-1, and for a plant stop also row k (logged before the plant's step
+/// from t_k failed). After a stop step() does nothing and returns the same status.
+///
 /// Real-time status: step() is noexcept and allocation-free (the log is preallocated for
-/// the whole run at construction).
+/// the whole run at construction; the stop reason is a plain struct).
 
 #include <cstdint>
 #include <memory>
@@ -90,9 +101,49 @@ struct SimulationSettings {
   /// Nonlinear hard constraints h_j(q) >= 0 measured like the linear ones: the log's phi
   /// columns r+1..r+b hold -h_j(q) (<= 0 when held), after the linear constraints' r.
   std::vector<std::shared_ptr<const safety::PositionBarrier>> measured_barriers;
+  /// >= 1: log every log_decimation-th tick only (t = 0, m dt, 2 m dt, ...), and preallocate
+  /// ceil(ticks / m) rows instead of one per tick: for long runs (an hour at 1 kHz is 3.6
+  /// million rows). Metrics (metrics.hpp) assume one row per tick, so keep the default 1
+  /// for runs whose log is measured. Validated by the Simulator ("log_decimation").
+  long log_decimation = 1;
 };
 
-/// One row per control tick, columns named as in log.csv:
+/// The part of the loop that stopped a run (Simulator::stopReason()).
+enum class LoopPart {
+  kNone,            ///< not stopped
+  kTrajectory,      ///< q_d, q_d' or q_d'' was not finite
+  kMeasurement,     ///< q_m or q'_m was not finite
+  kReferenceStage,  ///< the reference stage returned an error status
+  kController,      ///< the controller returned an error status (it output tau = 0)
+  kTorqueStage,     ///< the torque stage returned an error status
+  kPlant,           ///< the plant's step from this tick failed or left a non-finite state
+};
+
+/// Why a run stopped: filled by the Simulator in the loop (no allocation), read after it.
+struct StopReason {
+  LoopPart part = LoopPart::kNone;
+  /// What that part returned (kNonFiniteOutput for the trajectory and the measurement).
+  Status status = Status::kOk;
+  long tick = -1;     ///< the tick at which it happened
+  double time = 0.0;  ///< t of that tick [s]
+  /// The stage's methodName() or the controller's typeName() (a static string), or null.
+  const char* component = nullptr;
+  /// The first non-finite entry the simulator found in the vectors it checked for that
+  /// part (its input, or for the trajectory, the measurement and the plant their output):
+  /// the vector's name ("q_d'", "q_m", "q_r''", "q", ...; null if none was found), the
+  /// 0-based joint and the value.
+  const char* quantity = nullptr;
+  int joint = -1;
+  double value = 0.0;
+};
+
+/// One sentence for a message, e.g. "stopped at t = 12.345 s (tick 12345): the controller
+/// (adaptive_super_twisting) returned non_finite_input: its input was not finite (q_r'
+/// joint 2 = nan); it output tau = 0". Empty for LoopPart::kNone. Allocates.
+std::string describe(const StopReason& reason);
+
+/// One row per control tick (per log_decimation ticks, SimulationSettings), columns named
+/// as in log.csv:
 ///   t, q1..qn, dq1..dqn (q'), qd1..qdn (q_d), qr1..qrn (q_r), dqr1..dqrn (q_r'),
 ///   e1..en (q - q_r), sigma1..sigman, gamma1..gamman (the gain of the law's discontinuous
 ///   or integral term used at that tick: TrackingController::gainUsed()), tau1..taun (the
@@ -171,18 +222,30 @@ class Simulator {
   long tickCount() const noexcept { return ticks_; }  ///< ticks 0..ticks-1, t_k = k / rate
   long tick() const noexcept { return k_; }           ///< the next tick to run
   double controlPeriod() const noexcept { return dt_; }
-  bool done() const noexcept { return k_ >= ticks_; }
+  /// True after the last tick, or after a stop (stopped()).
+  bool done() const noexcept { return k_ >= ticks_ || stopped(); }
+  /// Whether the run stopped early (see the file comment), and why.
+  bool stopped() const noexcept { return stop_.part != LoopPart::kNone; }
+  const StopReason& stopReason() const noexcept { return stop_; }
+  /// describe(stopReason()): empty unless stopped(). Allocates.
+  std::string stopDescription() const { return describe(stop_); }
 
   /// Runs one control tick (logs it and, except at the last tick, advances the plant).
   /// Returns the first non-ok status of its stages. kIterationLimit and kInfeasible from a
   /// safety stage are warnings (its output is finite and used; counted in
-  /// safetyWarnings()); the run should stop on any other status.
+  /// safetyWarnings()); any other status stops the run (stopReason(), file comment).
   Status step() noexcept;
   /// Runs all remaining ticks; stops at the first status that is not ok or a warning
-  /// (isWarning()), and returns it.
+  /// (isWarning()), and returns it (at once, if the run had already stopped).
   Status run() noexcept;
 
   const SimulationLog& log() const noexcept { return log_; }
+  /// When the run ended [s]: the time of the tick that stopped it if stopped() (that tick
+  /// is not logged), else that of the last logged tick (0 before the first).
+  double stoppedAt() const noexcept {
+    if (stopped()) return stop_.time;
+    return log_.rows() > 0 ? log_.at(log_.rows() - 1, log_.time()) : 0.0;
+  }
   const SimulationSettings& settings() const noexcept { return settings_; }
   const safety::LinearConstraintSet& constraints() const noexcept { return constraints_; }
   const safety::ReferenceStage* referenceStage() const noexcept { return safety_.reference.get(); }
@@ -212,6 +275,12 @@ class Simulator {
   void actuate() noexcept;
   Status advancePlant(double t) noexcept;
   Status derivative(double t, ConstVectorRef q, ConstVectorRef q_dot, VectorRef q_ddot) noexcept;
+  // Records the stop (part, status, tick, time t) and returns status.
+  Status stop(LoopPart part, Status status, long tick, double t,
+              const char* component = nullptr) noexcept;
+  // Records the first non-finite entry of v as the stop's quantity (if none is recorded
+  // yet); true if v has one.
+  bool locateNonFinite(const char* name, const Vector& v) noexcept;
 
   std::unique_ptr<model::DynamicsModel> plant_;
   std::unique_ptr<model::PlantStepper> stepper_;  // null: RK4 / Euler on plant_
@@ -226,6 +295,7 @@ class Simulator {
   long ticks_;
   long k_ = 0;
   long safety_warnings_ = 0;
+  StopReason stop_;
   SimulationLog log_;
   // State and per-tick workspace, all sized at construction.
   Vector q_, q_dot_, qd_, qd_dot_, qd_ddot_, qr_, qr_dot_, qr_ddot_, tau_nominal_, tau_, tau_d_, phi_;
