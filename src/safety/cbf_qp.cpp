@@ -92,6 +92,8 @@ Status CbfQp::solveRelaxed(ConstMatrixRef G, ConstVectorRef target) noexcept {
   solution_ = y.head(n);
   relaxation_ = y.tail(r) * relaxation_scale_;  // s = (sqrt(rho) s) / sqrt(rho)
   multipliers_ = relaxed_projector_.multipliers();
+  // s or lambda beyond the range of double (rows with |g| near DBL_MAX): overflowed.
+  if (!relaxation_.allFinite() || !multipliers_.allFinite()) return Status::kNonFiniteOutput;
   active_count_ = relaxed_projector_.tightCount();
   // (5) is always feasible: anything but kOk is its iteration limit (last iterate, finite).
   return status == Status::kOk ? Status::kOk : Status::kIterationLimit;

@@ -15,6 +15,8 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kNoViolation = -1;
 constexpr int kNonFiniteValue = -2;
+// ||z|| / ||w_p|| below this is rounding noise of orthogonalize() (two Gram-Schmidt passes).
+constexpr double kRoundingLevel = 64.0 * std::numeric_limits<double>::epsilon();
 
 }  // namespace
 
@@ -122,6 +124,11 @@ Status PolyhedralProjector::solve(ConstVectorRef target) noexcept {
   }
   const Status status = iterate();
   publishMultipliers();
+  // An iterate or multiplier beyond the range of double (targets near DBL_MAX, a huge target
+  // pressed on a tiny row) overflowed, whatever the iteration concluded.
+  if (status != Status::kNonFiniteOutput && (!q_.allFinite() || !multipliers_.allFinite())) {
+    return Status::kNonFiniteOutput;
+  }
   if (status != Status::kNonFiniteOutput) computeTangentSpace();
   return status;
 }
@@ -162,6 +169,11 @@ Status PolyhedralProjector::iterate() noexcept {
         const double r_j = dual_direction_(j);
         const bool blocks =
             dependent ? r_j * normal_norms_(active_[j]) > kDependenceTolerance * norm_p : r_j > 0.0;
+        // A blocking step lambda_j / r_j that overflows (huge lambda, tiny r_j) must not be
+        // mistaken for "nothing blocks" (that would certify an empty set wrongly).
+        if (blocks && !std::isfinite(active_multipliers_(j) / r_j)) {
+          return Status::kNonFiniteOutput;
+        }
         if (blocks && active_multipliers_(j) / r_j < t1) {
           t1 = active_multipliers_(j) / r_j;
           blocking = j;
@@ -173,7 +185,9 @@ Status PolyhedralProjector::iterate() noexcept {
         // sum_i y_i c_i, and s_j(q) = 0 on A, so s_p(q) cannot be reduced without violating
         // A unless z matters. Three cases:
         const CombinationTest test = testCombination(p);
-        const bool z_is_zero = step_direction_.squaredNorm() == 0.0;
+        // z below the rounding of two Gram-Schmidt passes is no direction (exactly dependent
+        // normals, e.g. w and -w with entries 1e150 apart): never step along it.
+        const bool z_is_zero = step_direction_.norm() <= kRoundingLevel * norm_p;
         if (test == CombinationTest::kRounding ||
             (test == CombinationTest::kResidual && z_is_zero)) {
           // s_p is rounding of the combination (p touches the face from outside): keep q,
@@ -232,7 +246,12 @@ PolyhedralProjector::CombinationTest PolyhedralProjector::testCombination(int p)
   for (int j = 0; j < active_count_; ++j) {
     if (dual_direction_(j) < 0.0) {
       scale -= dual_direction_(j) * constraintScale(active_[j], q_);
-      constant -= dual_direction_(j) * offsets_(active_[j]);
+      // Only the weights recordConflict() keeps: a rounding-level r_j is not part of the
+      // certificate, and its r_j c_j must not make a zero constant look positive.
+      if (-dual_direction_(j) * normal_norms_(active_[j]) >
+          kDependenceTolerance * normal_norms_(p)) {
+        constant -= dual_direction_(j) * offsets_(active_[j]);
+      }
     }
   }
   const double noise = kViolationTolerance * scale;

@@ -130,10 +130,10 @@ BuiltModel buildRobotSection(const Context& ctx, const YAML::Node& node, const s
 }
 
 BuiltModel scaledCopy(const model::DynamicsModel& robot, double k) {
-  if (auto* lumped = dynamic_cast<const model::Planar3rLumped*>(&robot)) {
+  if (const auto* lumped = dynamic_cast<const model::Planar3rLumped*>(&robot)) {
     return {std::make_unique<model::Planar3rLumped>(lumped->withScaledInertia(k)), ""};
   }
-  if (auto* arm = dynamic_cast<const model::PlanarArm*>(&robot)) {
+  if (const auto* arm = dynamic_cast<const model::PlanarArm*>(&robot)) {
     return {std::make_unique<model::PlanarArm>(arm->withScaledInertia(k)), ""};
   }
   throw ConfigError("inertia_scale is not supported for robot model " + robot.name());
@@ -211,6 +211,10 @@ BuiltTrajectory buildTrajectory(const Context& ctx, const YAML::Node& node, int 
       const double omega = in.number("omega", M_PI / 8.0);
       if (!(omega > 0.0)) ctx.fail(node["omega"], "trajectory.omega", "expected a number > 0");
       const long half_cycles = in.integer("half_cycles", 6);
+      if (half_cycles < 0 || half_cycles > 1000000) {
+        ctx.fail(node["half_cycles"], "trajectory.half_cycles",
+                 "expected a whole number in [0, 1000000], got " + std::to_string(half_cycles));
+      }
       in.finish();
       return {std::make_unique<trajectory::PaperTrajectory>(amplitude, start, omega,
                                                             static_cast<int>(half_cycles)),
@@ -233,8 +237,8 @@ BuiltTrajectory buildTrajectory(const Context& ctx, const YAML::Node& node, int 
 /// Reads a gain (one number for every joint, or n numbers) and records it for summary.json.
 Vector jointGain(MapReader& in, Scenario& s, const std::string& name, int n,
                  const std::optional<Vector>& fallback = std::nullopt) {
-  const Vector v = fallback ? in.vector(name, n, true, "one per joint", *fallback)
-                            : in.vector(name, n, true, "one per joint");
+  Vector v = fallback ? in.vector(name, n, true, "one per joint", *fallback)
+                      : in.vector(name, n, true, "one per joint");  // not const: moved out
   s.controller_parameters.push_back({name, v, true});
   return v;
 }

@@ -153,7 +153,7 @@ class MapReader {
   long integer(const std::string& name, long fallback) {
     if (!has(name)) return fallback;
     const double v = toNumber(node_[name], key(name));
-    if (v != std::floor(v)) {
+    if (v != std::floor(v) || std::abs(v) > 9007199254740992.0) {  // 2^53: exact, fits a long
       context_.fail(node_[name], key(name), "expected a whole number, got " + formatNumber(v));
     }
     return static_cast<long>(v);
@@ -177,7 +177,7 @@ class MapReader {
   std::string choice(const std::string& name, const std::vector<std::string>& allowed,
                      const std::string* fallback = nullptr) {
     if (fallback && !has(name)) return *fallback;
-    const std::string v = text(name);
+    std::string v = text(name);  // not const: returned by move
     if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
       context_.fail(node_[name], key(name), "expected one of " + join(allowed) + ", got '" + v + "'",
                     closest(v, allowed));
@@ -255,7 +255,7 @@ class MapReader {
     std::vector<std::string> allowed(known_.begin(), known_.end());
     for (const auto& entry : node_) {
       const std::string name = entry.first.Scalar();
-      if (!known_.count(name)) {
+      if (!known_.contains(name)) {
         context_.fail(entry.first, key(name), "unknown key",
                       closest(name, allowed).empty()
                           ? "known keys here: " + join(allowed)

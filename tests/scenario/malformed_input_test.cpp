@@ -133,6 +133,8 @@ const std::vector<MalformedCase>& catalogue() {
       {"range", kPaper, "b: -3, tolerance: 0.1}\n  - {w: [-1",
        "b: -3, tolerance: -0.1}\n  - {w: [-1", {"constraints[1].tolerance", ">= 0"}},
       {"range", kPaper, "omega: 0.39269908169872414", "omega: 0", {"trajectory.omega", "> 0"}},
+      {"range", kPaper, "omega: 0.39269908169872414", "omega: 0.39269908169872414\n  half_cycles: 4294967302",
+       {"trajectory.half_cycles", "[0, 1000000]"}},
       {"range", kPaper, "viscous_friction: 2.6e-4", "viscous_friction: -1",
        {"viscous_friction", ">= 0"}},
       {"range", kPaper, "theta: [1.0425,", "theta: [0.1,", {"robot", "positive definite"}},

@@ -128,7 +128,9 @@ class PolyhedralProjector {
   ///                    target is feasible).
   ///   kSizeMismatch    target does not have n entries; nothing is computed.
   ///   kNonFiniteInput  target holds NaN/Inf; solution() = target, A = T = {}.
-  ///   kNonFiniteOutput a computed value overflowed; solution() may be non-finite, T = {}.
+  ///   kNonFiniteOutput a computed value (the iterate or a multiplier) overflowed; solution()
+  ///                    may be non-finite, T = {}. Every other status has a finite solution()
+  ///                    and finite multipliers.
   ///   kInfeasible      the set is empty (or numerically so); solution() is the last iterate
   ///                    and conflictingConstraints() holds the certificate.
   ///   kIterationLimit  stopped after maxIterations(); solution() is the last iterate (finite,

@@ -1,0 +1,2 @@
+name: "unterminated
+robot: [1, 2

@@ -1,0 +1,2 @@
+robot:
+	type: planar3r_lumped
