@@ -13,6 +13,35 @@ endif()
 option(SAFETWIST_BUILD_APPS "Build the safetwist command-line program" ON)
 option(SAFETWIST_BUILD_TESTS "Build the tests" ON)
 option(SAFETWIST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SAFETWIST_WERROR "Treat compiler warnings in safetwist's own code as errors" ON)
+
+# Warnings for the project's own code: the libraries, the CLI, the tests and the benchmarks
+# (README "Engineering checks"). Third-party headers (Eigen, yaml-cpp, MuJoCo, gtest, ...)
+# come in through imported targets or /usr/include, i.e. as system headers, and don't count.
+# -Wsign-conversion is left out (clang's -Wconversion implies it, hence the -Wno-): it gives
+# ~180 warnings, nearly all an int index into a std::vector, and a static_cast at each
+# would hide more than it finds. GCC 12 gives two false positives at -O2/-O3 on code
+# inlined from its own and Eigen's headers: -Wrestrict on `"." + std::string` (GCC bug
+# 105329) and -Warray-bounds on Eigen's packet loads of a 3-vector in dot() (a path Eigen
+# never takes), so those two are off for GCC < 13 (the sanitizer build checks bounds).
+set(SAFETWIST_WARNING_FLAGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                            -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND SAFETWIST_WARNING_FLAGS -Wno-restrict -Wno-array-bounds)
+endif()
+if(SAFETWIST_WERROR)
+  list(APPEND SAFETWIST_WARNING_FLAGS -Werror)
+endif()
+function(safetwist_warnings target)
+  target_compile_options(${target} PRIVATE ${SAFETWIST_WARNING_FLAGS})
+endfunction()
+option(SAFETWIST_BUILD_FUZZERS "Build the libFuzzer targets (clang; fuzz/README.md)" OFF)
+if(SAFETWIST_BUILD_FUZZERS)
+  # Everything, the library included, is instrumented for libFuzzer, ASan and UBSan.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -36,7 +65,7 @@ function(safetwist_area name)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(safetwist_${name} PUBLIC cxx_std_20)
-  target_compile_options(safetwist_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  safetwist_warnings(safetwist_${name})
   target_link_libraries(safetwist_${name} PUBLIC ${AREA_DEPENDS})
 endfunction()
 
@@ -65,6 +94,9 @@ if(SAFETWIST_BUILD_TESTS)
 endif()
 if(SAFETWIST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(SAFETWIST_BUILD_FUZZERS OR SAFETWIST_BUILD_TESTS)
+  add_subdirectory(fuzz)  # the fuzzers, and the replay of their corpus as tests
 endif()
 
 # ---- install and CMake package -------------------------------------------------------

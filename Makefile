@@ -44,3 +44,100 @@ benchmark: build
 
 clean:
 	rm -rf $(BUILD_DIR) out
+
+# ---- engineering checks (README "Engineering checks") ----------------------------------
+# `make sanitize`: the whole test suite built with AddressSanitizer (LeakSanitizer included)
+# and UndefinedBehaviorSanitizer (gcc, -O1 -g, assertions on) in SANITIZE_BUILD_DIR, run by
+# ctest; any finding aborts the test that made it, so the target fails. Warnings are not
+# errors there (-fsanitize makes gcc's flow warnings noisier; the normal build polices them).
+# sanitizers/lsan.supp lists the leaks in third-party code, each with its reason.
+# detect_stack_use_after_return is off: its fake stacks made the one-hour runs
+# (tests/scenario/long_run_test.cpp) 3x slower and grew their VmRSS by 8 MB.
+SANITIZE_BUILD_DIR ?= build-asan
+SANITIZE_FLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer \
+                  -fno-sanitize-recover=undefined
+SANITIZE_ENV := \
+  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1 \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/sanitizers/lsan.supp:print_suppressions=0
+
+.PHONY: sanitize tidy tidy-deps
+
+sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF
+	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS)
+	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS)
+
+# `make tidy`: clang-tidy 14 with .clang-tidy over every .cpp file of the project (those in
+# the compile database of TIDY_BUILD_DIR, which is configured, not built), JOBS at a time.
+# Any finding is an error (WarningsAsErrors), so the target fails. The compile commands are
+# gcc's; clang ignores the warning options it does not know (-Wno-unknown-warning-option).
+TIDY_PACKAGES := clang-tidy
+TIDY_BUILD_DIR ?= build-tidy
+
+tidy-deps:
+	@$(MAKE) --no-print-directory deps DEBIAN_PACKAGES="$(DEBIAN_PACKAGES) $(TIDY_PACKAGES)"
+
+tidy: tidy-deps
+	cmake -S . -B $(TIDY_BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
+	@grep -o '"file": "[^"]*"' $(TIDY_BUILD_DIR)/compile_commands.json | cut -d'"' -f4 | \
+	  sort -u | xargs -P $(JOBS) -n 1 clang-tidy-14 -p $(TIDY_BUILD_DIR) --quiet \
+	    --extra-arg=-Wno-unknown-warning-option \
+	  || { echo "make tidy: clang-tidy found problems (above)"; exit 1; }
+	@echo "make tidy: clean"
+
+# ---- fuzzing (fuzz/README.md) ----------------------------------------------------------
+# `make fuzz` builds the libFuzzer targets with clang (ASan + UBSan; the library is
+# instrumented too) in FUZZ_BUILD_DIR and runs each for FUZZ_SECONDS on its committed corpus
+# fuzz/corpus/<target>/. New inputs go to FUZZ_WORK_DIR/<target>/new (not the repository).
+# It fails if a target finds a crash, a sanitizer error, a violated property, a timeout or
+# an out-of-memory; the input is then in FUZZ_WORK_DIR/<target>/artifacts/.
+# `make fuzz-merge` adds the new inputs that reach new coverage edges (-use_counters=0: hit
+# counts do not count, which keeps the corpus small) to the committed corpus.
+FUZZ_PACKAGES := clang libclang-rt-14-dev
+FUZZ_BUILD_DIR ?= build-fuzz
+FUZZ_WORK_DIR ?= $(FUZZ_BUILD_DIR)/work
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := scenario_loader projection
+FUZZ_FLAGS ?=
+# Absolute paths: the loader's fuzzer changes to scenarios/ (relative robot and CSV files).
+FUZZ_WORK_ABS = $(abspath $(FUZZ_WORK_DIR))
+
+.PHONY: fuzz-deps fuzz-build fuzz fuzz-merge
+
+fuzz-deps:
+	@$(MAKE) --no-print-directory deps DEBIAN_PACKAGES="$(DEBIAN_PACKAGES) $(FUZZ_PACKAGES)"
+
+fuzz-build: fuzz-deps
+	cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+	  -DSAFETWIST_BUILD_FUZZERS=ON -DSAFETWIST_BUILD_TESTS=OFF -DSAFETWIST_BUILD_APPS=OFF \
+	  -DSAFETWIST_BUILD_BENCHMARKS=OFF
+	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target $(addsuffix _fuzzer,$(FUZZ_TARGETS))
+
+fuzz: fuzz-build
+	@status=0; for t in $(FUZZ_TARGETS); do \
+	  work=$(FUZZ_WORK_ABS)/$$t; mkdir -p $$work/new $$work/artifacts; \
+	  echo "fuzz: $$t for $(FUZZ_SECONDS) s (log: $$work/log.txt)"; \
+	  if $(abspath $(FUZZ_BUILD_DIR))/fuzz/$${t}_fuzzer -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix=$$work/artifacts/ \
+	       $$(test -f fuzz/$$t.dict && echo -dict=$(CURDIR)/fuzz/$$t.dict) \
+	       $(FUZZ_FLAGS) $$work/new $(CURDIR)/fuzz/corpus/$$t > $$work/log.txt 2>&1; then \
+	    grep -E "DONE|stat::number_of_executed_units|stat::peak_rss_mb" $$work/log.txt; \
+	  else \
+	    status=1; tail -n 60 $$work/log.txt; \
+	    echo "fuzz: $$t FAILED; the input is in $$work/artifacts/"; \
+	  fi; \
+	done; exit $$status
+
+fuzz-merge: fuzz-build
+	@for t in $(FUZZ_TARGETS); do \
+	  work=$(FUZZ_WORK_ABS)/$$t; mkdir -p $$work/new; \
+	  $(abspath $(FUZZ_BUILD_DIR))/fuzz/$${t}_fuzzer -merge=1 -use_counters=0 \
+	    -merge_control_file=$$work/merge-control.txt \
+	    $(CURDIR)/fuzz/corpus/$$t $$work/new > $$work/merge.log 2>&1 \
+	    || { tail -n 30 $$work/merge.log; exit 1; }; \
+	  echo "fuzz-merge: $$t: $$(grep -Eo 'MERGE-OUTER: [0-9]+ new files' $$work/merge.log)"; \
+	done; du -sh --apparent-size $(addprefix fuzz/corpus/,$(FUZZ_TARGETS))

@@ -4,6 +4,7 @@ foreach(src ${sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE safetwist::safetwist benchmark::benchmark)
+  safetwist_warnings(${name})
   target_compile_definitions(${name} PRIVATE SAFETWIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 

@@ -26,7 +26,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const bool median = run.aggregate_name == "median";
       if (run.run_type == Run::RT_Aggregate && !median) continue;
       const std::string name = run.run_name.function_name;
-      if (median || !seen_median_.count(name)) times_[name] = run.GetAdjustedRealTime();
+      if (median || !seen_median_.contains(name)) times_[name] = run.GetAdjustedRealTime();
       if (median) seen_median_[name] = true;
     }
     ConsoleReporter::ReportRuns(runs);

@@ -131,7 +131,7 @@ void BM_CbfQpFilter_Paper3R(benchmark::State& state) {
     active += filter.activeCount() > 0;
     k = (k + 1) % kCount;
   }
-  state.counters["active_share"] = static_cast<double>(active) / state.iterations();
+  state.counters["active_share"] = static_cast<double>(active) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_CbfQpFilter_Paper3R);
 

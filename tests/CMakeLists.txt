@@ -5,6 +5,7 @@ include(GoogleTest)
 # rule of real-time steps.
 add_library(safetwist_test_support STATIC support/allocation_counter.cpp)
 target_include_directories(safetwist_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+safetwist_warnings(safetwist_test_support)
 
 # One test program per architecture area: tests/<area>/*_test.cpp -> test_<area>,
 # linked against that area's library only.
@@ -17,6 +18,7 @@ function(safetwist_area_tests area)
   target_link_libraries(test_${area} PRIVATE safetwist_test_support)
   target_link_libraries(test_${area} PRIVATE safetwist_${area} GTest::gtest GTest::gtest_main)
   target_include_directories(test_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  safetwist_warnings(test_${area})
   target_compile_definitions(test_${area} PRIVATE
     SAFETWIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
@@ -29,7 +31,7 @@ endforeach()
 # The MuJoCo tests cross-check the Panda against Orocos KDL (Debian liborocos-kdl-dev).
 if(TARGET test_mujoco)
   find_package(orocos_kdl REQUIRED)
-  target_include_directories(test_mujoco PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_include_directories(test_mujoco SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(test_mujoco PRIVATE ${orocos_kdl_LIBRARIES})
 endif()
 

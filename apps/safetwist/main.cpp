@@ -43,8 +43,6 @@
 #include "safetwist/sim/metrics.hpp"
 #include "output_directory.hpp"
 
-extern char** environ;
-
 namespace fs = std::filesystem;
 using safetwist::Status;
 using safetwist::cli::OutputDirectory;
@@ -86,6 +84,8 @@ std::string python() {
 
 int runProcess(const std::vector<std::string>& args) {
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-const-cast): posix_spawnp does not write argv
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   pid_t pid = 0;
@@ -568,6 +568,9 @@ int commandCheck(const std::string& scenario_path, const std::vector<std::string
 
 }  // namespace
 
+// An exception other than ConfigError and CLI11's (std::bad_alloc,
+// std::filesystem::filesystem_error, ...) ends in std::terminate (SIGABRT).
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"safetwist: safe adaptive super-twisting tracking control of Euler-Lagrange "
                "systems"};

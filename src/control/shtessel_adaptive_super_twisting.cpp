@@ -26,6 +26,7 @@ ShtesselAdaptiveSuperTwisting::ShtesselAdaptiveSuperTwisting(
   requireGain("controller.alpha_m", gains_.alpha_m, GainBound::kPositive);
   requireGain("controller.eta", gains_.eta, GainBound::kPositive);
   requireJointGainsAtLeast("controller.alpha0", gains_.alpha0, gains_.alpha_m, "alpha_m");
+  // NOLINTNEXTLINE(cppcoreguidelines-prefer-member-initializer): after the gains are checked
   alpha_rate_ = gains_.omega1 * std::sqrt(gains_.gamma1 / 2.0);
   u_ = v_ = alpha_ = beta_used_ = Vector::Zero(n);
   resetLaw();

@@ -66,7 +66,8 @@ CbfQpFilter::CbfQpFilter(ReferenceConstraintSet constraints,
   gradient_ = Vector::Zero(n);
   // The initial fallback factor (see the header): M(0).
   model_->massMatrix(Vector::Zero(n), mass_);
-  for (auto& factor : mass_factors_) factor = Eigen::LLT<Matrix>(n);
+  // compute() sizes factor 0 and the copy below factor 1. (Not `= Eigen::LLT<Matrix>(n)`:
+  // Eigen 3.4's LLT(size) leaves its ComputationInfo uninitialised, and moving it is UB.)
   if (!mass_.allFinite() || mass_factors_[0].compute(mass_).info() != Eigen::Success) {
     throw ConfigError("CbfQpFilter: the model's mass matrix M(0) is not positive definite; "
                       "expected a model with M(q) symmetric positive definite");

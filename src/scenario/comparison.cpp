@@ -45,7 +45,8 @@ PresetContext presetContext(const Scenario& base) {
   const int n = base.robot->dof();
   PresetContext p{base, Vector::Constant(n, 50.0), Vector::Constant(n, 2.0),
                   base.controller_type == "adaptive_super_twisting"};
-  if (auto* ct = dynamic_cast<const control::ComputedTorqueController*>(base.controller.get())) {
+  if (const auto* ct =
+          dynamic_cast<const control::ComputedTorqueController*>(base.controller.get())) {
     p.c = ct->surfaceSlope();
   }
   if (base.gains.alpha.size() == n) p.alpha = base.gains.alpha;
@@ -117,6 +118,7 @@ const std::vector<std::pair<std::string, std::string>> kSafetyPresetBlocks = {
 
 const std::vector<std::string> kSafetyPresets = [] {
   std::vector<std::string> out;
+  out.reserve(kSafetyPresetBlocks.size());
   for (const auto& [name, _] : kSafetyPresetBlocks) out.push_back(name);
   return out;
 }();

@@ -9,7 +9,7 @@ namespace {
 /// Each entry >= 0 (`strict`: > 0).
 Vector nonNegativeJointValues(MapReader& in, const std::string& name, int n, const char* unit,
                               bool strict = false) {
-  const Vector v = in.vector(name, n, true, unit);
+  Vector v = in.vector(name, n, true, unit);  // not const: returned by move
   for (int i = 0; i < n; ++i) {
     if (strict ? !(v[i] > 0.0) : !(v[i] >= 0.0)) {
       in.context().fail(in.node()[name], in.key(name) + "[" + std::to_string(i + 1) + "]",

@@ -54,13 +54,13 @@ const std::vector<OutcomeColumn>& outcomeColumns() {
   return columns;
 }
 
-double percentile(std::vector<double> sorted, double p) {
-  std::sort(sorted.begin(), sorted.end());
-  const double position = p * static_cast<double>(sorted.size() - 1);
+double percentile(std::vector<double> values, double p) {
+  std::sort(values.begin(), values.end());  // sorted from here on
+  const double position = p * static_cast<double>(values.size() - 1);
   const auto below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, sorted.size() - 1);
+  const std::size_t above = std::min(below + 1, values.size() - 1);
   const double fraction = position - static_cast<double>(below);
-  return sorted[below] + fraction * (sorted[above] - sorted[below]);
+  return values[below] + fraction * (values[above] - values[below]);
 }
 
 std::vector<SweepRun> runSweep(const Scenario& scenario, const SweepOptions& o) {
@@ -251,7 +251,7 @@ SweepIdentity parseIdentity(const std::string& text, const std::string& where) {
     throw ConfigError(where + ": a value is not a number");
   }
   for (const char* key : {"scenario", "runs", "seed", "shard"}) {
-    if (!seen.count(key)) throw ConfigError(where + ": '" + key + "' is missing");
+    if (!seen.contains(key)) throw ConfigError(where + ": '" + key + "' is missing");
   }
   return id;
 }

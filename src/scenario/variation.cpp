@@ -55,17 +55,17 @@ std::string DisturbanceSpec::describe() const {
 
 safety::ReferenceConstraintSet Scenario::generalConstraints(
     const safety::LinearConstraintSet& set) const {
-  safety::ReferenceConstraintSet constraints(set);
+  safety::ReferenceConstraintSet general(set);
   const int n = set.dof();
-  if (reference_velocity_limit.size() == n) constraints.setVelocityLimits(reference_velocity_limit);
+  if (reference_velocity_limit.size() == n) general.setVelocityLimits(reference_velocity_limit);
   if (reference_acceleration_limit.size() == n) {
-    constraints.setAccelerationLimits(reference_acceleration_limit);
+    general.setAccelerationLimits(reference_acceleration_limit);
   }
   for (const WorkspacePlane& w : workspace) {
-    constraints.addBarrier(
+    general.addBarrier(
         safety::PlanarTipHalfPlaneBarrier(w.lengths, w.normal, w.offset, w.tolerance));
   }
-  return constraints;
+  return general;
 }
 
 std::unique_ptr<safety::ReferenceGovernor> Scenario::referenceGovernor(

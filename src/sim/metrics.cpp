@@ -147,7 +147,7 @@ Metrics computeMetrics(const SimulationLog& log, const safety::LinearConstraintS
       sum_sq_safe += sq;
       ++safe_settled;
     }
-    if (safe_settled > 0) m.rms_safe_tracking_error = std::sqrt(sum_sq_safe / safe_settled);
+    if (safe_settled > 0) m.rms_safe_tracking_error = std::sqrt(sum_sq_safe / static_cast<double>(safe_settled));
   }
   if (rows > 1) {
     double total = 0.0, high = 0.0;

@@ -207,7 +207,7 @@ TabulatedTrajectory parseCsvTrajectory(std::istream& input, int dof,
   std::optional<Matrix> velocities;
   std::optional<Matrix> accelerations;
   if (blocks >= 2) velocities = table.middleCols(dof, dof);
-  if (blocks >= 3) accelerations = table.middleCols(2 * dof, dof);
+  if (blocks >= 3) accelerations = table.middleCols(Eigen::Index{2} * dof, dof);
   try {
     return TabulatedTrajectory(std::move(time_vector), std::move(positions), std::move(velocities),
                                std::move(accelerations));

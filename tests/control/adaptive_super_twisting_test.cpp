@@ -223,12 +223,13 @@ TEST(AdaptiveSuperTwisting, StepAllocatesNothing) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<Vector> inputs;
+  inputs.reserve(std::size_t{5} * 200);
   for (int k = 0; k < 5 * 200; ++k) inputs.push_back(Vector::NullaryExpr(3, [&] { return u(rng); }));
   Vector tau(3);
   std::size_t allocations = 0;
   {
     testing::AllocationScope scope;
-    for (int k = 0; k < 200; ++k) {
+    for (std::size_t k = 0; k < 200; ++k) {
       controller.step({inputs[5 * k], inputs[5 * k + 1], inputs[5 * k + 2], inputs[5 * k + 3],
                        inputs[5 * k + 4]},
                       1e-3, tau);
@@ -258,9 +259,9 @@ TEST(AllocationCounter, CatchesEigenAndOperatorNewAllocations) {
 }
 
 TEST(AdaptiveSuperTwisting, ConstructorRejectsBadGains) {
-  auto make = [](AdaptiveSuperTwistingGains g) { return oneJoint(g); };
+  auto make = [](const AdaptiveSuperTwistingGains& g) { return oneJoint(g); };
   auto base = scalarGains(50, 2, 50, 0.01, 0.2, 0.0);
-  auto expectThrow = [&](AdaptiveSuperTwistingGains g, const char* needle) {
+  auto expectThrow = [&](const AdaptiveSuperTwistingGains& g, const char* needle) {
     try {
       make(g);
       FAIL() << "expected ConfigError mentioning " << needle;

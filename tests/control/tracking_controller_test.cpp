@@ -85,8 +85,8 @@ class Inputs {
   }
   int size() const { return static_cast<int>(values_.size() / 5); }
   TrackingInput operator[](int k) const {
-    return {values_[5 * k], values_[5 * k + 1], values_[5 * k + 2], values_[5 * k + 3],
-            values_[5 * k + 4]};
+    const std::size_t i = 5 * static_cast<std::size_t>(k);
+    return {values_[i], values_[i + 1], values_[i + 2], values_[i + 3], values_[i + 4]};
   }
   Vector& field(int k, int f) { return values_[5 * k + f]; }
 

@@ -5,6 +5,7 @@
 // DH table is checked in shipped_models_test.cpp and models/check_models.py.
 
 #include <cmath>
+#include <cstddef>
 #include <random>
 #include <string>
 
@@ -27,13 +28,13 @@ KDL::Rotation rotationOf(const mjtNum* quat) {  // MuJoCo (w, x, y, z)
 /// centre of mass in the body frame.
 KDL::Chain chainOf(const mjModel& m) {
   KDL::Chain chain;
-  for (int b = 1; b < m.nbody; ++b) {
+  for (std::ptrdiff_t b = 1; b < m.nbody; ++b) {  // ptrdiff_t: 3 * b indexes mjtNum arrays
     EXPECT_EQ(m.body_parentid[b], b - 1) << "not a serial chain";
     const KDL::Vector p(m.body_pos[3 * b], m.body_pos[3 * b + 1], m.body_pos[3 * b + 2]);
     const KDL::Rotation r = rotationOf(m.body_quat + 4 * b);
     KDL::Joint joint(KDL::Joint::None);
     if (m.body_jntnum[b] == 1) {
-      const int j = m.body_jntadr[b];
+      const std::ptrdiff_t j = m.body_jntadr[b];
       const KDL::Vector axis(m.jnt_axis[3 * j], m.jnt_axis[3 * j + 1], m.jnt_axis[3 * j + 2]);
       const KDL::Vector at(m.jnt_pos[3 * j], m.jnt_pos[3 * j + 1], m.jnt_pos[3 * j + 2]);
       joint = KDL::Joint(p + r * at, r * axis, KDL::Joint::RotAxis);

@@ -246,7 +246,7 @@ TEST(MujocoModel, TheFourCallsDoNotAllocate) {
   const Vector a = Eigen::Vector3d(2.0, 0.0, -2.0);
   Vector tau(3), b(3), a_out(3);
   Matrix mass(3, 3);
-  Status status;
+  Status status = Status::kOk;
   std::size_t count = 0;
   {
     safetwist::testing::AllocationScope scope;

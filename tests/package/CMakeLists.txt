@@ -4,9 +4,11 @@ set(prefix ${CMAKE_CURRENT_BINARY_DIR}/install)
 set(consumer_build ${CMAKE_CURRENT_BINARY_DIR}/consumer-build)
 add_test(NAME package.install
          COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${prefix})
+# The consumer gets this build's CMAKE_CXX_FLAGS: under `make sanitize` the installed
+# libraries are instrumented, and a program linking them must be too.
 add_test(NAME package.find_package_consumer
          COMMAND ${CMAKE_COMMAND} -D PREFIX=${prefix} -D BUILD=${consumer_build}
-                 -D SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -D SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/build_consumer.cmake)
 set_tests_properties(package.install PROPERTIES FIXTURES_SETUP safetwist_installed LABELS package)
 set_tests_properties(package.find_package_consumer PROPERTIES

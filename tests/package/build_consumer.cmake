@@ -1,7 +1,8 @@
-# cmake -D PREFIX=... -D BUILD=... -D SOURCE=... -P build_consumer.cmake
+# cmake -D PREFIX=... -D BUILD=... -D SOURCE=... [-D CXX_FLAGS=...] -P build_consumer.cmake
 file(REMOVE_RECURSE ${BUILD})
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${BUILD} -DCMAKE_PREFIX_PATH=${PREFIX}
-                        -DCMAKE_BUILD_TYPE=Release RESULT_VARIABLE rc)
+                        -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
+                RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "configuring the consumer failed")
 endif()

@@ -110,7 +110,8 @@ TEST(ReferenceShaperRealTime, ShapeAndProjectNeverAllocate) {
     if (k % 997 == 5) qd[k](2) = std::numeric_limits<double>::quiet_NaN();
   }
   Vector qr(n), qr_dot(n), qr_ddot(n), phi(set.size()), s_values(set.size());
-  std::vector<int> active_count_histogram(n + 1, 0);
+  // |A| can exceed n here: the redundant constraints pass through q_r (activeCount()).
+  std::vector<int> active_count_histogram(set.size() + 1, 0);
   std::vector<long> status_histogram(8, 0);
   double checksum = 0.0;
   int active_set_changes = 0;

@@ -288,7 +288,7 @@ TEST(CbfQpErrors, ConstructorAndInputChecks) {
   EXPECT_THROW(CbfQp(0, 1, 1.0), ConfigError);
   EXPECT_THROW(CbfQp(2, -1, 1.0), ConfigError);
   try {
-    CbfQp(2, 1, 0.0);
+    static_cast<void>(CbfQp(2, 1, 0.0));
     ADD_FAILURE() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("safety.relaxation_weight"), std::string::npos);

@@ -188,6 +188,7 @@ TEST(LinearConstraintSetValues, HardAndTightenedValues) {
 
 TEST(LinearConstraintSetValues, CopiesAreIndependentAndValid) {
   const LinearConstraintSet original(3, {kValid});
+  // NOLINTNEXTLINE(performance-unnecessary-copy-initialization): the copy is under test
   LinearConstraintSet copy = original;  // the simulator copies sets
   EXPECT_EQ(copy.size(), 1);
   EXPECT_EQ(copy.normals(), original.normals());

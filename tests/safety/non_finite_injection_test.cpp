@@ -100,10 +100,12 @@ std::vector<ReferenceCase> referenceCases() {
   // Well inside every constraint: the governor follows q_d exactly (snapped) and no row of
   // its QP binds, so its braking acceleration is exactly -Kd q_r'.
   const Eigen::Vector3d inside(0.2, -0.1, 0.3);
-  auto shaper = [](std::shared_ptr<Poison>, PoisonedOutput) -> std::unique_ptr<ReferenceStage> {
+  auto shaper = [](const std::shared_ptr<Poison>&,
+                   PoisonedOutput) -> std::unique_ptr<ReferenceStage> {
     return std::make_unique<ReferenceShaper>(testing::paperConstraints());
   };
-  auto clamp = [](std::shared_ptr<Poison>, PoisonedOutput) -> std::unique_ptr<ReferenceStage> {
+  auto clamp = [](const std::shared_ptr<Poison>&,
+                  PoisonedOutput) -> std::unique_ptr<ReferenceStage> {
     return std::make_unique<ReferenceClamp>(testing::paperConstraints());
   };
   auto governor = [](std::shared_ptr<Poison> poison,
@@ -325,7 +327,8 @@ struct TorqueCase {
   bool barrier;
 };
 
-std::unique_ptr<CbfQpFilter> makeFilter(const TorqueCase& c, std::shared_ptr<Poison> poison,
+std::unique_ptr<CbfQpFilter> makeFilter(const TorqueCase& c,
+                                        const std::shared_ptr<Poison>& poison,
                                         PoisonedOutput which) {
   ReferenceConstraintSet set(testing::paperConstraints());
   if (c.barrier) set.addBarrier(PoisonedBarrier(3, 1.5, poison, which));  // q1 <= 1.5

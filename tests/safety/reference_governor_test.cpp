@@ -454,7 +454,9 @@ TEST(ReferenceGovernor, InitialVelocityOutOfAnActiveConstraintIsStopped) {
     q(0) = 1.0 + 2.0 * k * kDt;
     v(0) = 2.0;
     ASSERT_EQ(governor.shape(q, v, a, qr, vr, ar), Status::kOk) << "tick " << k;
-    if (k == 0) EXPECT_LE(ar(0), -2.0 * 2.0 / kDt * (1 - 1e-9));  // u >= -(2/dt) h'
+    if (k == 0) {
+      EXPECT_LE(ar(0), -2.0 * 2.0 / kDt * (1 - 1e-9));  // u >= -(2/dt) h'
+    }
     max_q = std::max(max_q, qr(0));
   }
   EXPECT_LE(max_q, 1.0 + 1e-12);

@@ -32,8 +32,12 @@ TEST(Margin, TheBracketEndsAreOnEitherSideAndTheResultHoldsEveryRun) {
   for (const MarginStep& step : r.steps) {
     const bool held = step.held == static_cast<long>(step.runs.size());
     EXPECT_EQ(held, step.worst_constraint_value <= 0.0);
-    if (step.delta == *r.delta) EXPECT_TRUE(held);
-    if (step.delta == *r.failed_below) EXPECT_FALSE(held);
+    if (step.delta == *r.delta) {
+      EXPECT_TRUE(held);
+    }
+    if (step.delta == *r.failed_below) {
+      EXPECT_FALSE(held);
+    }
   }
   // The runs are those of a sweep with that tolerance: re-running one step reproduces it.
   SweepOptions again = o.sweep;

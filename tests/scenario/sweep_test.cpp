@@ -150,7 +150,8 @@ TEST(Sweep, ShardsMergeIntoTheUnshardedSweepByteForByte) {
   EXPECT_EQ(sweepSummaryJson(merged_id, merged),
             sweepSummaryJson(whole_id, parseRunsCsv(whole_csv, "whole")));
   // A missing shard, a duplicated one and a shard of another sweep are refused.
-  auto fails = [&](std::vector<SweepIdentity> i, std::vector<RunsTable> t, const char* needle) {
+  auto fails = [&](const std::vector<SweepIdentity>& i, const std::vector<RunsTable>& t,
+                   const char* needle) {
     SweepIdentity out;
     try {
       mergeShards(i, t, out);

@@ -4,8 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <limits>
 
 #include "safetwist/sim/simulator.hpp"
@@ -51,7 +52,7 @@ bool sameLog(const SimulationLog& a, const SimulationLog& b) {
   for (long r = 0; r < a.rows(); ++r) {
     for (int c = 0; c < static_cast<int>(a.columns().size()); ++c) {
       const double x = a.at(r, c), y = b.at(r, c);
-      if (std::memcmp(&x, &y, sizeof x) != 0) return false;
+      if (std::bit_cast<std::uint64_t>(x) != std::bit_cast<std::uint64_t>(y)) return false;
     }
   }
   return true;

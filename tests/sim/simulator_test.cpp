@@ -226,9 +226,9 @@ TEST(Metrics, HandMadeLog) {
     std::vector<double> v(static_cast<std::size_t>(cols), 0.0);
     v[0] = t;
     v[static_cast<std::size_t>(log.error())] = e1;
-    v[static_cast<std::size_t>(log.error() + 1)] = e2;
+    v[static_cast<std::size_t>(log.error()) + 1] = e2;
     v[static_cast<std::size_t>(log.tau())] = tau1;
-    v[static_cast<std::size_t>(log.tau() + 1)] = tau2;
+    v[static_cast<std::size_t>(log.tau()) + 1] = tau2;
     v[static_cast<std::size_t>(log.gamma())] = gamma1;
     v[static_cast<std::size_t>(log.phi())] = phi;
     v[static_cast<std::size_t>(log.sigma())] = 10.0 * t;  // sigma = (10 t, 0)

@@ -45,8 +45,8 @@ enum class Target { kTrajectory, kPlant, kController, kTorqueStage, kReferenceSt
 enum class Stage { kShaper, kGovernor, kCbf };
 
 struct Fault {
-  Target target;
-  PoisonedOutput output;
+  Target target = Target::kTrajectory;
+  PoisonedOutput output = PoisonedOutput::kInverseDynamics;
   Stage stage = Stage::kShaper;
   int entry = 0;
   double value = kNaN;
@@ -113,7 +113,7 @@ struct PoisonedLoop {
     EXPECT_FALSE(sim->stopped());
     poison->on = true;
     std::size_t allocations = 0;
-    Status status;
+    Status status = Status::kOk;
     {
       ::safetwist::testing::AllocationScope scope;
       status = sim->step();

@@ -3,6 +3,7 @@
 // allocator (malloc, calloc, realloc, aligned_alloc, posix_memalign) in the test program, so
 // it sees both operator new (libstdc++ calls malloc) and Eigen's aligned_malloc, which does
 // not go through operator new. Used to enforce that real-time steps allocate nothing.
+// Under AddressSanitizer it counts through ASan's allocation hooks instead (same coverage).
 
 #include <cstddef>
 

@@ -78,6 +78,7 @@ class TrackingController {
 /// e, e', sigma and a keep their last values (input) or show this tick's (output).
 class ComputedTorqueController : public TrackingController {
  public:
+  ComputedTorqueController& operator=(const ComputedTorqueController&) = delete;
   int dof() const noexcept final { return model_->dof(); }
   /// Zeroes e, e', sigma, a and the event counter, then calls resetLaw().
   void reset() noexcept final;
@@ -99,7 +100,6 @@ class ComputedTorqueController : public TrackingController {
   explicit ComputedTorqueController(std::unique_ptr<model::DynamicsModel> model);
   /// Copies the state and clones the model (for clone()).
   ComputedTorqueController(const ComputedTorqueController& other);
-  ComputedTorqueController& operator=(const ComputedTorqueController&) = delete;
 
   /// Sets c (n). Throws ConfigError naming `controller.c[i]` unless c has dof() finite
   /// entries > 0. Allocates; constructors only.

@@ -28,6 +28,7 @@ class DynamicsModel {
  public:
   explicit DynamicsModel(int dof);
   virtual ~DynamicsModel() = default;
+  DynamicsModel& operator=(const DynamicsModel&) = delete;
 
   /// Number of joints n.
   int dof() const noexcept { return dof_; }
@@ -88,7 +89,6 @@ class DynamicsModel {
   void checkParameterValue(const std::string& parameter, double value, ParameterBound bound) const;
 
   DynamicsModel(const DynamicsModel& other);
-  DynamicsModel& operator=(const DynamicsModel&) = delete;
 
  private:
   int dof_;

@@ -158,13 +158,13 @@ struct Scenario {
   /// The same with a run's variation applied (drawn model, disturbance scale and seeds).
   /// Throws ConfigError if a drawn model is invalid.
   std::unique_ptr<sim::Simulator> makeSimulator(const RunVariation& variation) const;
-  /// `constraints` with the scenario's workspace barriers (tightened by their tolerance) and
+  /// `set` with the scenario's workspace barriers (tightened by their tolerance) and
   /// the stage's velocity and acceleration limits: what reference_governor and cbf_qp keep.
-  safety::ReferenceConstraintSet generalConstraints(const safety::LinearConstraintSet& constraints) const;
-  /// The reference_governor stage on `constraints` with this scenario's settings and
+  safety::ReferenceConstraintSet generalConstraints(const safety::LinearConstraintSet& set) const;
+  /// The reference_governor stage on `set` with this scenario's settings and
   /// limits. Throws ConfigError naming a bad setting.
   std::unique_ptr<safety::ReferenceGovernor> referenceGovernor(
-      const safety::LinearConstraintSet& constraints) const;
+      const safety::LinearConstraintSet& set) const;
   /// The variation that changes nothing, with the scenario's seed.
   RunVariation nominal() const;
   /// Run `run_seed`'s draws from the uncertainty block (deterministic in run_seed).

@@ -100,7 +100,7 @@ SweepIdentity parseIdentity(const std::string& text, const std::string& where);
 /// Joins shard tables of one sweep (same scenario, N, seed, shard count, header) into the
 /// table the unsharded sweep writes. Throws ConfigError naming what differs, or a run index
 /// that is missing or duplicated.
-RunsTable mergeShards(const std::vector<SweepIdentity>& identities,
+RunsTable mergeShards(const std::vector<SweepIdentity>& ids,
                       const std::vector<RunsTable>& tables, SweepIdentity& merged);
 
 }  // namespace safetwist::scenario

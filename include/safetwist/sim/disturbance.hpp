@@ -49,8 +49,8 @@ class SineDisturbance final : public Disturbance {
 
 /// One step: from `time` on, `amplitude` is added.
 struct StepTerm {
-  double time;       ///< [s], finite
-  Vector amplitude;  ///< n, torque [N m]
+  double time = 0.0;  ///< [s], finite
+  Vector amplitude;   ///< n, torque [N m]
 };
 
 /// A sum of steps: tau_d(t) = sum over the terms with t >= time of amplitude (piecewise
