@@ -9,6 +9,8 @@
 // values; non-finite numbers; bad choices; constraint sets (zero normal, empty tightened
 // set, initial state outside); resource bounds; referenced files; --set overrides.
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -216,9 +218,11 @@ const std::vector<MalformedCase>& catalogue() {
 class MalformedScenario : public ::testing::TestWithParam<MalformedCase> {
  protected:
   void SetUp() override {
+    // The pid: ctest runs each case in its own process, two at a time, and under ASan the
+    // fixture's address (and the time-based seed) can be the same in both.
     dir_ = fs::temp_directory_path() /
-           ("safetwist-malformed-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "-" + std::to_string(reinterpret_cast<std::uintptr_t>(this)));
+           ("safetwist-malformed-" + std::to_string(::getpid()) + "-" +
+            std::to_string(reinterpret_cast<std::uintptr_t>(this)));
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
