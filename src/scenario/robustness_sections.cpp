@@ -4,23 +4,6 @@
 #include <limits>
 
 namespace safetwist::scenario::detail {
-namespace {
-
-/// Each entry >= 0 (`strict`: > 0).
-Vector nonNegativeJointValues(MapReader& in, const std::string& name, int n, const char* unit,
-                              bool strict = false) {
-  Vector v = in.vector(name, n, true, unit);  // not const: returned by move
-  for (int i = 0; i < n; ++i) {
-    if (strict ? !(v[i] > 0.0) : !(v[i] >= 0.0)) {
-      in.context().fail(in.node()[name], in.key(name) + "[" + std::to_string(i + 1) + "]",
-                        std::string("expected ") + (strict ? "> 0" : ">= 0") + ", got " +
-                            formatNumber(v[i]));
-    }
-  }
-  return v;
-}
-
-}  // namespace
 
 void readDisturbance(const Context& ctx, const YAML::Node& node, int n, Scenario& s) {
   s.disturbance_description = "none";
@@ -55,7 +38,7 @@ void readDisturbance(const Context& ctx, const YAML::Node& node, int n, Scenario
   }
   if (in.has("random")) {
     MapReader random(ctx, in.optional("random"), "disturbance.random");
-    spec.random_rms = nonNegativeJointValues(random, "rms", n, "N m, one per joint");
+    spec.random_rms = random.boundedVector("rms", n, "N m, one per joint");
     spec.random_bandwidth = random.positive("bandwidth");
     const long components = random.integer("components", spec.random_components);
     if (components < 1 || components > 4096) {
@@ -80,21 +63,21 @@ void readMeasurement(const Context& ctx, const YAML::Node& node, int n,
   if (!node.IsDefined() || node.IsNull()) return;
   MapReader in(ctx, node, "measurement");
   if (in.has("position_noise")) {
-    out.position_noise = nonNegativeJointValues(in, "position_noise", n, "rad, one per joint");
+    out.position_noise = in.boundedVector("position_noise", n, "rad, one per joint");
   }
   if (in.has("velocity_noise")) {
-    out.velocity_noise = nonNegativeJointValues(in, "velocity_noise", n, "rad/s, one per joint");
+    out.velocity_noise = in.boundedVector("velocity_noise", n, "rad/s, one per joint");
   }
   if (in.has("position_resolution") && in.has("encoder_counts")) {
     ctx.fail(node, "measurement", "give position_resolution or encoder_counts, not both");
   }
   if (in.has("position_resolution")) {
     out.position_resolution =
-        nonNegativeJointValues(in, "position_resolution", n, "rad, one per joint", true);
+        in.boundedVector("position_resolution", n, "rad, one per joint", true);
   }
   if (in.has("encoder_counts")) {  // counts per revolution: quantum 2 pi / counts
     const Vector counts =
-        nonNegativeJointValues(in, "encoder_counts", n, "counts per revolution", true);
+        in.boundedVector("encoder_counts", n, "counts per revolution", true);
     out.position_resolution = (2.0 * M_PI) * counts.cwiseInverse();
   }
   out.velocity_from_differences = in.boolean("velocity_from_differences", false);
@@ -105,7 +88,7 @@ void readActuation(const Context& ctx, const YAML::Node& node, int n, sim::Actua
   if (!node.IsDefined() || node.IsNull()) return;
   MapReader in(ctx, node, "actuation");
   if (in.has("torque_limit")) {
-    out.torque_limit = nonNegativeJointValues(in, "torque_limit", n, "N m, one per joint", true);
+    out.torque_limit = in.boundedVector("torque_limit", n, "N m, one per joint", true);
   }
   const long delay = in.integer("delay_ticks", 0);
   if (delay < 0 || delay > 100000) {

@@ -391,23 +391,13 @@ const std::vector<std::string> kSafetyMethods = {"reference_shaping", "reference
 
 /// `velocity_limit` and `acceleration_limit` of reference_governor and cbf_qp.
 void readJointLimits(MapReader& in, int n, Scenario& s) {
-  const auto positive = [&](const char* name, const Vector& v) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      if (!(v[i] > 0.0)) {
-        in.context().fail(in.node()[name], in.key(name) + "[" + std::to_string(i + 1) + "]",
-                          "expected a limit > 0, got " + formatNumber(v[i]),
-                          "omit the key for no limit");
-      }
-    }
-  };
   if (in.has("velocity_limit")) {
-    s.reference_velocity_limit = in.vector("velocity_limit", n, true, "rad/s, one per joint");
-    positive("velocity_limit", s.reference_velocity_limit);
+    s.reference_velocity_limit = in.boundedVector("velocity_limit", n, "rad/s, one per joint",
+                                                  true, "omit the key for no limit");
   }
   if (in.has("acceleration_limit")) {
-    s.reference_acceleration_limit =
-        in.vector("acceleration_limit", n, true, "rad/s^2, one per joint");
-    positive("acceleration_limit", s.reference_acceleration_limit);
+    s.reference_acceleration_limit = in.boundedVector(
+        "acceleration_limit", n, "rad/s^2, one per joint", true, "omit the key for no limit");
   }
 }
 

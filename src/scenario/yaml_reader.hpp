@@ -186,6 +186,22 @@ class MapReader {
   }
 
   /// A list of exactly `size` numbers; `allow_scalar`: one number stands for all entries.
+  /// vector(name, size, true, unit_hint) with every entry >= 0 (`strict`: > 0); a bad entry
+  /// is named as `key[i]`, with `hint` if given.
+  Vector boundedVector(const std::string& name, int size, const char* unit_hint,
+                       bool strict = false, const std::string& hint = "") {
+    Vector v = vector(name, size, true, unit_hint);  // not const: returned by move
+    for (int i = 0; i < size; ++i) {
+      if (strict ? !(v[i] > 0.0) : !(v[i] >= 0.0)) {
+        context_.fail(node_[name], key(name) + "[" + std::to_string(i + 1) + "]",
+                      std::string("expected ") + (strict ? "> 0" : ">= 0") + ", got " +
+                          formatNumber(v[i]),
+                      hint);
+      }
+    }
+    return v;
+  }
+
   Vector vector(const std::string& name, int size, bool allow_scalar, const char* unit_hint) {
     return toVector(required(name), key(name), size, allow_scalar, unit_hint);
   }
