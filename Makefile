@@ -10,7 +10,7 @@ DEBIAN_PACKAGES := cmake g++ make libeigen3-dev libyaml-cpp-dev libcli11-dev \
                    libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev liborocos-kdl-dev \
                    parallel python3 python3-numpy python3-matplotlib
 
-.PHONY: all deps configure build demo test benchmark clean
+.PHONY: all deps configure build demo test bench benchmark clean
 
 all: build
 
@@ -38,9 +38,19 @@ demo: build
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
-benchmark: build
-	for b in $(BUILD_DIR)/benchmarks/*_benchmark; do $$b --benchmark_repetitions=5 \
-	  --benchmark_report_aggregates_only=true; done
+# `make bench` (README "Performance"): every benchmark program, BENCH_REPETITIONS
+# repetitions, medians and ratios to the anchors of the same run on the console, and
+# Google Benchmark's JSON in out/bench/. Release build: -O3 -DNDEBUG, no -march, no
+# -ffast-math.
+BENCH_REPETITIONS ?= 5
+bench: build
+	mkdir -p out/bench
+	for b in $(BUILD_DIR)/benchmarks/*_benchmark; do \
+	  $$b --benchmark_repetitions=$(BENCH_REPETITIONS) --benchmark_report_aggregates_only=true \
+	    --benchmark_out=out/bench/$$(basename $$b).json --benchmark_out_format=json || exit 1; \
+	done
+
+benchmark: bench
 
 clean:
 	rm -rf $(BUILD_DIR) out

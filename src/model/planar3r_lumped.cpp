@@ -6,11 +6,6 @@
 #include "safetwist/common/error.hpp"
 
 namespace safetwist::model {
-namespace {
-
-
-}  // namespace
-
 Planar3rLumped Planar3rLumped::paper() {
   return Planar3rLumped(kPaperTheta, paperViscousFriction());
 }
@@ -49,42 +44,71 @@ Planar3rLumped::Planar3rLumped(const std::array<double, 6>& theta,
   if (!(det > 0.0)) reject("det K > 0", det);
 }
 
-void Planar3rLumped::computeMass(double q2, double q3, Eigen::Matrix3d& mass) const noexcept {
+Planar3rLumped::Trig Planar3rLumped::trig(double q2, double q3) noexcept {
+  // One sine and one cosine per angle (the compiler pairs them into sincos); the terms of
+  // q2 + q3 from the angle-sum identities, which saves a third pair.
+  const double c2 = std::cos(q2), s2 = std::sin(q2);
+  const double c3 = std::cos(q3), s3 = std::sin(q3);
+  return {c2, s2, c3, s3, c2 * c3 - s2 * s3, s2 * c3 + c2 * s3};
+}
+
+void Planar3rLumped::computeMass(const Trig& t, Eigen::Matrix3d& mass) const noexcept {
   const auto& th = theta_;
-  const double c2 = std::cos(q2);
-  const double c3 = std::cos(q3);
-  const double c23 = std::cos(q2 + q3);
-  mass(0, 0) = th[0] + 2.0 * th[3] * c2 + 2.0 * th[4] * c3 + 2.0 * th[5] * c23;
-  mass(0, 1) = th[1] + th[3] * c2 + 2.0 * th[4] * c3 + th[5] * c23;
-  mass(0, 2) = th[2] + th[4] * c3 + th[5] * c23;
-  mass(1, 1) = th[1] + 2.0 * th[4] * c3;
-  mass(1, 2) = th[2] + th[4] * c3;
+  mass(0, 0) = th[0] + 2.0 * th[3] * t.c2 + 2.0 * th[4] * t.c3 + 2.0 * th[5] * t.c23;
+  mass(0, 1) = th[1] + th[3] * t.c2 + 2.0 * th[4] * t.c3 + th[5] * t.c23;
+  mass(0, 2) = th[2] + th[4] * t.c3 + th[5] * t.c23;
+  mass(1, 1) = th[1] + 2.0 * th[4] * t.c3;
+  mass(1, 2) = th[2] + th[4] * t.c3;
   mass(2, 2) = th[2];
   mass(1, 0) = mass(0, 1);
   mass(2, 0) = mass(0, 2);
   mass(2, 1) = mass(1, 2);
 }
 
-void Planar3rLumped::computeMassDerivatives(double q2, double q3) noexcept {
+Eigen::Vector3d Planar3rLumped::computeBias(const Trig& t, ConstVectorRef v) const noexcept {
+  // h = C(q,v) v = M'(q,v) v - (1/2) d(v^T M(q) v)/dq   (Lagrange's equations, the same
+  // Christoffel C as coriolisMatrix()), with M' = v2 dM/dq2 + v3 dM/dq3 (M is independent
+  // of q1). With a2 = th4 s2, a3 = th5 s3, a23 = th6 s23 the nonzero entries are
+  //   dM/dq2: (11) -2 (a2 + a23), (12) -(a2 + a23), (13) -a23;
+  //   dM/dq3: (11) -2 (a3 + a23), (12) -(2 a3 + a23), (13) -(a3 + a23), (22) -2 a3, (23) -a3.
   const auto& th = theta_;
-  const double s2 = std::sin(q2);
-  const double s3 = std::sin(q3);
-  const double s23 = std::sin(q2 + q3);
+  const double a2 = th[3] * t.s2, a3 = th[4] * t.s3, a23 = th[5] * t.s23;
+  const double v1 = v[0], v2 = v[1], v3 = v[2];
+  const double b12 = a2 + a23;        // -dM12/dq2 = -dM11/dq2 / 2
+  const double b13 = a3 + a23;        // -dM13/dq3 = -dM11/dq3 / 2
+  const double b123 = 2.0 * a3 + a23;  // -dM12/dq3
+  // M' entries (symmetric; m33' = 0).
+  const double md11 = -2.0 * (b12 * v2 + b13 * v3);
+  const double md12 = -(b12 * v2 + b123 * v3);
+  const double md13 = -(a23 * v2 + b13 * v3);
+  const double md22 = -2.0 * a3 * v3;
+  const double md23 = -a3 * v3;
+  // (1/2) v^T (dM/dq_k) v for k = 2, 3 (the first is zero).
+  const double half_grad2 = -(b12 * v1 * v1 + b12 * v1 * v2 + a23 * v1 * v3);
+  const double half_grad3 =
+      -(b13 * v1 * v1 + b123 * v1 * v2 + b13 * v1 * v3 + a3 * v2 * v2 + a3 * v2 * v3);
+  return {md11 * v1 + md12 * v2 + md13 * v3,
+          md12 * v1 + md22 * v2 + md23 * v3 - half_grad2,
+          md13 * v1 + md23 * v2 - half_grad3};
+}
+
+void Planar3rLumped::computeMassDerivatives(const Trig& t) noexcept {
+  const auto& th = theta_;
   // d/dq2: c2' = -s2, c23' = -s23, c3' = 0.
   Eigen::Matrix3d& d2 = dmass_[1];
-  d2(0, 0) = -2.0 * th[3] * s2 - 2.0 * th[5] * s23;
-  d2(0, 1) = -th[3] * s2 - th[5] * s23;
-  d2(0, 2) = -th[5] * s23;
+  d2(0, 0) = -2.0 * th[3] * t.s2 - 2.0 * th[5] * t.s23;
+  d2(0, 1) = -th[3] * t.s2 - th[5] * t.s23;
+  d2(0, 2) = -th[5] * t.s23;
   d2(1, 1) = 0.0;
   d2(1, 2) = 0.0;
   d2(2, 2) = 0.0;
   // d/dq3: c3' = -s3, c23' = -s23, c2' = 0.
   Eigen::Matrix3d& d3 = dmass_[2];
-  d3(0, 0) = -2.0 * th[4] * s3 - 2.0 * th[5] * s23;
-  d3(0, 1) = -2.0 * th[4] * s3 - th[5] * s23;
-  d3(0, 2) = -th[4] * s3 - th[5] * s23;
-  d3(1, 1) = -2.0 * th[4] * s3;
-  d3(1, 2) = -th[4] * s3;
+  d3(0, 0) = -2.0 * th[4] * t.s3 - 2.0 * th[5] * t.s23;
+  d3(0, 1) = -2.0 * th[4] * t.s3 - th[5] * t.s23;
+  d3(0, 2) = -th[4] * t.s3 - th[5] * t.s23;
+  d3(1, 1) = -2.0 * th[4] * t.s3;
+  d3(1, 2) = -th[4] * t.s3;
   d3(2, 2) = 0.0;
   for (int k = 1; k < 3; ++k) {
     Eigen::Matrix3d& d = dmass_[k];
@@ -110,34 +134,67 @@ void Planar3rLumped::computeCoriolis(ConstVectorRef v, Eigen::Matrix3d& coriolis
 
 void Planar3rLumped::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
                                      VectorRef tau) noexcept {
-  computeMass(q[1], q[2], mass_);
-  computeMassDerivatives(q[1], q[2]);
-  computeCoriolis(v, coriolis_);
+  const Trig t = trig(q[1], q[2]);
+  computeMass(t, mass_);
+  const Eigen::Vector3d h = computeBias(t, v);
   for (int i = 0; i < 3; ++i) {
-    double sum = viscous_friction_[i] * v[i];
-    for (int j = 0; j < 3; ++j) sum += mass_(i, j) * a[j] + coriolis_(i, j) * v[j];
-    tau[i] = sum;
+    tau[i] = mass_(i, 0) * a[0] + mass_(i, 1) * a[1] + mass_(i, 2) * a[2] + h[i] +
+             viscous_friction_[i] * v[i];
   }
 }
 
 void Planar3rLumped::massMatrix(ConstVectorRef q, MatrixRef mass) noexcept {
-  computeMass(q[1], q[2], mass_);
+  computeMass(trig(q[1], q[2]), mass_);
   mass = mass_;
 }
 
 void Planar3rLumped::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexcept {
-  computeMassDerivatives(q[1], q[2]);
-  computeCoriolis(v, coriolis_);
-  for (int i = 0; i < 3; ++i) {
-    double sum = viscous_friction_[i] * v[i];
-    for (int j = 0; j < 3; ++j) sum += coriolis_(i, j) * v[j];
-    bias[i] = sum;
+  const Eigen::Vector3d h = computeBias(trig(q[1], q[2]), v);
+  for (int i = 0; i < 3; ++i) bias[i] = h[i] + viscous_friction_[i] * v[i];
+}
+
+Status Planar3rLumped::forwardDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau,
+                                       VectorRef a) noexcept {
+  const Trig t = trig(q[1], q[2]);
+  computeMass(t, mass_);
+  const Eigen::Vector3d h = computeBias(t, v);
+  // M a = r by M = L D L^T (L unit lower triangular): no square roots, and d_i > 0 is the
+  // positive-definiteness test (a NaN fails it too).
+  const Eigen::Matrix3d& m = mass_;
+  const double d1 = m(0, 0);
+  if (!(d1 > 0.0)) {
+    a.setZero();
+    return Status::kSingularMatrix;
   }
+  const double l21 = m(1, 0) / d1, l31 = m(2, 0) / d1;
+  const double d2 = m(1, 1) - l21 * m(1, 0);
+  if (!(d2 > 0.0)) {
+    a.setZero();
+    return Status::kSingularMatrix;
+  }
+  const double l32 = (m(2, 1) - l31 * m(1, 0)) / d2;
+  const double d3 = m(2, 2) - l31 * m(2, 0) - l32 * l32 * d2;
+  if (!(d3 > 0.0)) {
+    a.setZero();
+    return Status::kSingularMatrix;
+  }
+  const double r1 = tau[0] - (h[0] + viscous_friction_[0] * v[0]);
+  const double r2 = tau[1] - (h[1] + viscous_friction_[1] * v[1]);
+  const double r3 = tau[2] - (h[2] + viscous_friction_[2] * v[2]);
+  const double y2 = r2 - l21 * r1;
+  const double y3 = r3 - l31 * r1 - l32 * y2;
+  const double x3 = y3 / d3;
+  const double x2 = y2 / d2 - l32 * x3;
+  const double x1 = r1 / d1 - l21 * x2 - l31 * x3;
+  a[0] = x1;
+  a[1] = x2;
+  a[2] = x3;
+  return Status::kOk;
 }
 
 void Planar3rLumped::coriolisMatrix(ConstVectorRef q, ConstVectorRef v,
                                     MatrixRef coriolis) noexcept {
-  computeMassDerivatives(q[1], q[2]);
+  computeMassDerivatives(trig(q[1], q[2]));
   computeCoriolis(v, coriolis_);
   coriolis = coriolis_;
 }

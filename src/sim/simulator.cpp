@@ -290,12 +290,21 @@ void Simulator::actuate() noexcept {
 Status Simulator::derivative(double t, ConstVectorRef q, ConstVectorRef q_dot,
                              VectorRef q_ddot) noexcept {
   if (disturbance_) {
-    disturbance_->evaluate(t, tau_d_);
+    evaluateDisturbance(t);
     total_torque_ = tau_applied_ + tau_d_;
   } else {
     total_torque_ = tau_applied_;
   }
   return plant_->forwardDynamics(q, q_dot, total_torque_, q_ddot);
+}
+
+void Simulator::evaluateDisturbance(double t) noexcept {
+  // tau_d is a function of t alone (Disturbance::evaluate), so an evaluation at the time of
+  // the last one is skipped: RK4 asks twice at its midpoint, and often at the end of a
+  // period for the time that the next period starts at. Bit-identical to evaluating.
+  if (t == tau_d_time_) return;
+  disturbance_->evaluate(t, tau_d_);
+  tau_d_time_ = t;
 }
 
 void Simulator::setPlantStepper(std::unique_ptr<model::PlantStepper> stepper) {
@@ -308,7 +317,7 @@ Status Simulator::advancePlant(double t) noexcept {
   if (stepper_) {
     for (int s = 0; s < settings_.substeps; ++s) {
       if (disturbance_) {
-        disturbance_->evaluate(t + s * h, tau_d_);
+        evaluateDisturbance(t + s * h);
         total_torque_ = tau_applied_ + tau_d_;
       } else {
         total_torque_ = tau_applied_;

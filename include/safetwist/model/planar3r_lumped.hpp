@@ -8,7 +8,8 @@
 ///   m13 = th3 + th5 c3 + th6 c23                   m22 = th2 + 2 th5 c3
 ///   m23 = th3 + th5 c3                             m33 = th3
 /// C(q,v) from the Christoffel symbols of M (so M' - 2C is skew-symmetric), G = 0 and
-/// F(v) = f_v .* v.
+/// F(v) = f_v .* v. Every evaluation uses fixed-size 3 x 3 arithmetic and one sine and
+/// cosine of q2 and of q3 (those of q2 + q3 follow from the angle sums).
 ///
 /// The lumped parameters of a physical arm (PlanarArm conventions: relative angles, COM at
 /// lc_i along link i, I_i about the COM) follow from the kinetic energy
@@ -80,8 +81,13 @@ class Planar3rLumped final : public DynamicsModel {
   /// M(q), 3 x 3, from the closed-form entries above.
   void massMatrix(ConstVectorRef q, MatrixRef mass) noexcept override;
 
-  /// C(q,v) v + f_v .* v.
+  /// C(q,v) v + f_v .* v, in closed form: M' v - (1/2) d(v^T M v)/dq + f_v .* v.
   void bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexcept override;
+  /// a = M(q)^-1 (tau - bias(q, v)) by a 3 x 3 L D L^T factorisation, with M and the bias
+  /// sharing one evaluation of the sines and cosines. kSingularMatrix (a = 0) unless M is
+  /// positive definite.
+  Status forwardDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau,
+                         VectorRef a) noexcept override;
 
   std::unique_ptr<DynamicsModel> clone() const override;
 
@@ -108,11 +114,17 @@ class Planar3rLumped final : public DynamicsModel {
   const Eigen::Vector3d& viscousFriction() const noexcept { return viscous_friction_; }
 
  private:
-  void computeMass(double q2, double q3, Eigen::Matrix3d& mass) const noexcept;
-  // dmass_[k] = dM/dq_k (dM/dq_1 = 0).
-  void computeMassDerivatives(double q2, double q3) noexcept;
+  // The trigonometric terms of M(q) (q1 does not enter).
+  struct Trig {
+    double c2, s2, c3, s3, c23, s23;
+  };
+  static Trig trig(double q2, double q3) noexcept;
+  void computeMass(const Trig& t, Eigen::Matrix3d& mass) const noexcept;
+  // h = C(q,v) v in closed form (without friction).
+  Eigen::Vector3d computeBias(const Trig& t, ConstVectorRef v) const noexcept;
+  // dmass_[k] = dM/dq_k (dM/dq_1 = 0), for coriolisMatrix().
+  void computeMassDerivatives(const Trig& t) noexcept;
   void computeCoriolis(ConstVectorRef v, Eigen::Matrix3d& coriolis) const noexcept;
-
   std::array<double, 6> theta_;
   Eigen::Vector3d viscous_friction_;
   // Workspace.

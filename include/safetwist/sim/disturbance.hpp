@@ -19,7 +19,8 @@ class Disturbance {
  public:
   virtual ~Disturbance() = default;
   virtual int dof() const noexcept = 0;
-  /// Writes tau_d(t) (n).
+  /// Writes tau_d(t) (n). A function of t alone: the simulator reuses the value for an
+  /// equal t.
   virtual void evaluate(double t, VectorRef tau_d) const noexcept = 0;
   virtual std::unique_ptr<Disturbance> clone() const = 0;
 };

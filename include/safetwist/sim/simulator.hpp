@@ -42,6 +42,7 @@
 /// the whole run at construction; the stop reason is a plain struct).
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -275,6 +276,8 @@ class Simulator {
   void actuate() noexcept;
   Status advancePlant(double t) noexcept;
   Status derivative(double t, ConstVectorRef q, ConstVectorRef q_dot, VectorRef q_ddot) noexcept;
+  // tau_d_ = tau_d(t), reusing the last value when t is the same.
+  void evaluateDisturbance(double t) noexcept;
   // Records the stop (part, status, tick, time t) and returns status.
   Status stop(LoopPart part, Status status, long tick, double t,
               const char* component = nullptr) noexcept;
@@ -300,6 +303,8 @@ class Simulator {
   // State and per-tick workspace, all sized at construction.
   Vector q_, q_dot_, qd_, qd_dot_, qd_ddot_, qr_, qr_dot_, qr_ddot_, tau_nominal_, tau_, tau_d_, phi_;
   Vector rk_q_, rk_v_, k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, total_torque_;
+  // The time of the disturbance value in tau_d_ (NaN: none yet).
+  double tau_d_time_ = std::numeric_limits<double>::quiet_NaN();
   // Measurement and actuation (issue 4).
   Vector q_m_, q_dot_m_, q_m_previous_, error_, tau_applied_;
   Vector position_noise_, velocity_noise_, resolution_, torque_limit_;  // n each, 0 / inf = off
