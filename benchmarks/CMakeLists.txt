@@ -14,3 +14,9 @@ if(TARGET safety_benchmark)
   target_link_libraries(safety_benchmark PRIVATE NLopt::nlopt)
   target_include_directories(safety_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
+
+# performance_benchmark calls MuJoCo directly for its anchors (mj_loadXML, mj_step,
+# mj_forward on its own mjModel / mjData), not only through safetwist::mujoco.
+if(TARGET performance_benchmark)
+  target_link_libraries(performance_benchmark PRIVATE mujoco::mujoco)
+endif()

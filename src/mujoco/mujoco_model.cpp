@@ -129,6 +129,22 @@ void MujocoModel::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVecto
   const int n = dof();
   setState(q, v);
   for (int i = 0; i < n; ++i) d->qacc[i] = a[i];
+  if (m->ntendon == 0) {
+    // One recursive Newton-Euler pass, M a + C v + G (mj_rne with flg_acc = 1), without the
+    // composite-rigid-body M, its factorisation and the rest of mj_fwdPosition. mj_rne
+    // leaves out the armature, which mj_crb puts on the diagonal of M: added here. The
+    // passive forces need only the body poses and velocities when there are no tendons
+    // (tendon damping needs the tendon velocities of mj_fwdPosition / mj_fwdVelocity).
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_comVel(m, d);
+    mj_passive(m, d);
+    mj_rne(m, d, 1, tau.data());
+    for (int i = 0; i < n; ++i) {
+      tau[i] += m->dof_armature[i] * a[i] - d->qfrc_passive[i];
+    }
+    return;
+  }
   mj_fwdPosition(m, d);  // qM (armature included), tendons, ...
   mj_fwdVelocity(m, d);  // qfrc_passive, qfrc_bias = mj_rne(flg_acc = 0)
   // M a from qM (mj_mulM), not mj_rne(flg_acc = 1), which leaves out the armature.
@@ -155,8 +171,16 @@ void MujocoModel::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexc
   mjData* d = data_.get();
   const int n = dof();
   setState(q, v);
-  mj_fwdPosition(m, d);
-  mj_fwdVelocity(m, d);
+  if (m->ntendon == 0) {  // as in inverseDynamics: no M needed
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_comVel(m, d);
+    mj_passive(m, d);
+    mj_rne(m, d, 0, d->qfrc_bias);
+  } else {
+    mj_fwdPosition(m, d);
+    mj_fwdVelocity(m, d);
+  }
   for (int i = 0; i < n; ++i) bias[i] = d->qfrc_bias[i] - d->qfrc_passive[i];
 }
 

@@ -11,46 +11,87 @@
 namespace safetwist::sim {
 namespace {
 
-/// In-place iterative radix-2 FFT (size a power of two).
-void fft(std::vector<std::complex<double>>& x) {
-  const std::size_t n = x.size();
-  for (std::size_t i = 1, j = 0; i < n; ++i) {
-    std::size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) std::swap(x[i], x[j]);
-  }
-  for (std::size_t len = 2; len <= n; len <<= 1) {
-    const double angle = -2.0 * M_PI / static_cast<double>(len);
-    const std::complex<double> wlen(std::cos(angle), std::sin(angle));
-    for (std::size_t i = 0; i < n; i += len) {
-      std::complex<double> w(1.0);
-      for (std::size_t j = 0; j < len / 2; ++j) {
-        const std::complex<double> u = x[i + j];
-        const std::complex<double> v = x[i + j + len / 2] * w;
-        x[i + j] = u + v;
-        x[i + j + len / 2] = u - v;
-        w *= wlen;
+/// In-place iterative radix-2 FFT of x (size n, a power of two), with the twiddle factors
+/// w_k = exp(-2 pi i k / n), k < n/2, from a table (computed once per size, each factor
+/// from its own sine and cosine: no recurrence, so no rounding accumulates along a stage).
+class Fft {
+ public:
+  void operator()(std::vector<std::complex<double>>& x) {
+    const std::size_t n = x.size();
+    if (n < 2) return;
+    if (twiddles_.size() != n / 2) computeTwiddles(n);
+    for (std::size_t i = 1, j = 0; i < n; ++i) {  // bit-reversal permutation
+      std::size_t bit = n >> 1;
+      for (; j & bit; bit >>= 1) j ^= bit;
+      j ^= bit;
+      if (i < j) std::swap(x[i], x[j]);
+    }
+    // Stage len uses w_{j n / len}, j < len / 2: stored contiguously from offset len / 2 - 1
+    // of stage_twiddles_ (the stages' tables one after the other, n - 1 factors in all), so
+    // the butterflies read them in order, as they read x.
+    // The butterflies work on the real and imaginary parts as doubles (std::complex<double>
+    // is an array of two, [complex.numbers]): GCC 12 otherwise copies each complex through
+    // the stack and stalls on store forwarding.
+    double* data = reinterpret_cast<double*>(x.data());
+    for (std::size_t len = 2; len <= n; len <<= 1) {
+      const std::size_t half = len / 2;
+      const std::complex<double>* w = stage_twiddles_.data() + (half - 1);
+      for (std::size_t i = 0; i < n; i += len) {
+        for (std::size_t j = 0; j < half; ++j) {
+          double* top = data + 2 * (i + j);
+          double* bottom = top + 2 * half;
+          const double wr = w[j].real(), wi = w[j].imag();
+          const double vr = bottom[0] * wr - bottom[1] * wi;  // v = x_bottom w
+          const double vi = bottom[0] * wi + bottom[1] * wr;
+          const double ur = top[0], ui = top[1];
+          top[0] = ur + vr;
+          top[1] = ui + vi;
+          bottom[0] = ur - vr;
+          bottom[1] = ui - vi;
+        }
       }
     }
   }
-}
 
-/// Adds the signal's power (mean removed) to total_power, and the part above `cutoff` [Hz]
-/// to high_power, from the periodogram of the zero-padded signal sampled every `period` s.
-void accumulateSpectralPower(const std::vector<double>& signal, double period, double cutoff,
+ private:
+  void computeTwiddles(std::size_t n) {
+    twiddles_.assign(n / 2, 0.0);
+    // w_k for k <= n/4 from cos and sin of 2 pi k / n; w_{n/2-k} = (-cos, -sin) of the same
+    // angle (pi - theta).
+    const std::size_t quarter = n / 4;
+    for (std::size_t k = 0; k <= quarter && k < n / 2; ++k) {
+      const double theta = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(n);
+      const double c = std::cos(theta), s = std::sin(theta);
+      twiddles_[k] = {c, -s};
+      if (k > 0 && n / 2 - k != k) twiddles_[n / 2 - k] = {-c, -s};
+    }
+    stage_twiddles_.clear();
+    stage_twiddles_.reserve(n - 1);
+    for (std::size_t len = 2; len <= n; len <<= 1) {
+      for (std::size_t j = 0; j < len / 2; ++j) stage_twiddles_.push_back(twiddles_[j * (n / len)]);
+    }
+  }
+  std::vector<std::complex<double>> twiddles_, stage_twiddles_;
+};
+
+/// Adds the power (mean removed) of the signal (rows samples, every `period` s) to
+/// total_power, and the part above `cutoff` [Hz] to high_power, from the periodogram of the
+/// zero-padded signal. fft and its buffer x are reused across calls (x's size is set here):
+/// one allocation and one twiddle table for all joints.
+void accumulateSpectralPower(const double* signal, long rows, double period, double cutoff,
+                             Fft& fft, std::vector<std::complex<double>>& x,
                              double& total_power, double& high_power) {
   std::size_t size = 1;
-  while (size < signal.size()) size <<= 1;
+  while (size < static_cast<std::size_t>(rows)) size <<= 1;
   double mean = 0.0;
-  for (double v : signal) mean += v;
-  mean /= static_cast<double>(signal.size());
-  std::vector<std::complex<double>> x(size, 0.0);
-  for (std::size_t i = 0; i < signal.size(); ++i) x[i] = signal[i] - mean;
+  for (long k = 0; k < rows; ++k) mean += signal[k];
+  mean /= static_cast<double>(rows);
+  x.assign(size, 0.0);
+  for (long k = 0; k < rows; ++k) x[static_cast<std::size_t>(k)] = signal[k] - mean;
   fft(x);
   const double df = 1.0 / (period * static_cast<double>(size));
   for (std::size_t k = 1; k < size / 2 + 1; ++k) {
-    const double p = std::norm(x[k]);
+    const double p = x[k].real() * x[k].real() + x[k].imag() * x[k].imag();  // |X_k|^2
     total_power += p;
     if (static_cast<double>(k) * df > cutoff) high_power += p;
   }
@@ -76,6 +117,9 @@ Metrics computeMetrics(const SimulationLog& log, const safety::LinearConstraintS
       constraints.size() > 0 ? -std::numeric_limits<double>::infinity() : 0.0;
   m.gamma_min = rows > 0 ? std::numeric_limits<double>::infinity() : 0.0;
 
+  // The torque columns, joint by joint, for the spectrum below: copied in the one pass over
+  // the log's rows (a column read from the row-major log costs a pass over all of it).
+  std::vector<double> torques(static_cast<std::size_t>(n) * static_cast<std::size_t>(rows));
   long settled = 0;
   double sum_sq_error = 0.0, sum_sq_torque = 0.0, variation = 0.0;
   long violating_ticks = 0;
@@ -89,6 +133,8 @@ Metrics computeMetrics(const SimulationLog& log, const safety::LinearConstraintS
     }
     for (int j = 0; j < n; ++j) {
       const double tau = log.at(k, log.tau() + j);
+      torques[static_cast<std::size_t>(j) * static_cast<std::size_t>(rows) +
+              static_cast<std::size_t>(k)] = tau;
       sum_sq_torque += tau * tau;
       if (k > 0) variation += std::abs(tau - log.at(k - 1, log.tau() + j));
       const double gamma = log.at(k, log.gamma() + j);
@@ -151,10 +197,12 @@ Metrics computeMetrics(const SimulationLog& log, const safety::LinearConstraintS
   }
   if (rows > 1) {
     double total = 0.0, high = 0.0;
+    Fft fft;
+    std::vector<std::complex<double>> buffer;
     for (int j = 0; j < n; ++j) {
-      std::vector<double> signal(static_cast<std::size_t>(rows));
-      for (long k = 0; k < rows; ++k) signal[static_cast<std::size_t>(k)] = log.at(k, log.tau() + j);
-      accumulateSpectralPower(signal, control_period, high_frequency_cutoff, total, high);
+      accumulateSpectralPower(torques.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(rows),
+                              rows, control_period, high_frequency_cutoff, fft, buffer, total,
+                              high);
     }
     m.torque_high_frequency_share = total > 0.0 ? high / total : 0.0;
   }

@@ -39,22 +39,27 @@ bool SimulationLog::append(const double* values) noexcept {
 void SimulationLog::writeCsv(const std::string& path) const {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error("cannot open " + path + " for writing");
-  std::string line;
+  // Rows are formatted into one buffer that goes to the stream in blocks of about 1 MiB.
+  constexpr std::size_t kBlock = std::size_t{1} << 20;
+  std::string buffer;
+  buffer.reserve(kBlock + 4096);
   for (std::size_t j = 0; j < columns_.size(); ++j) {
-    if (j) line += ',';
-    line += columns_[j];
+    if (j) buffer += ',';
+    buffer += columns_[j];
   }
-  line += '\n';
-  out << line;
+  buffer += '\n';
   for (long r = 0; r < rows_used_; ++r) {
-    line.clear();
     for (Eigen::Index j = 0; j < data_.cols(); ++j) {
-      if (j) line += ',';
-      appendShortestDouble(line, data_(r, j));
+      if (j) buffer += ',';
+      appendShortestDouble(buffer, data_(r, j));
     }
-    line += '\n';
-    out << line;
+    buffer += '\n';
+    if (buffer.size() >= kBlock) {
+      out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+      buffer.clear();
+    }
   }
+  out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
   out.flush();
   if (!out) throw std::runtime_error("failed writing " + path);
 }

@@ -278,5 +278,31 @@ TEST(Metrics, HighFrequencyShareSeparatesSlowFromFastTorque) {
   EXPECT_NEAR(m.torque_high_frequency_share, 0.2, 0.02);
 }
 
+TEST(Metrics, HighFrequencyShareIsExactOnWholeFrequencyBins) {
+  // Two joints, 4096 ticks (a power of two: no zero padding), cosines on whole bins of the
+  // periodogram, so their powers are exactly (A N / 2)^2 (Parseval for a single bin) and the
+  // share is known in closed form: joint 1 = cos(bin 8) + 0.5 cos(bin 1000), joint 2 =
+  // cos(bin 1500); bins 1000 and 1500 lie above 50 Hz (bin width 1 / 4.096 s), bin 8 below:
+  // share = (0.25 + 1) / (1.25 + 1) = 5/9. Checks the FFT, its twiddle table and the reuse of
+  // its buffer across joints to rounding.
+  const long ticks = 4096;
+  SimulationLog log(2, 0, ticks);
+  std::vector<double> v(log.columns().size(), 0.0);
+  const auto bin = [&](int k, long n) {
+    return std::cos(2.0 * M_PI * k * static_cast<double>(n) / static_cast<double>(ticks));
+  };
+  for (long k = 0; k < ticks; ++k) {
+    v[0] = 1e-3 * static_cast<double>(k);
+    v[static_cast<std::size_t>(log.tau())] = bin(8, k) + 0.5 * bin(1000, k);
+    v[static_cast<std::size_t>(log.tau()) + 1] = bin(1500, k);
+    log.append(v.data());
+  }
+  const Metrics m = computeMetrics(log, safety::LinearConstraintSet(2, {}), 1e-3, 0.0, 50.0);
+  EXPECT_NEAR(m.torque_high_frequency_share, 5.0 / 9.0, 1e-12);
+  // A 400 Hz cut-off lies above bins 1000 (244 Hz) and 1500 (366 Hz): share 0.
+  const Metrics all_low = computeMetrics(log, safety::LinearConstraintSet(2, {}), 1e-3, 0.0, 400.0);
+  EXPECT_NEAR(all_low.torque_high_frequency_share, 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace safetwist::sim

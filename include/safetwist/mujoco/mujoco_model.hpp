@@ -28,8 +28,10 @@
 /// Real-time status: the constructor loads, compiles and allocates everything (mjModel,
 /// and mjData by mj_makeData, whose arena/stack MuJoCo preallocates for all per-step
 /// computation); inverseDynamics, massMatrix, bias and forwardDynamics then call only
-/// MuJoCo pipeline functions (mj_kinematics, mj_comPos, mj_crb, mj_fwdPosition,
-/// mj_fwdVelocity, mj_fullM, mj_mulM) on that mjData and allocate nothing. MuJoCo's
+/// MuJoCo pipeline functions (mj_kinematics, mj_comPos, mj_comVel, mj_passive, mj_rne,
+/// mj_crb, mj_fullM; with tendons mj_fwdPosition, mj_fwdVelocity and mj_mulM) on that
+/// mjData and allocate nothing. Without tendons, inverseDynamics and bias are one
+/// recursive Newton-Euler pass (mj_rne, plus the armature times a) and never form M. MuJoCo's
 /// documentation: mj_makeData allocates mjData with a preallocated stack, and the
 /// simulation functions use that stack instead of the heap; tests/mujoco checks with the
 /// allocation counter (which interposes malloc) that the four calls allocate nothing.
