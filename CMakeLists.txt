@@ -14,6 +14,9 @@ option(SAFETWIST_BUILD_APPS "Build the safetwist command-line program" ON)
 option(SAFETWIST_BUILD_TESTS "Build the tests" ON)
 option(SAFETWIST_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SAFETWIST_WERROR "Treat compiler warnings in safetwist's own code as errors" ON)
+# The Python package (bindings/python; pybind11-dev, python3-dev). Off in the sanitizer and
+# fuzzing builds: an ASan-instrumented extension cannot load into an uninstrumented python3.
+option(SAFETWIST_BUILD_PYTHON "Build the Python package safetwist (pybind11)" ON)
 
 # Warnings for the project's own code: the libraries, the CLI, the tests and the benchmarks
 # (README "Engineering checks"). Third-party headers (Eigen, yaml-cpp, MuJoCo, gtest, ...)
@@ -95,6 +98,9 @@ endif()
 if(SAFETWIST_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+if(SAFETWIST_BUILD_PYTHON)
+  add_subdirectory(bindings/python)
+endif()
 if(SAFETWIST_BUILD_FUZZERS OR SAFETWIST_BUILD_TESTS)
   add_subdirectory(fuzz)  # the fuzzers, and the replay of their corpus as tests
 endif()
@@ -118,6 +124,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/safetwistConfigVers
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/safetwistConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/safetwistConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/safetwist)
-install(PROGRAMS python/safetwist_figures.py python/safetwist_compare_figures.py
-                 python/safetwist_sweep_figures.py
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/safetwist)
+# The pure-Python part of the package (safetwist.plot), where the installed CLI finds it for
+# its figures even without the bindings (SAFETWIST_BUILD_PYTHON=OFF).
+file(GLOB SAFETWIST_PYTHON_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/safetwist/*.py)
+install(FILES ${SAFETWIST_PYTHON_SOURCES} DESTINATION ${CMAKE_INSTALL_DATADIR}/safetwist/safetwist)

@@ -8,9 +8,10 @@ JOBS ?= 2
 DEBIAN_PACKAGES := cmake g++ make libeigen3-dev libyaml-cpp-dev libcli11-dev \
                    libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev \
                    libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev liborocos-kdl-dev \
-                   parallel python3 python3-numpy python3-matplotlib
+                   parallel python3 python3-numpy python3-matplotlib \
+                   python3-dev pybind11-dev python3-pytest
 
-.PHONY: all deps configure build demo test bench benchmark clean
+.PHONY: all deps configure build demo test python bench benchmark clean
 
 all: build
 
@@ -34,6 +35,12 @@ build: configure
 
 demo: build
 	$(BUILD_DIR)/bin/safetwist run scenarios/paper.yaml --out out/paper --force
+
+# `make python`: the Python package in $(BUILD_DIR)/python (README "Python"), for
+# PYTHONPATH=$(BUILD_DIR)/python /usr/bin/python3 (`make build` builds it too).
+python: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target _safetwist
+	@echo "use it with: PYTHONPATH=$(BUILD_DIR)/python /usr/bin/python3"
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
@@ -76,7 +83,7 @@ SANITIZE_ENV := \
 sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF
+	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF -DSAFETWIST_BUILD_PYTHON=OFF
 	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS)
 	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS)
 
@@ -124,7 +131,7 @@ fuzz-build: fuzz-deps
 	cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_CXX_COMPILER=clang++ \
 	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
 	  -DSAFETWIST_BUILD_FUZZERS=ON -DSAFETWIST_BUILD_TESTS=OFF -DSAFETWIST_BUILD_APPS=OFF \
-	  -DSAFETWIST_BUILD_BENCHMARKS=OFF
+	  -DSAFETWIST_BUILD_BENCHMARKS=OFF -DSAFETWIST_BUILD_PYTHON=OFF
 	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target $(addsuffix _fuzzer,$(FUZZ_TARGETS))
 
 fuzz: fuzz-build

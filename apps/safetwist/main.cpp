@@ -67,12 +67,13 @@ const CLI::Validator kSeedValidator(
     },
     "UINT");
 
-/// A figure script: in $SAFETWIST_SCRIPTS_DIR, else the source tree's, else the installed.
-std::string figuresScript(const std::string& name) {
-  if (const char* env = std::getenv("SAFETWIST_SCRIPTS_DIR")) return (fs::path(env) / name).string();
-  const fs::path source = fs::path(SAFETWIST_SCRIPTS_SOURCE) / name;
-  if (fs::exists(source)) return source.string();
-  return (fs::path(SAFETWIST_SCRIPTS_INSTALLED) / name).string();
+/// The directory holding the Python package `safetwist` whose safetwist.plot draws the
+/// figures: $SAFETWIST_SCRIPTS_DIR, else the source tree's python/, else the installed copy.
+std::string figuresPackageDir() {
+  if (const char* env = std::getenv("SAFETWIST_SCRIPTS_DIR")) return env;
+  const fs::path source = fs::path(SAFETWIST_SCRIPTS_SOURCE);
+  if (fs::exists(source / "safetwist" / "plot.py")) return source.string();
+  return SAFETWIST_SCRIPTS_INSTALLED;
 }
 
 /// Debian's python3 has numpy and matplotlib; a python3 earlier on PATH may not.
@@ -82,14 +83,30 @@ std::string python() {
   return "python3";
 }
 
-int runProcess(const std::vector<std::string>& args) {
+/// Runs args[0] (found on PATH) with args and the environment plus `extra_environment`
+/// ("NAME=value" entries, which replace those of the same name); its exit status, or -1.
+int runProcess(const std::vector<std::string>& args,
+               const std::vector<std::string>& extra_environment = {}) {
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
   // NOLINTNEXTLINE(cppcoreguidelines-pro-type-const-cast): posix_spawnp does not write argv
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  std::vector<char*> envp;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const bool replaced = std::any_of(extra_environment.begin(), extra_environment.end(),
+                                      [&](const std::string& extra) {
+                                        const auto name = extra.substr(0, extra.find('=') + 1);
+                                        return entry.rfind(name, 0) == 0;
+                                      });
+    if (!replaced) envp.push_back(*e);
+  }
+  // NOLINTNEXTLINE(cppcoreguidelines-pro-type-const-cast): posix_spawnp does not write envp
+  for (const auto& e : extra_environment) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   pid_t pid = 0;
-  if (posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  if (posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), envp.data()) != 0) return -1;
   int status = 0;
   if (waitpid(pid, &status, 0) < 0) return -1;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -111,15 +128,24 @@ bool validOutput(const std::string& out_dir, bool force) {
   return false;
 }
 
-/// Runs a figure script with `args`; on failure, warns that the other outputs (`complete`)
-/// are complete and returns false.
-bool drawFigures(const std::string& script_name, std::vector<std::string> args,
-                 const char* complete) {
-  const std::string script = figuresScript(script_name);
-  args.insert(args.begin(), {python(), script});
-  if (runProcess(args) == 0) return true;
-  std::cerr << "safetwist: warning: the figure script failed (" << python() << " " << script
-            << "); " << complete << " are complete\n";
+/// Draws the figures of the output directory `dir` into `figures` with
+/// `python3 -m safetwist.plot DIR FIGURES` (the package from figuresPackageDir() first on
+/// PYTHONPATH); on failure, warns that the other outputs (`complete`) are complete and
+/// returns false.
+bool drawFigures(const fs::path& dir, const fs::path& figures, const char* complete) {
+  const std::string package_dir = figuresPackageDir();
+  std::string python_path = "PYTHONPATH=" + package_dir;
+  if (const char* existing = std::getenv("PYTHONPATH"); existing != nullptr && *existing) {
+    python_path += std::string(":") + existing;
+  }
+  // -P: the working directory is not put first on sys.path, so a directory there named
+  // safetwist cannot stand in for the package.
+  const std::vector<std::string> args = {python(), "-P", "-m", "safetwist.plot", dir.string(),
+                                         figures.string()};
+  if (runProcess(args, {python_path}) == 0) return true;
+  std::cerr << "safetwist: warning: the figures failed (" << python()
+            << " -m safetwist.plot, from " << package_dir << "); " << complete
+            << " are complete\n";
   return false;
 }
 
@@ -176,10 +202,7 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
     if (!stop_reason.empty()) return failOutput(output, stop_reason);
     if (figures) {
       fs::create_directories(temporary / "figures");
-      if (!drawFigures("safetwist_figures.py",
-                       {(temporary / "log.csv").string(), (temporary / "summary.json").string(),
-                        (temporary / "figures").string()},
-                       "log.csv and summary.json")) {
+      if (!drawFigures(temporary, temporary / "figures", "log.csv and summary.json")) {
         exit_code = kExitRunFailed;
       }
     }
@@ -238,8 +261,7 @@ bool writeComparison(const fs::path& temporary, const std::string& csv, const st
   writeFile(temporary / "comparison.md", md);
   if (!figures) return true;
   fs::create_directories(temporary / "figures");
-  return drawFigures("safetwist_compare_figures.py",
-                     {temporary.string(), (temporary / "figures").string()}, "the tables");
+  return drawFigures(temporary, temporary / "figures", "the tables");
 }
 
 /// Forward declaration: a sweep's outputs (defined with the sweep command below).
@@ -395,9 +417,7 @@ int writeSweep(const fs::path& temporary, const safetwist::scenario::SweepIdenti
   writeFile(temporary / "sweep.txt", sc::identityText(id));
   if (figures) {
     fs::create_directories(temporary / "figures");
-    if (!drawFigures("safetwist_sweep_figures.py",
-                     {temporary.string(), (temporary / "figures").string()},
-                     "runs.csv and summary.json")) {
+    if (!drawFigures(temporary, temporary / "figures", "runs.csv and summary.json")) {
       return kExitRunFailed;
     }
   }

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
-"""Overlay figures of a `safetwist compare` output directory.
+"""Overlay figures of a `safetwist compare` output directory (safetwist.plot draws them).
 
-    safetwist_compare_figures.py COMPARE_DIR OUTDIR
+    python3 -m safetwist.plot COMPARE_DIR [OUTDIR]
 
 reads COMPARE_DIR/comparison.csv and COMPARE_DIR/methods/<method>/{trace.csv,summary.json}
 and writes into OUTDIR:
@@ -26,9 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from safetwist_figures import load_log as load_trace  # noqa: E402  (same CSV layout)
-from safetwist_sweep_figures import load_runs  # noqa: E402  (runs.csv has a status column)
+from .run_figures import load_log as load_trace  # noqa: E402  (same CSV layout)
+from .sweep_figures import load_runs  # noqa: E402  (runs.csv has a status column)
 
 
 def load_methods(compare_dir):

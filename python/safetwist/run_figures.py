@@ -1,7 +1,7 @@
-#!/usr/bin/env python3
-"""Draw the paper's four figures (method.md section 7) from a safetwist run.
+"""Draw the paper's four figures (method.md section 7) from a safetwist run (safetwist.plot
+draws them from a run directory; main() takes the files).
 
-    safetwist_figures.py LOG.csv SUMMARY.json OUTDIR
+    python3 -m safetwist.plot RUN_DIR [OUTDIR]
 
 writes into OUTDIR:
   fig1_reference.png       q_r vs q_d per joint; shaded where q_d leaves the tightened set S
@@ -98,13 +98,19 @@ def per_joint_figure(t, values, name, unit, color, width, title, path):
 
 
 def main(argv):
+    """main([prog, LOG.csv, SUMMARY.json, OUTDIR]): the figures of one run's files."""
     if len(argv) != 4:
         print(__doc__, file=sys.stderr)
         return 2
     log_path, summary_path, out_dir = argv[1:]
     with open(summary_path) as f:
         summary = json.load(f)
-    log = load_log(log_path)
+    return draw(load_log(log_path), summary, out_dir)
+
+
+def draw(log, summary, out_dir):
+    """The figures of a run: log maps log.csv's column names to arrays, summary is
+    summary.json as a dict (what safetwist.run returns as 'log' and 'summary')."""
     n = int(summary["dof"])
     t = log["t"]
     q, qd, qr = block(log, "q", n), block(log, "qd", n), block(log, "qr", n)

@@ -1,7 +1,6 @@
-#!/usr/bin/env python3
-"""Figures of a `safetwist sweep` (or merge) output directory.
+"""Figures of a `safetwist sweep` (or merge) output directory (safetwist.plot draws them).
 
-    safetwist_sweep_figures.py SWEEP_DIR OUTDIR
+    python3 -m safetwist.plot SWEEP_DIR [OUTDIR]
 
 reads SWEEP_DIR/runs.csv and writes into OUTDIR:
   sweep_max_constraint.png  histogram of max_constraint_value over the runs, the hard bound

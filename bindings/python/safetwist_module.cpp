@@ -1,0 +1,278 @@
+// The `safetwist._safetwist` extension module: thin pybind11 bindings of the C++ library
+// (issue 9). Names follow the C++ API in Python's snake_case; arrays are numpy float64
+// vectors (n,) and matrices (n, n) in and out, copied at the boundary (the C++ real-time
+// paths keep their own preallocated buffers). ConfigError and ScenarioError arrive as
+// safetwist.ConfigError (a ValueError) with the C++ message unchanged.
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "safetwist/common/error.hpp"
+#include "safetwist/common/status.hpp"
+#include "safetwist/control/adaptive_super_twisting.hpp"
+#include "safetwist/model/dynamics_model.hpp"
+#include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/mujoco/mujoco_model.hpp"
+#include "safetwist/safety/linear_constraint_set.hpp"
+#include "safetwist/safety/reference_shaper.hpp"
+#include "safetwist/scenario/run_summary.hpp"
+#include "safetwist/scenario/scenario.hpp"
+#include "safetwist/sim/metrics.hpp"
+#include "safetwist/sim/simulator.hpp"
+
+namespace py = pybind11;
+using safetwist::Matrix;
+using safetwist::Status;
+using safetwist::Vector;
+namespace control = safetwist::control;
+namespace model = safetwist::model;
+namespace safety = safetwist::safety;
+namespace scenario = safetwist::scenario;
+namespace sim = safetwist::sim;
+
+namespace {
+
+std::string statusName(Status s) { return std::string(safetwist::toString(s)); }
+
+/// Throws ConfigError "<what>: expected n entries, got m" (as the C++ loaders word it).
+void requireSize(const char* what, const Vector& v, int n) {
+  if (v.size() != n) {
+    throw safetwist::ConfigError(std::string(what) + ": expected " + std::to_string(n) +
+                                 " entries, got " + std::to_string(v.size()));
+  }
+}
+
+/// The run of a scenario as the CLI's `run` does it, in memory: the log's columns as numpy
+/// arrays (the values log.csv holds, bit for bit), summary.json's text and the status.
+py::dict runScenario(const scenario::Scenario& s) {
+  std::unique_ptr<sim::Simulator> simulator = s.makeSimulator();
+  Status status;
+  {
+    py::gil_scoped_release release;
+    status = simulator->run();
+  }
+  const sim::SimulationLog& log = simulator->log();
+  const sim::Metrics metrics =
+      sim::computeMetrics(log, simulator->constraints(), simulator->controlPeriod());
+  py::dict columns;
+  const auto& names = log.columns();
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    Vector column(log.rows());
+    for (long k = 0; k < log.rows(); ++k) column[k] = log.at(k, static_cast<int>(j));
+    columns[py::str(names[j])] = column;
+  }
+  py::dict result;
+  result["log"] = columns;
+  result["summary_json"] =
+      scenario::summaryJson(s, metrics, status, simulator->stoppedAt(), simulator->stopDescription());
+  result["status"] = statusName(status);
+  result["stop_reason"] = status == Status::kOk ? std::string() : simulator->stopDescription();
+  return result;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_safetwist, m) {
+  m.doc() = "safetwist: safe adaptive super-twisting tracking control (C++ bindings)";
+
+  // ConfigError (and ScenarioError, derived from it) -> safetwist.ConfigError(message).
+  py::register_exception<safetwist::ConfigError>(m, "ConfigError", PyExc_ValueError);
+
+  // ---- models ---------------------------------------------------------------------------
+  py::class_<model::DynamicsModel>(m, "DynamicsModel",
+                                   "M(q) q'' + C(q,q') q' + G(q) + F(q') = tau; n = dof.")
+      .def_property_readonly("dof", &model::DynamicsModel::dof)
+      .def_property_readonly("name", &model::DynamicsModel::name)
+      .def(
+          "inverse_dynamics",
+          [](model::DynamicsModel& self, const Vector& q, const Vector& v, const Vector& a) {
+            const int n = self.dof();
+            requireSize("q", q, n);
+            requireSize("v", v, n);
+            requireSize("a", a, n);
+            Vector tau(n);
+            self.inverseDynamics(q, v, a, tau);
+            return tau;
+          },
+          py::arg("q"), py::arg("v"), py::arg("a"),
+          "tau (n,) = M(q) a + C(q, v) v + G(q) + F(v); q, v, a: (n,).")
+      .def(
+          "mass_matrix",
+          [](model::DynamicsModel& self, const Vector& q) {
+            requireSize("q", q, self.dof());
+            Matrix mass(self.dof(), self.dof());
+            self.massMatrix(q, mass);
+            return mass;
+          },
+          py::arg("q"), "M(q), (n, n), symmetric positive definite; q: (n,).")
+      .def(
+          "bias",
+          [](model::DynamicsModel& self, const Vector& q, const Vector& v) {
+            requireSize("q", q, self.dof());
+            requireSize("v", v, self.dof());
+            Vector b(self.dof());
+            self.bias(q, v, b);
+            return b;
+          },
+          py::arg("q"), py::arg("v"), "C(q, v) v + G(q) + F(v), (n,); q, v: (n,).")
+      .def(
+          "forward_dynamics",
+          [](model::DynamicsModel& self, const Vector& q, const Vector& v, const Vector& tau) {
+            const int n = self.dof();
+            requireSize("q", q, n);
+            requireSize("v", v, n);
+            requireSize("tau", tau, n);
+            Vector a(n);
+            const Status status = self.forwardDynamics(q, v, tau, a);
+            return py::make_tuple(a, statusName(status));
+          },
+          py::arg("q"), py::arg("v"), py::arg("tau"),
+          "(a (n,), status): a = M(q)^-1 (tau - bias(q, v)); status 'ok' or 'singular_matrix'.");
+
+  py::class_<model::Planar3rLumped, model::DynamicsModel>(
+      m, "Planar3rLumped", "The paper's planar 3R arm in lumped parameters th1..th6 (n = 3).")
+      .def(py::init([](const std::vector<double>& theta, const Eigen::Vector3d& friction) {
+             if (theta.size() != 6) {
+               throw safetwist::ConfigError("planar3r_lumped.theta: expected 6 entries, got " +
+                                            std::to_string(theta.size()));
+             }
+             std::array<double, 6> th{};
+             std::copy(theta.begin(), theta.end(), th.begin());
+             return model::Planar3rLumped(th, friction);
+           }),
+           py::arg("theta"), py::arg("viscous_friction"),
+           "theta: 6 lumped parameters [kg m^2]; viscous_friction: (3,) [N m s/rad].")
+      .def_static("paper", &model::Planar3rLumped::paper, "The paper's parameters.");
+
+  py::class_<safetwist::mujoco::MujocoModel, model::DynamicsModel>(
+      m, "MujocoModel", "A DynamicsModel computed by MuJoCo from an MJCF or URDF file.")
+      .def(py::init<const std::string&>(), py::arg("file"));
+
+  // ---- controller -----------------------------------------------------------------------
+  py::class_<control::AdaptiveSuperTwistingGains>(m, "AdaptiveSuperTwistingGains")
+      .def(py::init<>())
+      .def_static("paper", &control::AdaptiveSuperTwistingGains::paper, py::arg("dof"))
+      .def_readwrite("c", &control::AdaptiveSuperTwistingGains::c)
+      .def_readwrite("alpha", &control::AdaptiveSuperTwistingGains::alpha)
+      .def_readwrite("rho", &control::AdaptiveSuperTwistingGains::rho)
+      .def_readwrite("kappa", &control::AdaptiveSuperTwistingGains::kappa)
+      .def_readwrite("sigma0", &control::AdaptiveSuperTwistingGains::sigma0)
+      .def_readwrite("gamma0", &control::AdaptiveSuperTwistingGains::gamma0)
+      .def_readwrite("gamma_min", &control::AdaptiveSuperTwistingGains::gamma_min)
+      .def_readwrite("adapt", &control::AdaptiveSuperTwistingGains::adapt);
+
+  py::class_<control::AdaptiveSuperTwisting>(
+      m, "AdaptiveSuperTwisting",
+      "Computed torque with the paper's adaptive super-twisting term. The controller keeps its "
+      "own copy of the model.")
+      .def(py::init([](const model::DynamicsModel& controller_model,
+                       const control::AdaptiveSuperTwistingGains& gains) {
+             return std::make_unique<control::AdaptiveSuperTwisting>(controller_model.clone(),
+                                                                    gains);
+           }),
+           py::arg("model"), py::arg("gains"))
+      .def(
+          "step",
+          [](control::AdaptiveSuperTwisting& self, const Vector& q, const Vector& q_dot,
+             const Vector& qr, const Vector& qr_dot, const Vector& qr_ddot, double dt) {
+            const int n = self.dof();
+            requireSize("q", q, n);
+            requireSize("q_dot", q_dot, n);
+            requireSize("qr", qr, n);
+            requireSize("qr_dot", qr_dot, n);
+            requireSize("qr_ddot", qr_ddot, n);
+            Vector tau = Vector::Zero(n);
+            const Status status = self.step({q, q_dot, qr, qr_dot, qr_ddot}, dt, tau);
+            return py::make_tuple(tau, statusName(status));
+          },
+          py::arg("q"), py::arg("q_dot"), py::arg("qr"), py::arg("qr_dot"), py::arg("qr_ddot"),
+          py::arg("dt"),
+          "One control tick: (tau (n,), status). Inputs (n,) each, dt > 0 [s]. On a non-finite "
+          "input or output tau = 0 and the status says which.")
+      .def("reset", &control::AdaptiveSuperTwisting::reset)
+      .def_property_readonly("dof", &control::AdaptiveSuperTwisting::dof)
+      .def_property_readonly("gamma", &control::AdaptiveSuperTwisting::gamma)
+      .def_property_readonly("gamma_used", &control::AdaptiveSuperTwisting::gammaUsed)
+      .def_property_readonly("sliding_variable", &control::AdaptiveSuperTwisting::slidingVariable)
+      .def_property_readonly("tracking_error", &control::AdaptiveSuperTwisting::trackingError)
+      .def_property_readonly("sign_integral", &control::AdaptiveSuperTwisting::signIntegral);
+
+  // ---- safety layer ---------------------------------------------------------------------
+  py::class_<safety::LinearConstraint>(m, "LinearConstraint",
+                                       "w^T q + b <= 0, tightened by tolerance (eq. 31).")
+      .def(py::init([](const Vector& w, double b, double tolerance) {
+             return safety::LinearConstraint{w, b, tolerance};
+           }),
+           py::arg("w"), py::arg("b"), py::arg("tolerance") = 0.0)
+      .def_readwrite("w", &safety::LinearConstraint::w)
+      .def_readwrite("b", &safety::LinearConstraint::b)
+      .def_readwrite("tolerance", &safety::LinearConstraint::tolerance);
+
+  py::class_<safety::ReferenceShaper>(
+      m, "ReferenceShaper", "The paper's safety layer: q_r = projection of q_d onto S (eq. 32).")
+      .def(py::init([](int dof, std::vector<safety::LinearConstraint> constraints) {
+             return std::make_unique<safety::ReferenceShaper>(
+                 safety::LinearConstraintSet(dof, std::move(constraints)));
+           }),
+           py::arg("dof"), py::arg("constraints"))
+      .def(
+          "shape",
+          [](safety::ReferenceShaper& self, const Vector& qd, const Vector& qd_dot,
+             const Vector& qd_ddot) {
+            const int n = self.dof();
+            requireSize("qd", qd, n);
+            requireSize("qd_dot", qd_dot, n);
+            requireSize("qd_ddot", qd_ddot, n);
+            Vector qr(n), qr_dot(n), qr_ddot(n);
+            const Status status = self.shape(qd, qd_dot, qd_ddot, qr, qr_dot, qr_ddot);
+            return py::make_tuple(qr, qr_dot, qr_ddot, statusName(status));
+          },
+          py::arg("qd"), py::arg("qd_dot"), py::arg("qd_ddot"),
+          "(q_r, q_r', q_r'', status), each (n,), from q_d, q_d', q_d'' (n,).");
+
+  // ---- scenarios ------------------------------------------------------------------------
+  py::class_<scenario::Scenario>(m, "Scenario", "A validated scenario (see docs/scenario.md).")
+      .def_readonly("name", &scenario::Scenario::name)
+      .def_property_readonly("dof", [](const scenario::Scenario& s) { return s.robot->dof(); })
+      .def_property_readonly("robot",
+                             [](const scenario::Scenario& s) { return s.robot_description; })
+      .def_property_readonly("controller_type",
+                             [](const scenario::Scenario& s) { return s.controller_type; })
+      .def_property_readonly("control_period",
+                             [](const scenario::Scenario& s) {
+                               return 1.0 / s.settings.control_rate;
+                             })
+      .def_readonly("gains", &scenario::Scenario::gains,
+                    "The gains of the (adaptive_)super_twisting controller types.")
+      .def(
+          "controller_model",
+          [](const scenario::Scenario& s) { return s.controller_model->clone(); },
+          "A copy of the controller's model (M^, C^, G^, F^).")
+      .def(
+          "desired",
+          [](const scenario::Scenario& s, double t) {
+            const int n = s.robot->dof();
+            Vector q(n), v(n), a(n);
+            s.trajectory->sample(t, q, v, a);
+            return py::make_tuple(q, v, a);
+          },
+          py::arg("t"), "(q_d, q_d', q_d'') at time t [s], each (n,).");
+
+  m.def("load_scenario", &scenario::loadScenario, py::arg("path"),
+        py::arg("overrides") = std::vector<std::string>{},
+        "Loads and validates a scenario file; overrides are the CLI's --set KEY=VALUE strings.");
+  m.def("load_scenario_from_string", &scenario::loadScenarioFromString, py::arg("text"),
+        py::arg("name"), py::arg("overrides") = std::vector<std::string>{},
+        "The same from YAML (or JSON) text; name stands in for the path in error messages.");
+  m.def("run", &runScenario, py::arg("scenario"),
+        "Runs the scenario as `safetwist run` does, without files: a dict with 'log' (column "
+        "name -> (ticks,) float64 array, the values of log.csv), 'summary_json' (the text of "
+        "summary.json), 'status' and 'stop_reason'.");
+}
