@@ -318,23 +318,11 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
   try {
     base = sc::loadScenario(scenario_path, overrides);
     std::vector<std::string> names;
-    if (method_list.empty()) {
-      names = sc::defaultMethods(base);
-    } else {
-      std::stringstream in(method_list);
-      for (std::string name; std::getline(in, name, ',');) names.push_back(name);
-    }
-    for (sc::ComparisonMethod& m : sc::resolveMethods(base, names)) {
-      std::vector<std::string> all = overrides;
-      all.insert(all.end(), m.overrides.begin(), m.overrides.end());
-      try {
-        sc::Scenario s = sc::loadScenario(scenario_path, all);
-        s.makeSimulator();  // validates the simulator's sizes too
-        prepared.emplace_back(std::move(m), std::move(s));
-      } catch (const safetwist::ConfigError& e) {
-        throw safetwist::ConfigError("method '" + m.name + "': " + e.what());
-      }
-    }
+    std::stringstream in(method_list);
+    for (std::string name; std::getline(in, name, ',');) names.push_back(name);
+    prepared = sc::prepareComparison(
+        [&](const std::vector<std::string>& all) { return sc::loadScenario(scenario_path, all); },
+        overrides, names);
   } catch (const safetwist::ConfigError& e) {
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
@@ -353,18 +341,10 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
   try {
     const fs::path& temporary = output.begin();
     for (auto& [method, scenario] : prepared) {
-      auto simulator = scenario.makeSimulator();
-      const Status status = simulator->run();
+      std::unique_ptr<safetwist::sim::Simulator> simulator;
+      sc::ComparisonRow row = sc::runComparisonMethod(method, scenario, simulator);
+      const Status status = row.status;
       const auto& log = simulator->log();
-      sc::ComparisonRow row;
-      row.method = method.name;
-      row.controller_type = scenario.controller_type;
-      row.safety_method = sc::toString(scenario.safety);
-      row.status = status;
-      row.stopped_at = simulator->stoppedAt();
-      row.safety_warnings = simulator->safetyWarnings();
-      row.metrics = safetwist::sim::computeMetrics(log, simulator->constraints(),
-                                                   simulator->controlPeriod());
       if (status != Status::kOk) {
         std::cerr << "safetwist: method '" << row.method << "' " << simulator->stopDescription()
                   << "\n";

@@ -22,8 +22,10 @@
 #include "safetwist/mujoco/mujoco_model.hpp"
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
+#include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/run_summary.hpp"
 #include "safetwist/scenario/scenario.hpp"
+#include "safetwist/scenario/sweep.hpp"
 #include "safetwist/sim/metrics.hpp"
 #include "safetwist/sim/simulator.hpp"
 
@@ -49,6 +51,18 @@ void requireSize(const char* what, const Vector& v, int n) {
   }
 }
 
+/// The log's columns: name -> (ticks,) array of the values log.csv holds, bit for bit.
+py::dict logColumns(const sim::SimulationLog& log) {
+  py::dict columns;
+  const auto& names = log.columns();
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    Vector column(log.rows());
+    for (long k = 0; k < log.rows(); ++k) column[k] = log.at(k, static_cast<int>(j));
+    columns[py::str(names[j])] = column;
+  }
+  return columns;
+}
+
 /// The run of a scenario as the CLI's `run` does it, in memory: the log's columns as numpy
 /// arrays (the values log.csv holds, bit for bit), summary.json's text and the status.
 py::dict runScenario(const scenario::Scenario& s) {
@@ -61,19 +75,60 @@ py::dict runScenario(const scenario::Scenario& s) {
   const sim::SimulationLog& log = simulator->log();
   const sim::Metrics metrics =
       sim::computeMetrics(log, simulator->constraints(), simulator->controlPeriod());
-  py::dict columns;
-  const auto& names = log.columns();
-  for (std::size_t j = 0; j < names.size(); ++j) {
-    Vector column(log.rows());
-    for (long k = 0; k < log.rows(); ++k) column[k] = log.at(k, static_cast<int>(j));
-    columns[py::str(names[j])] = column;
-  }
   py::dict result;
-  result["log"] = columns;
+  result["log"] = logColumns(log);
   result["summary_json"] =
       scenario::summaryJson(s, metrics, status, simulator->stoppedAt(), simulator->stopDescription());
   result["status"] = statusName(status);
   result["stop_reason"] = status == Status::kOk ? std::string() : simulator->stopDescription();
+  return result;
+}
+
+/// `safetwist compare` in memory: comparison.csv's text and, per method, summary.json's
+/// text (and with logs, its log columns).
+py::dict compareScenario(const scenario::ScenarioLoader& load,
+                         const std::vector<std::string>& overrides,
+                         const std::vector<std::string>& methods, bool logs) {
+  auto prepared = scenario::prepareComparison(load, overrides, methods);
+  std::vector<scenario::ComparisonRow> rows;
+  py::dict per_method;
+  for (const auto& [method, s] : prepared) {
+    std::unique_ptr<sim::Simulator> simulator;
+    {
+      py::gil_scoped_release release;
+      rows.push_back(scenario::runComparisonMethod(method, s, simulator));
+    }
+    const scenario::ComparisonRow& row = rows.back();
+    py::dict entry;
+    entry["summary_json"] = scenario::summaryJson(s, row.metrics, row.status, row.stopped_at,
+                                                  simulator->stopDescription());
+    entry["status"] = statusName(row.status);
+    if (logs) entry["log"] = logColumns(simulator->log());
+    per_method[py::str(method.name)] = entry;
+  }
+  py::dict result;
+  result["comparison_csv"] = scenario::comparisonCsv(rows);
+  result["methods"] = per_method;
+  return result;
+}
+
+/// `safetwist sweep` in memory: runs.csv's and summary.json's text.
+py::dict sweepScenario(const scenario::Scenario& s, long runs, std::uint64_t seed, int jobs) {
+  scenario::SweepOptions options;
+  options.runs = runs;
+  options.seed = seed;
+  options.jobs = jobs;
+  std::vector<scenario::SweepRun> results;
+  {
+    py::gil_scoped_release release;
+    results = scenario::runSweep(s, options);
+  }
+  const std::string runs_csv = scenario::runsCsv(results);
+  const scenario::SweepIdentity id{s.name, runs, seed, 1, 1};
+  py::dict result;
+  result["runs_csv"] = runs_csv;
+  result["summary_json"] =
+      scenario::sweepSummaryJson(id, scenario::parseRunsCsv(runs_csv, "runs.csv"));
   return result;
 }
 
@@ -168,19 +223,13 @@ PYBIND11_MODULE(_safetwist, m) {
       .def_readwrite("gamma_min", &control::AdaptiveSuperTwistingGains::gamma_min)
       .def_readwrite("adapt", &control::AdaptiveSuperTwistingGains::adapt);
 
-  py::class_<control::AdaptiveSuperTwisting>(
-      m, "AdaptiveSuperTwisting",
-      "Computed torque with the paper's adaptive super-twisting term. The controller keeps its "
-      "own copy of the model.")
-      .def(py::init([](const model::DynamicsModel& controller_model,
-                       const control::AdaptiveSuperTwistingGains& gains) {
-             return std::make_unique<control::AdaptiveSuperTwisting>(controller_model.clone(),
-                                                                    gains);
-           }),
-           py::arg("model"), py::arg("gains"))
+  py::class_<control::TrackingController>(
+      m, "TrackingController",
+      "Any tracking law of the library (computed torque with the law's feedback "
+      "acceleration); Scenario.controller() gives the scenario's, of any type.")
       .def(
           "step",
-          [](control::AdaptiveSuperTwisting& self, const Vector& q, const Vector& q_dot,
+          [](control::TrackingController& self, const Vector& q, const Vector& q_dot,
              const Vector& qr, const Vector& qr_dot, const Vector& qr_ddot, double dt) {
             const int n = self.dof();
             requireSize("q", q, n);
@@ -196,13 +245,35 @@ PYBIND11_MODULE(_safetwist, m) {
           py::arg("dt"),
           "One control tick: (tau (n,), status). Inputs (n,) each, dt > 0 [s]. On a non-finite "
           "input or output tau = 0 and the status says which.")
-      .def("reset", &control::AdaptiveSuperTwisting::reset)
-      .def_property_readonly("dof", &control::AdaptiveSuperTwisting::dof)
-      .def_property_readonly("gamma", &control::AdaptiveSuperTwisting::gamma)
+      .def("reset", &control::TrackingController::reset,
+           "Back to the initial state (integrators, adapted gains, event counter).")
+      .def_property_readonly("dof", &control::TrackingController::dof)
+      .def_property_readonly("type_name", [](const control::TrackingController& c) {
+        return std::string(c.typeName());
+      })
+      .def_property_readonly("tracking_error", &control::TrackingController::trackingError,
+                             "e = q - q_r after the last step, (n,).")
+      .def_property_readonly("sliding_variable", &control::TrackingController::slidingVariable,
+                             "sigma = e' + c e after the last step, (n,).")
+      .def_property_readonly("gain_used", &control::TrackingController::gainUsed,
+                             "The gain logged as gamma in the last step, (n,).")
+      .def_property_readonly("non_finite_events", &control::TrackingController::nonFiniteEvents);
+
+  py::class_<control::AdaptiveSuperTwisting, control::TrackingController>(
+      m, "AdaptiveSuperTwisting",
+      "Computed torque with the paper's adaptive super-twisting term. The controller keeps its "
+      "own copy of the model.")
+      .def(py::init([](const model::DynamicsModel& controller_model,
+                       const control::AdaptiveSuperTwistingGains& gains) {
+             return std::make_unique<control::AdaptiveSuperTwisting>(controller_model.clone(),
+                                                                    gains);
+           }),
+           py::arg("model"), py::arg("gains"))
+      .def_property_readonly("gamma", &control::AdaptiveSuperTwisting::gamma,
+                             "The gain gamma the next step will use, (n,).")
       .def_property_readonly("gamma_used", &control::AdaptiveSuperTwisting::gammaUsed)
-      .def_property_readonly("sliding_variable", &control::AdaptiveSuperTwisting::slidingVariable)
-      .def_property_readonly("tracking_error", &control::AdaptiveSuperTwisting::trackingError)
-      .def_property_readonly("sign_integral", &control::AdaptiveSuperTwisting::signIntegral);
+      .def_property_readonly("sign_integral", &control::AdaptiveSuperTwisting::signIntegral,
+                             "xi, the integral of sgn(sigma), (n,).");
 
   // ---- safety layer ---------------------------------------------------------------------
   py::class_<safety::LinearConstraint>(m, "LinearConstraint",
@@ -252,6 +323,10 @@ PYBIND11_MODULE(_safetwist, m) {
       .def_readonly("gains", &scenario::Scenario::gains,
                     "The gains of the (adaptive_)super_twisting controller types.")
       .def(
+          "controller",
+          [](const scenario::Scenario& s) { return s.controller->clone(); },
+          "A fresh copy of the scenario's controller (any type), in its initial state.")
+      .def(
           "controller_model",
           [](const scenario::Scenario& s) { return s.controller_model->clone(); },
           "A copy of the controller's model (M^, C^, G^, F^).")
@@ -271,6 +346,35 @@ PYBIND11_MODULE(_safetwist, m) {
   m.def("load_scenario_from_string", &scenario::loadScenarioFromString, py::arg("text"),
         py::arg("name"), py::arg("overrides") = std::vector<std::string>{},
         "The same from YAML (or JSON) text; name stands in for the path in error messages.");
+  m.def(
+      "compare",
+      [](const std::string& path, const std::vector<std::string>& methods,
+         const std::vector<std::string>& overrides, bool logs) {
+        return compareScenario(
+            [&](const std::vector<std::string>& all) { return scenario::loadScenario(path, all); },
+            overrides, methods, logs);
+      },
+      py::arg("path"), py::arg("methods") = std::vector<std::string>{},
+      py::arg("overrides") = std::vector<std::string>{}, py::arg("logs") = false,
+      "`safetwist compare` of a scenario file, in memory: 'comparison_csv' (the text of "
+      "comparison.csv) and 'methods' (name -> 'summary_json', 'status', with logs 'log').");
+  m.def(
+      "compare_from_string",
+      [](const std::string& text, const std::string& name, const std::vector<std::string>& methods,
+         const std::vector<std::string>& overrides, bool logs) {
+        return compareScenario(
+            [&](const std::vector<std::string>& all) {
+              return scenario::loadScenarioFromString(text, name, all);
+            },
+            overrides, methods, logs);
+      },
+      py::arg("text"), py::arg("name"), py::arg("methods") = std::vector<std::string>{},
+      py::arg("overrides") = std::vector<std::string>{}, py::arg("logs") = false,
+      "The same from YAML (or JSON) text.");
+  m.def("sweep", &sweepScenario, py::arg("scenario"), py::arg("runs"), py::arg("seed") = 0,
+        py::arg("jobs") = 1,
+        "`safetwist sweep` in memory: 'runs_csv' and 'summary_json' (the texts the CLI "
+        "writes).");
   m.def("run", &runScenario, py::arg("scenario"),
         "Runs the scenario as `safetwist run` does, without files: a dict with 'log' (column "
         "name -> (ticks,) float64 array, the values of log.csv), 'summary_json' (the text of "

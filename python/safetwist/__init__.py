@@ -18,10 +18,14 @@ try:
         Planar3rLumped,
         ReferenceShaper,
         Scenario,
+        TrackingController,
         load_scenario,
         load_scenario_from_string,
     )
+    from ._safetwist import compare as _compare
+    from ._safetwist import compare_from_string as _compare_from_string
     from ._safetwist import run as _run
+    from ._safetwist import sweep as _sweep
 except ImportError as _extension_error:  # noqa: F841
     # Without the compiled extension (the source tree's python/, as the CLI uses it for its
     # figures) the pure-Python modules still work: safetwist.plot. Everything else says
@@ -30,8 +34,9 @@ except ImportError as _extension_error:  # noqa: F841
 
     _EXTENSION_NAMES = {"AdaptiveSuperTwisting", "AdaptiveSuperTwistingGains", "ConfigError",
                         "DynamicsModel", "LinearConstraint", "MujocoModel", "Planar3rLumped",
-                        "ReferenceShaper", "Scenario", "load_scenario",
-                        "load_scenario_from_string", "_run"}
+                        "ReferenceShaper", "Scenario", "TrackingController", "load_scenario",
+                        "load_scenario_from_string", "_run", "_compare",
+                        "_compare_from_string", "_sweep"}
 
     def __getattr__(name):
         if name not in _EXTENSION_NAMES:  # e.g. a submodule being imported
@@ -40,8 +45,17 @@ except ImportError as _extension_error:  # noqa: F841
                           f"({_missing}): build it with `make python` and use "
                           "PYTHONPATH=build/python, or install it (README, Python)")
 
-    def _run(scenario):  # noqa: F811  (run() below: the same message)
+    def _run(*args, **kwargs):  # noqa: F811  (run() below: the same message)
         __getattr__("_run")
+
+    def _compare(*args, **kwargs):  # noqa: F811
+        __getattr__("_compare")
+
+    def _compare_from_string(*args, **kwargs):  # noqa: F811
+        __getattr__("_compare_from_string")
+
+    def _sweep(*args, **kwargs):  # noqa: F811
+        __getattr__("_sweep")
 
     def load_scenario_from_string(text, name, overrides=()):  # noqa: F811
         __getattr__("load_scenario_from_string")
@@ -64,5 +78,56 @@ def run(scenario):
     ('ok' or why the run stopped) and ``stop_reason``.
     """
     result = _run(scenario)
+    result["summary"] = _json.loads(result["summary_json"])
+    return result
+
+
+def _table(csv_text):
+    """A CSV text as column name -> numpy float64 array, or a list of str for a column that
+    is not numeric (status, method)."""
+    import csv
+    import io
+
+    import numpy as np
+
+    rows = list(csv.reader(io.StringIO(csv_text)))
+    header, body = rows[0], rows[1:]
+    table = {}
+    for j, name in enumerate(header):
+        values = [r[j] for r in body]
+        try:
+            table[name] = np.array([float(v) for v in values])
+        except ValueError:
+            table[name] = values
+    return table
+
+
+def compare(scenario, methods=(), overrides=(), logs=False):
+    """Runs methods (CONTROLLER+SAFETY names; empty: the default list) on a scenario file
+    path or a scenario dict, as ``safetwist compare`` does, without files.
+
+    Returns a dict: ``table`` (comparison.csv as column -> array, one entry per method),
+    ``comparison_csv`` (its text), ``methods`` (name -> ``summary`` dict, ``status``, and
+    with logs=True ``log`` columns as in run()).
+    """
+    if isinstance(scenario, dict):
+        result = _compare_from_string(_json.dumps(scenario), scenario.get("name", "python"),
+                                      list(methods), list(overrides), logs)
+    else:
+        result = _compare(str(scenario), list(methods), list(overrides), logs)
+    result["table"] = _table(result["comparison_csv"])
+    for entry in result["methods"].values():
+        entry["summary"] = _json.loads(entry["summary_json"])
+    return result
+
+
+def sweep(scenario, runs, seed=0, jobs=1):
+    """N runs of a Scenario with its uncertainty block's draws, as ``safetwist sweep``.
+
+    Returns a dict: ``runs`` (runs.csv as column -> array), ``runs_csv`` and
+    ``summary_json`` (the CLI's texts), ``summary`` (the latter as a dict).
+    """
+    result = _sweep(scenario, runs, seed, jobs)
+    result["runs"] = _table(result["runs_csv"])
     result["summary"] = _json.loads(result["summary_json"])
     return result

@@ -1,5 +1,7 @@
 #include "safetwist/scenario/comparison.hpp"
 
+#include "safetwist/common/error.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <functional>
@@ -341,6 +343,41 @@ std::string comparisonSweepMarkdown(const std::vector<ComparisonSweepRow>& rows,
            stats(r, "torque_high_frequency_share", {0.95}) + " |\n";
   }
   return out;
+}
+
+std::vector<std::pair<ComparisonMethod, Scenario>> prepareComparison(
+    const ScenarioLoader& load, const std::vector<std::string>& overrides,
+    const std::vector<std::string>& names) {
+  const Scenario base = load(overrides);
+  std::vector<std::pair<ComparisonMethod, Scenario>> prepared;
+  for (ComparisonMethod& m : resolveMethods(base, names.empty() ? defaultMethods(base) : names)) {
+    std::vector<std::string> all = overrides;
+    all.insert(all.end(), m.overrides.begin(), m.overrides.end());
+    try {
+      Scenario s = load(all);
+      s.makeSimulator();  // validates the simulator's sizes too
+      prepared.emplace_back(std::move(m), std::move(s));
+    } catch (const ConfigError& e) {
+      throw ConfigError("method '" + m.name + "': " + e.what());
+    }
+  }
+  return prepared;
+}
+
+ComparisonRow runComparisonMethod(const ComparisonMethod& method, const Scenario& scenario,
+                                  std::unique_ptr<sim::Simulator>& simulator) {
+  simulator = scenario.makeSimulator();
+  const Status status = simulator->run();
+  ComparisonRow row;
+  row.method = method.name;
+  row.controller_type = scenario.controller_type;
+  row.safety_method = toString(scenario.safety);
+  row.status = status;
+  row.stopped_at = simulator->stoppedAt();
+  row.safety_warnings = simulator->safetyWarnings();
+  row.metrics =
+      sim::computeMetrics(simulator->log(), simulator->constraints(), simulator->controlPeriod());
+  return row;
 }
 
 }  // namespace safetwist::scenario

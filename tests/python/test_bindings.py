@@ -114,6 +114,7 @@ def test_controller_stepped_from_python_gives_the_cpp_torques():
     s = safetwist.load_scenario(PAPER, ["duration=4", "safety.method=none", "controller.sigma0=0"])
     log = safetwist.run(s)["log"]
     controller = safetwist.AdaptiveSuperTwisting(s.controller_model(), s.gains)
+    assert isinstance(s.controller(), safetwist.AdaptiveSuperTwisting)  # the scenario's own
 
     def joints(prefix):
         return np.stack([log[f"{prefix}{i}"] for i in (1, 2, 3)], axis=1)
@@ -180,3 +181,46 @@ def test_scenario_accessors():
     q, v, a = s.desired(10.0)
     assert q.shape == v.shape == a.shape == (3,)
     assert s.gains.c == 50.0 and np.array_equal(s.gains.alpha, np.full(3, 2.0))
+
+
+def test_compare_and_sweep_match_the_cli_byte_for_byte(tmp_path):
+    methods = ["pd+reference_shaping", "adaptive_super_twisting+cbf_qp"]
+    overrides = ["duration=5"]
+    cli = lambda *args: subprocess.run([CLI, *args, "--quiet", "--no-figures"],  # noqa: E731
+                                       check=True, capture_output=True)
+    cli("compare", PAPER, "--out", str(tmp_path / "c"), "--methods", ",".join(methods),
+        "--set", overrides[0])
+    result = safetwist.compare(PAPER, methods, overrides)
+    assert result["comparison_csv"] == (tmp_path / "c" / "comparison.csv").read_text()
+    assert list(result["methods"]) == methods
+    assert result["table"]["max_constraint_value"].shape == (2,)
+    for name in methods:
+        on_disk = json.loads((tmp_path / "c" / "methods" / name / "summary.json").read_text())
+        assert result["methods"][name]["summary"] == on_disk
+
+    mismatch = str(ROOT / "scenarios" / "robust-mismatch.yaml")
+    cli("sweep", mismatch, "--runs", "4", "--seed", "7", "--jobs", "2", "--set", "duration=3",
+        "--out", str(tmp_path / "s"))
+    swept = safetwist.sweep(safetwist.load_scenario(mismatch, ["duration=3"]), 4, seed=7, jobs=2)
+    assert swept["runs_csv"] == (tmp_path / "s" / "runs.csv").read_text()
+    assert swept["summary_json"] == (tmp_path / "s" / "summary.json").read_text()
+    assert swept["runs"]["max_constraint_value"].shape == (4,)
+    with pytest.raises(safetwist.ConfigError, match="method 'nope'|nope"):
+        safetwist.compare(PAPER, ["nope"])
+
+
+def test_any_law_of_a_scenario_steps_from_python():
+    # PD (not bound by its own class) through the TrackingController interface, against the
+    # C++ loop's torques, bit for bit.
+    s = safetwist.load_scenario(PAPER, ["duration=2", "safety.method=none",
+                                        "controller={type: pd, kp: 2500, kd: 100}"])
+    log = safetwist.run(s)["log"]
+    controller = s.controller()
+    assert controller.type_name == "pd" and controller.dof == 3
+    for k in range(len(log["t"])):
+        qd, qd_dot, qd_ddot = s.desired(log["t"][k])
+        q = np.array([log[f"q{i}"][k] for i in (1, 2, 3)])
+        q_dot = np.array([log[f"dq{i}"][k] for i in (1, 2, 3)])
+        tau, status = controller.step(q, q_dot, qd, qd_dot, qd_ddot, s.control_period)
+        assert status == "ok"
+        assert np.array_equal(tau, [log[f"tau{i}"][k] for i in (1, 2, 3)]), k

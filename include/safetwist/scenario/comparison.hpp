@@ -11,13 +11,17 @@
 /// the scenario's controller so that all laws share one surface. docs/scenario.md lists
 /// them with their gains. Not real-time.
 
+#include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "safetwist/common/status.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/scenario/sweep.hpp"
 #include "safetwist/sim/metrics.hpp"
+#include "safetwist/sim/simulator.hpp"
 
 namespace safetwist::scenario {
 
@@ -55,6 +59,23 @@ struct ComparisonRow {
   long safety_warnings = 0;     ///< ticks with kIterationLimit / kInfeasible from a stage
   sim::Metrics metrics;
 };
+
+/// Loads the base scenario with the given --set overrides (from a file or from text).
+using ScenarioLoader = std::function<Scenario(const std::vector<std::string>& overrides)>;
+
+/// The methods `names` (empty: defaultMethods of the base), each resolved against the base
+/// scenario `load(overrides)` and loaded as its own scenario with `overrides` then the
+/// method's overrides; every simulator is built once to validate it. Throws ConfigError,
+/// "method 'NAME': <what the loader said>" for a method whose scenario is invalid. What
+/// `safetwist compare` and the Python compare() run; allocates.
+std::vector<std::pair<ComparisonMethod, Scenario>> prepareComparison(
+    const ScenarioLoader& load, const std::vector<std::string>& overrides,
+    const std::vector<std::string>& names);
+
+/// Runs one prepared method to its end: the row, and the finished simulator in `simulator`
+/// (for its log).
+ComparisonRow runComparisonMethod(const ComparisonMethod& method, const Scenario& scenario,
+                                  std::unique_ptr<sim::Simulator>& simulator);
 
 /// comparison.csv: a header and one row per method (every metric of summary.json that is a
 /// number).
