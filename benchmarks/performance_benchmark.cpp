@@ -41,6 +41,7 @@
 //      in r.
 #include <unistd.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -166,8 +167,9 @@ const ArmInputs& inputsPanda() {
     const mjModel& m = panda.mjModelRef();
     Vector low(m.nq), high(m.nq);
     for (int j = 0; j < m.nq; ++j) {
-      low[j] = m.jnt_range[2 * j];
-      high[j] = m.jnt_range[2 * j + 1];
+      const std::ptrdiff_t joint = j;
+      low[j] = m.jnt_range[2 * joint];
+      high[j] = m.jnt_range[2 * joint + 1];
     }
     const safety::LinearConstraintSet set = pandaConstraints();
     std::mt19937 rng(2);

@@ -11,7 +11,9 @@ find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 
 set(SAFETWIST_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
-pybind11_add_module(_safetwist safetwist_module.cpp)
+# NO_EXTRAS: no LTO (its -fno-fat-lto-objects stops clang-tidy, and the libraries are not
+# LTO objects anyway) and no stripping.
+pybind11_add_module(_safetwist NO_EXTRAS safetwist_module.cpp)
 target_link_libraries(_safetwist PRIVATE safetwist::safetwist)
 safetwist_warnings(_safetwist)
 set_target_properties(_safetwist PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SAFETWIST_PYTHON_DIR}/safetwist)

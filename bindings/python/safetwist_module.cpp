@@ -67,7 +67,7 @@ py::dict logColumns(const sim::SimulationLog& log) {
 /// arrays (the values log.csv holds, bit for bit), summary.json's text and the status.
 py::dict runScenario(const scenario::Scenario& s) {
   std::unique_ptr<sim::Simulator> simulator = s.makeSimulator();
-  Status status;
+  Status status = Status::kOk;
   {
     py::gil_scoped_release release;
     status = simulator->run();
