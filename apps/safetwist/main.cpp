@@ -678,22 +678,33 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   }
-  if (*run) return commandRun(scenario_path, out_dir, force, overrides, !no_figures, quiet);
-  if (*sweep) {
-    return commandSweep(scenario_path, out_dir, force, overrides, runs, seed, jobs, shard,
-                        !no_figures, quiet);
+  // Each command reports its own errors (bad input: 2; a run or a write that failed: 1, with
+  // the partial output in DIR.failed). Whatever still escapes (out of memory, a filesystem
+  // error outside a command's write phase) is reported with exit status 1, not left to abort.
+  try {
+    if (*run) return commandRun(scenario_path, out_dir, force, overrides, !no_figures, quiet);
+    if (*sweep) {
+      return commandSweep(scenario_path, out_dir, force, overrides, runs, seed, jobs, shard,
+                          !no_figures, quiet);
+    }
+    if (*merge) return commandMerge(shard_dirs, out_dir, force, !no_figures, quiet);
+    if (*margin) {
+      return commandMargin(scenario_path, out_dir, force, overrides, margin_options, quiet);
+    }
+    if (*compare) {
+      safetwist::scenario::SweepOptions options;
+      options.runs = compare_runs;
+      options.seed = seed;
+      options.jobs = jobs;
+      return commandCompare(scenario_path, out_dir, force, methods, overrides, logs, !no_figures,
+                            quiet, options);
+    }
+    return commandCheck(scenario_path, overrides);
+  } catch (const safetwist::ConfigError& e) {  // bad input found late (e.g. a drawn model)
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitRunFailed;
   }
-  if (*merge) return commandMerge(shard_dirs, out_dir, force, !no_figures, quiet);
-  if (*margin) {
-    return commandMargin(scenario_path, out_dir, force, overrides, margin_options, quiet);
-  }
-  if (*compare) {
-    safetwist::scenario::SweepOptions options;
-    options.runs = compare_runs;
-    options.seed = seed;
-    options.jobs = jobs;
-    return commandCompare(scenario_path, out_dir, force, methods, overrides, logs, !no_figures,
-                          quiet, options);
-  }
-  return commandCheck(scenario_path, overrides);
 }

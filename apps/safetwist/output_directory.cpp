@@ -44,7 +44,20 @@ std::string OutputDirectory::check(const std::string& out_dir, bool force) {
     return "--out: refusing to write into '" + out_dir + "' (name a directory of its own)";
   }
   std::error_code ec;
-  if (!fs::exists(out, ec)) return "";
+  if (!fs::exists(out, ec)) {
+    // DIR will be created below its nearest existing ancestor, which must be a directory.
+    for (fs::path above = out.parent_path(); !above.empty(); above = above.parent_path()) {
+      if (fs::exists(above, ec)) {
+        if (!fs::is_directory(above, ec)) {
+          return "--out: '" + out.string() + "' cannot be created: '" + above.string() +
+                 "' is not a directory";
+        }
+        break;
+      }
+      if (above == above.parent_path()) break;
+    }
+    return "";
+  }
   if (!fs::is_directory(out, ec)) {
     return "--out: '" + out.string() + "' exists and is not a directory";
   }
@@ -95,6 +108,7 @@ fs::path OutputDirectory::fail(const std::string& reason) noexcept {
   try {
     std::error_code ec;
     if (!fs::exists(temporary_, ec)) fs::create_directories(temporary_, ec);
+    if (!fs::is_directory(temporary_, ec)) return {};  // nowhere to keep anything
     {
       std::ofstream file(temporary_ / kReasonFile, std::ios::binary);
       file << "safetwist did not finish writing " << out_.string() << "/\nreason: " << reason

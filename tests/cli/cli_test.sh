@@ -49,6 +49,12 @@ case $case_name in
     run run "$work/short.yaml" --out "$work/o5" --set controller.alpha=-1
     [ $rc -eq 2 ] || fail "bad --set: exit $rc"
     grep -q "alpha" <<<"$err" || fail "bad --set: message: $err"
+    # --out below a file: a usage error before anything runs, nothing written
+    : >"$work/plain"
+    run run "$work/short.yaml" --out "$work/plain/sub/out" --no-figures
+    [ $rc -eq 2 ] || fail "--out below a file: exit $rc, expected 2"
+    grep -q "is not a directory" <<<"$err" || fail "--out below a file: message: $err"
+    rm "$work/plain"
     [ -z "$(ls -A "$work" | grep -v -E '^(short|missing|unknown|size)\.yaml$|^stdout$|^stderr$')" ] ||
       fail "stray files: $(ls -A "$work")"
     ;;
@@ -111,11 +117,13 @@ case $case_name in
     rows=$(($(wc -l <"$work/out.failed/log.csv") - 1))
     [ $rows -ge 1 ] && [ $rows -lt 2001 ] || fail "partial log: $rows rows"
     [ -z "$(ls -A "$work" | grep partial)" ] || fail "temporary directory left: $(ls -A "$work")"
-    # A write that fails (the parent of DIR is a file) exits 1 and leaves nothing that looks done.
-    echo x >"$work/afile"
-    run run "$work/short.yaml" --out "$work/afile/sub" --no-figures
-    [ $rc -eq 1 ] || fail "write into a file: exit $rc, expected 1"
-    grep -q "error" <<<"$err" || fail "write into a file: no message"
+    # A write that fails (nothing can be created in /proc, even as root) exits 1, says why,
+    # and claims no partial output, since none could be kept. (A parent that is a file is
+    # refused before the run: bad_input_exit_2_nothing_written.)
+    run run "$work/short.yaml" --out /proc/safetwist-cli-test/sub --no-figures
+    [ $rc -eq 1 ] || fail "write into /proc: exit $rc, expected 1"
+    grep -q "error" <<<"$err" || fail "write into /proc: no message"
+    ! grep -q "partial output is in" <<<"$err" || fail "write into /proc: claims a partial output: $err"
     ;;
   figures)
     short_scenario
