@@ -19,6 +19,7 @@
 #include "safetwist/control/adaptive_super_twisting.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/model/planar_arm.hpp"
 #include "safetwist/mujoco/mujoco_model.hpp"
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
@@ -205,6 +206,27 @@ PYBIND11_MODULE(_safetwist, m) {
            py::arg("theta"), py::arg("viscous_friction"),
            "theta: 6 lumped parameters [kg m^2]; viscous_friction: (3,) [N m s/rad].")
       .def_static("paper", &model::Planar3rLumped::paper, "The paper's parameters.");
+
+  py::class_<model::PlanarArm, model::DynamicsModel>(
+      m, "PlanarArm", "An n-link planar arm by recursive Newton-Euler (relative angles).")
+      .def(py::init([](const Vector& masses, const Vector& lengths, const Vector& com_distances,
+                       const Vector& inertias, const Eigen::Vector2d& gravity,
+                       const Vector& viscous_friction, const Vector& coulomb_friction) {
+             model::PlanarArmParameters p;
+             p.masses = masses;
+             p.lengths = lengths;
+             p.com_distances = com_distances;
+             p.inertias = inertias;
+             p.gravity = gravity;
+             p.viscous_friction = viscous_friction;
+             p.coulomb_friction = coulomb_friction;
+             return model::PlanarArm(p);
+           }),
+           py::arg("masses"), py::arg("lengths"), py::arg("com_distances"), py::arg("inertias"),
+           py::arg("gravity") = Eigen::Vector2d::Zero().eval(),
+           py::arg("viscous_friction") = Vector(), py::arg("coulomb_friction") = Vector(),
+           "masses [kg], lengths [m], com_distances [m], inertias about the COM [kg m^2]: (n,) "
+           "each; gravity (2,) in the arm's plane [m/s^2]; frictions (n,) or empty.");
 
   py::class_<safetwist::mujoco::MujocoModel, model::DynamicsModel>(
       m, "MujocoModel", "A DynamicsModel computed by MuJoCo from an MJCF or URDF file.")

@@ -16,6 +16,7 @@ try:
         LinearConstraint,
         MujocoModel,
         Planar3rLumped,
+        PlanarArm,
         ReferenceShaper,
         Scenario,
         TrackingController,
@@ -33,7 +34,7 @@ except ImportError as _extension_error:  # noqa: F841
     _missing = str(_extension_error)
 
     _EXTENSION_NAMES = {"AdaptiveSuperTwisting", "AdaptiveSuperTwistingGains", "ConfigError",
-                        "DynamicsModel", "LinearConstraint", "MujocoModel", "Planar3rLumped",
+                        "DynamicsModel", "LinearConstraint", "MujocoModel", "Planar3rLumped", "PlanarArm",
                         "ReferenceShaper", "Scenario", "TrackingController", "load_scenario",
                         "load_scenario_from_string", "_run", "_compare",
                         "_compare_from_string", "_sweep"}

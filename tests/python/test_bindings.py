@@ -224,3 +224,19 @@ def test_any_law_of_a_scenario_steps_from_python():
         tau, status = controller.step(q, q_dot, qd, qd_dot, qd_ddot, s.control_period)
         assert status == "ok"
         assert np.array_equal(tau, [log[f"tau{i}"][k] for i in (1, 2, 3)]), k
+
+
+def test_planar_arm_with_gravity_holds_still_under_its_gravity_torque():
+    # A 2-link arm in a vertical plane: at rest, the torque that holds it is its gravity
+    # torque; for a straight horizontal arm that is g (m1 lc1 + m2 (l1 + lc2)) and g m2 lc2.
+    arm = safetwist.PlanarArm(masses=[2.0, 1.0], lengths=[0.5, 0.4], com_distances=[0.25, 0.2],
+                              inertias=[0.05, 0.02], gravity=[0.0, -9.81])
+    tau = arm.inverse_dynamics(np.zeros(2), np.zeros(2), np.zeros(2))
+    assert np.allclose(tau, [9.81 * (2.0 * 0.25 + 1.0 * (0.5 + 0.2)), 9.81 * 1.0 * 0.2],
+                       rtol=0, atol=1e-12)
+    a, status = arm.forward_dynamics(np.zeros(2), np.zeros(2), tau)
+    assert status == "ok" and np.allclose(a, 0.0, atol=1e-12)
+    with pytest.raises(safetwist.ConfigError,
+                       match=r"planar_arm.lengths: expected 2 values \(one per link\), got 1"):
+        safetwist.PlanarArm(masses=[2.0, 1.0], lengths=[0.5], com_distances=[0.25, 0.2],
+                            inertias=[0.05, 0.02])
