@@ -321,6 +321,7 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
     std::stringstream in(method_list);
     for (std::string name; std::getline(in, name, ',');) names.push_back(name);
     prepared = sc::prepareComparison(
+        base,
         [&](const std::vector<std::string>& all) { return sc::loadScenario(scenario_path, all); },
         overrides, names);
   } catch (const safetwist::ConfigError& e) {

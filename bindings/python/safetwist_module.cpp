@@ -90,7 +90,7 @@ py::dict runScenario(const scenario::Scenario& s) {
 py::dict compareScenario(const scenario::ScenarioLoader& load,
                          const std::vector<std::string>& overrides,
                          const std::vector<std::string>& methods, bool logs) {
-  auto prepared = scenario::prepareComparison(load, overrides, methods);
+  auto prepared = scenario::prepareComparison(load(overrides), load, overrides, methods);
   std::vector<scenario::ComparisonRow> rows;
   py::dict per_method;
   for (const auto& [method, s] : prepared) {

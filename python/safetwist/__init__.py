@@ -7,59 +7,50 @@ vectors of shape (n,) and matrices (n, n); errors from C++ arrive as
 """
 import json as _json
 
+# What the compiled extension provides, exported under the same names.
+_EXPORTED = (
+    "AdaptiveSuperTwisting",
+    "AdaptiveSuperTwistingGains",
+    "ConfigError",
+    "DynamicsModel",
+    "LinearConstraint",
+    "MujocoModel",
+    "Planar3rLumped",
+    "PlanarArm",
+    "ReferenceShaper",
+    "Scenario",
+    "TrackingController",
+    "load_scenario",
+    "load_scenario_from_string",
+)
+
 try:
-    from ._safetwist import (  # noqa: F401
-        AdaptiveSuperTwisting,
-        AdaptiveSuperTwistingGains,
-        ConfigError,
-        DynamicsModel,
-        LinearConstraint,
-        MujocoModel,
-        Planar3rLumped,
-        PlanarArm,
-        ReferenceShaper,
-        Scenario,
-        TrackingController,
-        load_scenario,
-        load_scenario_from_string,
-    )
-    from ._safetwist import compare as _compare
-    from ._safetwist import compare_from_string as _compare_from_string
-    from ._safetwist import run as _run
-    from ._safetwist import sweep as _sweep
-except ImportError as _extension_error:  # noqa: F841
+    from . import _safetwist
+except ImportError as _error:
     # Without the compiled extension (the source tree's python/, as the CLI uses it for its
     # figures) the pure-Python modules still work: safetwist.plot. Everything else says
     # how to get the extension.
-    _missing = str(_extension_error)
+    _safetwist = None
+    _missing = str(_error)
+else:
+    globals().update({_name: getattr(_safetwist, _name) for _name in _EXPORTED})
 
-    _EXTENSION_NAMES = {"AdaptiveSuperTwisting", "AdaptiveSuperTwistingGains", "ConfigError",
-                        "DynamicsModel", "LinearConstraint", "MujocoModel", "Planar3rLumped", "PlanarArm",
-                        "ReferenceShaper", "Scenario", "TrackingController", "load_scenario",
-                        "load_scenario_from_string", "_run", "_compare",
-                        "_compare_from_string", "_sweep"}
 
-    def __getattr__(name):
-        if name not in _EXTENSION_NAMES:  # e.g. a submodule being imported
-            raise AttributeError(name)
+def _extension(name):
+    """The compiled extension, for `name`; ImportError saying how to build it if missing."""
+    if _safetwist is None:
         raise ImportError(f"safetwist.{name} needs the compiled extension safetwist._safetwist "
                           f"({_missing}): build it with `make python` and use "
                           "PYTHONPATH=build/python, or install it (README, Python)")
+    return _safetwist
 
-    def _run(*args, **kwargs):  # noqa: F811  (run() below: the same message)
-        __getattr__("_run")
 
-    def _compare(*args, **kwargs):  # noqa: F811
-        __getattr__("_compare")
-
-    def _compare_from_string(*args, **kwargs):  # noqa: F811
-        __getattr__("_compare_from_string")
-
-    def _sweep(*args, **kwargs):  # noqa: F811
-        __getattr__("_sweep")
-
-    def load_scenario_from_string(text, name, overrides=()):  # noqa: F811
-        __getattr__("load_scenario_from_string")
+def __getattr__(name):
+    # Only reached for names not defined: the exports when the extension is missing (and
+    # submodules being imported, which must see AttributeError).
+    if name in _EXPORTED:
+        _extension(name)
+    raise AttributeError(name)
 
 
 def scenario_from_dict(spec, name="python", overrides=()):
@@ -68,7 +59,8 @@ def scenario_from_dict(spec, name="python", overrides=()):
     The dict is handed to the same loader as a file (as JSON, which is YAML), so every key is
     validated the same way; relative file names resolve against the working directory.
     """
-    return load_scenario_from_string(_json.dumps(spec), name, list(overrides))
+    return _extension("scenario_from_dict").load_scenario_from_string(
+        _json.dumps(spec), name, list(overrides))
 
 
 def run(scenario):
@@ -78,7 +70,7 @@ def run(scenario):
     values), ``summary`` (summary.json as a dict), ``summary_json`` (its text), ``status``
     ('ok' or why the run stopped) and ``stop_reason``.
     """
-    result = _run(scenario)
+    result = _extension("run").run(scenario)
     result["summary"] = _json.loads(result["summary_json"])
     return result
 
@@ -112,10 +104,12 @@ def compare(scenario, methods=(), overrides=(), logs=False):
     with logs=True ``log`` columns as in run()).
     """
     if isinstance(scenario, dict):
-        result = _compare_from_string(_json.dumps(scenario), scenario.get("name", "python"),
-                                      list(methods), list(overrides), logs)
+        result = _extension("compare").compare_from_string(
+            _json.dumps(scenario), scenario.get("name", "python"), list(methods),
+            list(overrides), logs)
     else:
-        result = _compare(str(scenario), list(methods), list(overrides), logs)
+        result = _extension("compare").compare(str(scenario), list(methods), list(overrides),
+                                               logs)
     result["table"] = _table(result["comparison_csv"])
     for entry in result["methods"].values():
         entry["summary"] = _json.loads(entry["summary_json"])
@@ -128,7 +122,7 @@ def sweep(scenario, runs, seed=0, jobs=1):
     Returns a dict: ``runs`` (runs.csv as column -> array), ``runs_csv`` and
     ``summary_json`` (the CLI's texts), ``summary`` (the latter as a dict).
     """
-    result = _sweep(scenario, runs, seed, jobs)
+    result = _extension("sweep").sweep(scenario, runs, seed, jobs)
     result["runs"] = _table(result["runs_csv"])
     result["summary"] = _json.loads(result["summary_json"])
     return result

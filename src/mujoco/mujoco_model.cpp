@@ -122,6 +122,18 @@ void MujocoModel::setState(ConstVectorRef q, ConstVectorRef v) noexcept {
   }
 }
 
+void MujocoModel::prepareRecursiveNewtonEuler() noexcept {
+  // What mj_rne reads (poses, com-based inertias and velocities) and the passive forces,
+  // without the mass matrix: valid without tendons (tendon damping needs the tendon
+  // velocities of mj_fwdPosition / mj_fwdVelocity).
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_comVel(m, d);
+  mj_passive(m, d);
+}
+
 void MujocoModel::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
                                   VectorRef tau) noexcept {
   const mjModel* m = model_.get();
@@ -132,13 +144,8 @@ void MujocoModel::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVecto
   if (m->ntendon == 0) {
     // One recursive Newton-Euler pass, M a + C v + G (mj_rne with flg_acc = 1), without the
     // composite-rigid-body M, its factorisation and the rest of mj_fwdPosition. mj_rne
-    // leaves out the armature, which mj_crb puts on the diagonal of M: added here. The
-    // passive forces need only the body poses and velocities when there are no tendons
-    // (tendon damping needs the tendon velocities of mj_fwdPosition / mj_fwdVelocity).
-    mj_kinematics(m, d);
-    mj_comPos(m, d);
-    mj_comVel(m, d);
-    mj_passive(m, d);
+    // leaves out the armature, which mj_crb puts on the diagonal of M: added here.
+    prepareRecursiveNewtonEuler();
     mj_rne(m, d, 1, tau.data());
     for (int i = 0; i < n; ++i) {
       tau[i] += m->dof_armature[i] * a[i] - d->qfrc_passive[i];
@@ -172,10 +179,7 @@ void MujocoModel::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexc
   const int n = dof();
   setState(q, v);
   if (m->ntendon == 0) {  // as in inverseDynamics: no M needed
-    mj_kinematics(m, d);
-    mj_comPos(m, d);
-    mj_comVel(m, d);
-    mj_passive(m, d);
+    prepareRecursiveNewtonEuler();
     mj_rne(m, d, 0, d->qfrc_bias);
   } else {
     mj_fwdPosition(m, d);

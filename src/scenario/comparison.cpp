@@ -346,9 +346,8 @@ std::string comparisonSweepMarkdown(const std::vector<ComparisonSweepRow>& rows,
 }
 
 std::vector<std::pair<ComparisonMethod, Scenario>> prepareComparison(
-    const ScenarioLoader& load, const std::vector<std::string>& overrides,
+    const Scenario& base, const ScenarioLoader& load, const std::vector<std::string>& overrides,
     const std::vector<std::string>& names) {
-  const Scenario base = load(overrides);
   std::vector<std::pair<ComparisonMethod, Scenario>> prepared;
   for (ComparisonMethod& m : resolveMethods(base, names.empty() ? defaultMethods(base) : names)) {
     std::vector<std::string> all = overrides;

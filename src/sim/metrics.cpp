@@ -19,7 +19,7 @@ class Fft {
   void operator()(std::vector<std::complex<double>>& x) {
     const std::size_t n = x.size();
     if (n < 2) return;
-    if (twiddles_.size() != n / 2) computeTwiddles(n);
+    if (stage_twiddles_.size() != n - 1) computeTwiddles(n);
     for (std::size_t i = 1, j = 0; i < n; ++i) {  // bit-reversal permutation
       std::size_t bit = n >> 1;
       for (; j & bit; bit >>= 1) j ^= bit;
@@ -55,23 +55,23 @@ class Fft {
 
  private:
   void computeTwiddles(std::size_t n) {
-    twiddles_.assign(n / 2, 0.0);
+    std::vector<std::complex<double>> twiddles(n / 2, 0.0);
     // w_k for k <= n/4 from cos and sin of 2 pi k / n; w_{n/2-k} = (-cos, -sin) of the same
     // angle (pi - theta).
     const std::size_t quarter = n / 4;
     for (std::size_t k = 0; k <= quarter && k < n / 2; ++k) {
       const double theta = 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(n);
       const double c = std::cos(theta), s = std::sin(theta);
-      twiddles_[k] = {c, -s};
-      if (k > 0 && n / 2 - k != k) twiddles_[n / 2 - k] = {-c, -s};
+      twiddles[k] = {c, -s};
+      if (k > 0 && n / 2 - k != k) twiddles[n / 2 - k] = {-c, -s};
     }
     stage_twiddles_.clear();
     stage_twiddles_.reserve(n - 1);
     for (std::size_t len = 2; len <= n; len <<= 1) {
-      for (std::size_t j = 0; j < len / 2; ++j) stage_twiddles_.push_back(twiddles_[j * (n / len)]);
+      for (std::size_t j = 0; j < len / 2; ++j) stage_twiddles_.push_back(twiddles[j * (n / len)]);
     }
   }
-  std::vector<std::complex<double>> twiddles_, stage_twiddles_;
+  std::vector<std::complex<double>> stage_twiddles_;
 };
 
 /// Adds the power (mean removed) of the signal (rows samples, every `period` s) to

@@ -294,22 +294,23 @@ void Simulator::actuate() noexcept {
 
 Status Simulator::derivative(double t, ConstVectorRef q, ConstVectorRef q_dot,
                              VectorRef q_ddot) noexcept {
-  if (disturbance_) {
-    evaluateDisturbance(t);
-    total_torque_ = tau_applied_ + tau_d_;
-  } else {
-    total_torque_ = tau_applied_;
-  }
+  formTotalTorque(t);
   return plant_->forwardDynamics(q, q_dot, total_torque_, q_ddot);
 }
 
-void Simulator::evaluateDisturbance(double t) noexcept {
+void Simulator::formTotalTorque(double t) noexcept {
+  if (!disturbance_) {
+    total_torque_ = tau_applied_;
+    return;
+  }
   // tau_d is a function of t alone (Disturbance::evaluate), so an evaluation at the time of
   // the last one is skipped: RK4 asks twice at its midpoint, and often at the end of a
   // period for the time that the next period starts at. Bit-identical to evaluating.
-  if (t == tau_d_time_) return;
-  disturbance_->evaluate(t, tau_d_);
-  tau_d_time_ = t;
+  if (t != tau_d_time_) {
+    disturbance_->evaluate(t, tau_d_);
+    tau_d_time_ = t;
+  }
+  total_torque_ = tau_applied_ + tau_d_;
 }
 
 void Simulator::setPlantStepper(std::unique_ptr<model::PlantStepper> stepper) {
@@ -321,12 +322,7 @@ Status Simulator::advancePlant(double t) noexcept {
   const double h = dt_ / settings_.substeps;
   if (stepper_) {
     for (int s = 0; s < settings_.substeps; ++s) {
-      if (disturbance_) {
-        evaluateDisturbance(t + s * h);
-        total_torque_ = tau_applied_ + tau_d_;
-      } else {
-        total_torque_ = tau_applied_;
-      }
+      formTotalTorque(t + s * h);
       const Status st = stepper_->step(h, total_torque_, q_, q_dot_);
       if (st != Status::kOk) return st;
     }

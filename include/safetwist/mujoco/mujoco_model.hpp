@@ -100,6 +100,9 @@ class MujocoModel final : public model::DynamicsModel {
 
   // Writes q (and v) into qpos (and qvel).
   void setState(ConstVectorRef q, ConstVectorRef v) noexcept;
+  // Without tendons: kinematics, com positions and velocities, passive forces, i.e. all
+  // that mj_rne and the bias need (not M).
+  void prepareRecursiveNewtonEuler() noexcept;
 
   std::string file_;
   MjModelPtr model_;

@@ -63,13 +63,13 @@ struct ComparisonRow {
 /// Loads the base scenario with the given --set overrides (from a file or from text).
 using ScenarioLoader = std::function<Scenario(const std::vector<std::string>& overrides)>;
 
-/// The methods `names` (empty: defaultMethods of the base), each resolved against the base
-/// scenario `load(overrides)` and loaded as its own scenario with `overrides` then the
-/// method's overrides; every simulator is built once to validate it. Throws ConfigError,
-/// "method 'NAME': <what the loader said>" for a method whose scenario is invalid. What
-/// `safetwist compare` and the Python compare() run; allocates.
+/// The methods `names` (empty: defaultMethods of the base), each resolved against `base`
+/// (the scenario `load(overrides)` gives) and loaded as its own scenario with `overrides`
+/// then the method's overrides; every simulator is built once to validate it. Throws
+/// ConfigError, "method 'NAME': <what the loader said>" for a method whose scenario is
+/// invalid. What `safetwist compare` and the Python compare() run; allocates.
 std::vector<std::pair<ComparisonMethod, Scenario>> prepareComparison(
-    const ScenarioLoader& load, const std::vector<std::string>& overrides,
+    const Scenario& base, const ScenarioLoader& load, const std::vector<std::string>& overrides,
     const std::vector<std::string>& names);
 
 /// Runs one prepared method to its end: the row, and the finished simulator in `simulator`

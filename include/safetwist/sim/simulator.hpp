@@ -276,8 +276,8 @@ class Simulator {
   void actuate() noexcept;
   Status advancePlant(double t) noexcept;
   Status derivative(double t, ConstVectorRef q, ConstVectorRef q_dot, VectorRef q_ddot) noexcept;
-  // tau_d_ = tau_d(t), reusing the last value when t is the same.
-  void evaluateDisturbance(double t) noexcept;
+  // total_torque_ = tau_applied_ + tau_d(t) (tau_d reused when t is the last time asked).
+  void formTotalTorque(double t) noexcept;
   // Records the stop (part, status, tick, time t) and returns status.
   Status stop(LoopPart part, Status status, long tick, double t,
               const char* component = nullptr) noexcept;
