@@ -73,6 +73,7 @@ BuiltModel buildRobot(MapReader& in, const std::string& type, int expected_dof) 
     std::filesystem::path file(in.text("file"));
     in.finish();
     if (file.is_relative()) file = std::filesystem::path(in.context().directory) / file;
+    in.context().files_read->push_back(file.string());
     auto model = std::make_unique<mujoco::MujocoModel>(file.string());
     if (expected_dof > 0 && model->dof() != expected_dof) {
       in.context().fail(in.node()["file"], in.key("file"),
@@ -224,6 +225,7 @@ BuiltTrajectory buildTrajectory(const Context& ctx, const YAML::Node& node, int 
     in.finish();
     std::filesystem::path path(file);
     if (path.is_relative()) path = std::filesystem::path(ctx.directory) / path;
+    ctx.files_read->push_back(path.string());
     return {std::make_unique<trajectory::TabulatedTrajectory>(
                 trajectory::loadCsvTrajectory(path.string(), n)),
             "csv " + file};
@@ -641,6 +643,14 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   }
   readUncertainty(ctx, top.optional("uncertainty"), *s.controller_model, s.uncertainty);
   top.finish();
+  for (const std::string& file : *ctx.files_read) {  // once each (robot and model may share)
+    if (std::find(s.input_files.begin(), s.input_files.end(), file) == s.input_files.end()) {
+      s.input_files.push_back(file);
+    }
+  }
+  YAML::Emitter resolved;
+  resolved << root;
+  s.resolved_text = resolved.c_str();
 
   // The initial state must lie in the hard set: the promise is phi(q(t)) <= 0 for all t.
   // A scenario that studies recovery from outside says so with initial_state.allow_outside.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
@@ -52,6 +53,10 @@ struct Context {
   std::string file;
   std::string directory;  ///< for relative paths inside the scenario
   std::vector<std::string> overridden;  ///< dotted keys set by --set
+  /// Every file the scenario reads besides itself (models, CSV tables), in reading order;
+  /// shared by the copies of the context so that a section can record what it opened.
+  std::shared_ptr<std::vector<std::string>> files_read =
+      std::make_shared<std::vector<std::string>>();
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
                          const std::string& message, const std::string& hint = "") const {

@@ -299,6 +299,9 @@ TEST(ScenarioLoader, CsvTrajectoryRelativeToTheScenarioFile) {
   Vector q(3), v(3), a(3);
   s.trajectory->sample(1.0, q, v, a);
   EXPECT_NEAR(q[2], 0.3, 1e-12);
+  // The table is a file the scenario read, resolved against the scenario's directory.
+  ASSERT_EQ(s.input_files.size(), 1u);
+  EXPECT_EQ(std::filesystem::path(s.input_files[0]), dir / "traj.csv");
   std::filesystem::remove(dir / "traj.csv");
   try {
     loadScenario((dir / "s.yaml").string());
@@ -314,6 +317,18 @@ TEST(ScenarioLoader, MissingFileAndBadYaml) {
   expectError("duration: [1, 2\n", {"test.yaml:", "not valid YAML"});
   expectError("", {"empty"});
   expectError("- 1\n- 2\n", {"expected a map"});
+}
+
+TEST(ScenarioLoader, TheResolvedTextIsTheDocumentAfterEverySet) {
+  const Scenario plain = loadScenarioFromString(kBase, "test.yaml");
+  EXPECT_TRUE(plain.input_files.empty());  // a closed-form robot and the paper's q_d
+  const Scenario set = loadScenarioFromString(kBase, "test.yaml", {"controller.rho=51"});
+  EXPECT_NE(plain.resolved_text, set.resolved_text);
+  EXPECT_NE(plain.resolved_text.find("rho: 50"), std::string::npos) << plain.resolved_text;
+  EXPECT_NE(set.resolved_text.find("rho: 51"), std::string::npos) << set.resolved_text;
+  // The text loads back to the same scenario.
+  EXPECT_EQ(loadScenarioFromString(set.resolved_text, "test.yaml").resolved_text,
+            set.resolved_text);
 }
 
 TEST(ScenarioLoader, ShippedScenariosLoad) {
@@ -387,6 +402,12 @@ TEST(ScenarioLoaderMujoco, ThePandaKeepsItsJointLimitsAndTheCoupledConstraint) {
     return sim::computeMetrics(simulator->log(), simulator->constraints(),
                                simulator->controlPeriod());
   };
+  {  // the robot and its model share one file, then the CSV trajectory
+    const std::vector<std::string> files = loadScenario(file).input_files;
+    ASSERT_EQ(files.size(), 2u);
+    EXPECT_EQ(std::filesystem::path(files[0]).filename(), "panda.xml");
+    EXPECT_EQ(std::filesystem::path(files[1]).filename(), "panda_trajectory.csv");
+  }
   const sim::Metrics safe = metrics({});
   EXPECT_LE(safe.max_constraint_value, 0.0);
   EXPECT_LT(safe.rms_tracking_error, 0.02);

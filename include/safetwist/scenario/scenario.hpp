@@ -116,6 +116,12 @@ struct ControllerParameter {
 struct Scenario {
   std::string name;         ///< `name`, or the file's stem
   std::string source_path;  ///< the file it was loaded from
+  /// Every other file the scenario read (MJCF/URDF models, CSV trajectories), as opened
+  /// (relative paths resolved against the scenario's directory), in reading order.
+  std::vector<std::string> input_files;
+  /// The scenario document after every --set, as YAML text (yaml-cpp's emitter): what was
+  /// actually run, e.g. for a sweep's identity.
+  std::string resolved_text;
   sim::SimulationSettings settings;
   std::unique_ptr<model::DynamicsModel> robot;             ///< the plant
   std::unique_ptr<model::DynamicsModel> controller_model;  ///< (M^, C^, G^, F^)
