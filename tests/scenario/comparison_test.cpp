@@ -1,7 +1,8 @@
 // The comparison of issue 3: method names resolve to scenario changes, and the methods
 // behave as their definitions say on the shipped paper scenarios. Closed-loop bounds are
-// physical (the hard bound 0, the tightened bound -delta = -0.1) or the measured values with
-// a margin stated next to them; the README quotes the measured values.
+// physical (the hard bound 0, the tightened bound -delta = -0.1) or, for a figure the README
+// (or a comment here) prints, both sides of that figure at the precision it is printed: the
+// runs are deterministic.
 
 #include "safetwist/scenario/comparison.hpp"
 
@@ -11,6 +12,12 @@
 
 namespace safetwist::scenario {
 namespace {
+
+/// Expects `value` within [low, high]: a printed figure's rounding interval.
+void expectWithin(double value, double low, double high, const std::string& what) {
+  EXPECT_GE(value, low) << what;
+  EXPECT_LE(value, high) << what;
+}
 
 const std::string kPaper = std::string(SAFETWIST_SOURCE_DIR) + "/scenarios/paper.yaml";
 const std::string kNominal = std::string(SAFETWIST_SOURCE_DIR) + "/scenarios/paper-nominal.yaml";
@@ -144,8 +151,10 @@ TEST(ComparisonClosedLoop, CbfQpKeepsTheConstraintOnTheNominalPaperScenario) {
       EXPECT_LE(m.max_constraint_value, -0.1 + 1e-3) << method << ": tightened bound";
     }
   }
-  // ... and without any safety stage the same runs leave the set by about 3.
-  EXPECT_GT(runMethod(kNominal, "pd+none").max_constraint_value, 2.9);
+  // ... and without any safety stage the same runs leave the set by 3 (q_d's excursion;
+  // PD on the exact model follows it to 2e-9).
+  expectWithin(runMethod(kNominal, "pd+none").max_constraint_value, 3.0 - 1e-6, 3.0 + 1e-6,
+               "pd+none: max phi");
 }
 
 TEST(ComparisonClosedLoop, TheAccelerationMetricKeepsTheTangentialTracking) {
@@ -153,19 +162,20 @@ TEST(ComparisonClosedLoop, TheAccelerationMetricKeepsTheTangentialTracking) {
   // arm along the boundary as well (M^-2 w is not along w); minimising the acceleration
   // change corrects only along w, so the error to the safe desired q_d* stays at the
   // level of reference shaping. Measured on the nominal scenario: 2.74 vs 0.0063 rad.
+  // README: "tracks q_d* to 0.0063 rad where the torque metric is off by 2.7 rad".
   const sim::Metrics torque = runMethod(kNominal, "pd+cbf_qp");
   const sim::Metrics acceleration = runMethod(kNominal, "pd+cbf_qp_acceleration");
   EXPECT_LE(acceleration.max_constraint_value, -0.1 + 1e-3);
-  EXPECT_LT(acceleration.rms_safe_tracking_error, 0.02);
-  EXPECT_GT(torque.rms_safe_tracking_error, 0.3);
+  expectWithin(acceleration.rms_safe_tracking_error, 0.00625, 0.00635, "acceleration metric");
+  expectWithin(torque.rms_safe_tracking_error, 2.65, 2.75, "torque metric");
 }
 
 TEST(ComparisonClosedLoop, PdOnThePerfectModelTracksToTheSamplingError) {
   // e'' + kd e' + kp e = 0 up to the zero-order hold: the error comes only from q_r''
-  // jumps (active-set changes) and the 1 ms hold. Measured rms 7.3e-4 rad.
+  // jumps (active-set changes) and the 1 ms hold. Measured rms 7.3e-4 rad (README: 7e-4).
   const sim::Metrics m = runMethod(kNominal, "pd+reference_shaping");
   EXPECT_LE(m.max_constraint_value, 0.0);
-  EXPECT_LT(m.rms_tracking_error, 1.5e-3);
+  expectWithin(m.rms_tracking_error, 7.25e-4, 7.35e-4, "pd+reference_shaping: rms error");
 }
 
 TEST(ComparisonClosedLoop, ClampEatsTheMarginWhereShapingDoesNot) {
@@ -174,21 +184,34 @@ TEST(ComparisonClosedLoop, ClampEatsTheMarginWhereShapingDoesNot) {
   // |w^T q_d'| / (kp/kd) = 2.4 / 25 per unit normal. Reference shaping has q_r' tangent.
   const sim::Metrics clamp = runMethod(kNominal, "pd+clamp");
   const sim::Metrics shaped = runMethod(kNominal, "pd+reference_shaping");
-  EXPECT_GT(clamp.max_constraint_value, -0.05);   // measured -0.020: 80 % of delta used
-  EXPECT_LT(shaped.max_constraint_value, -0.07);  // measured -0.085
+  // README: with PD "the clamp holds but uses 80 % of the tolerance": max phi <= 0, and
+  // 0.1 + max phi in [79.5, 80.5] % of delta = 0.1 (measured -0.0199).
+  EXPECT_LE(clamp.max_constraint_value, 0.0);
+  EXPECT_EQ(clamp.violation_time, 0.0);
+  expectWithin(clamp.max_constraint_value, -0.0205, -0.0195, "pd+clamp: max phi");
+  expectWithin(shaped.max_constraint_value, -0.0855, -0.0845, "pd+reference_shaping: max phi");
   EXPECT_GT(clamp.rms_tracking_error, 10.0 * shaped.rms_tracking_error);
-  // With the paper's law (integral action) the offset winds up and the hard bound breaks.
-  EXPECT_GT(runMethod(kPaper, "adaptive_super_twisting+clamp").max_constraint_value, 0.1);
-  EXPECT_LE(runMethod(kPaper, "adaptive_super_twisting+reference_shaping").max_constraint_value,
-            0.0);
+  // With the paper's law (integral action) the offset winds up and the hard bound breaks
+  // (README table: +0.546, against -0.0084 with shaping).
+  expectWithin(runMethod(kPaper, "adaptive_super_twisting+clamp").max_constraint_value, 0.5455,
+               0.5465, "adaptive_super_twisting+clamp: max phi");
+  expectWithin(
+      runMethod(kPaper, "adaptive_super_twisting+reference_shaping").max_constraint_value,
+      -0.00845, -0.00835, "adaptive_super_twisting+reference_shaping: max phi");
 }
 
 TEST(ComparisonClosedLoop, PureSignSlidingModeChattersAndTheBoundaryLayerRemovesIt) {
+  // README table: HF share 0.801 against 0.0365, torque variation 1.75e+04 against 28.9
+  // N m/s ("600 times more").
   const sim::Metrics sgn = runMethod(kPaper, "sliding_mode");
   const sim::Metrics layer = runMethod(kPaper, "sliding_mode_boundary_layer");
-  EXPECT_GT(sgn.torque_high_frequency_share, 0.5);  // measured 0.80
+  EXPECT_GT(sgn.torque_high_frequency_share, 0.5);
   EXPECT_LT(layer.torque_high_frequency_share, 0.1);
-  EXPECT_GT(sgn.torque_variation, 100.0 * layer.torque_variation);
+  expectWithin(sgn.torque_high_frequency_share, 0.8005, 0.8015, "sgn: HF share");
+  expectWithin(layer.torque_high_frequency_share, 0.03645, 0.03655, "boundary layer: HF share");
+  expectWithin(sgn.torque_variation, 1.745e4, 1.755e4, "sgn: torque variation");
+  expectWithin(layer.torque_variation, 28.85, 28.95, "boundary layer: torque variation");
+  expectWithin(sgn.torque_variation / layer.torque_variation, 550.0, 650.0, "ratio");
 }
 
 }  // namespace

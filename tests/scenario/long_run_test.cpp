@@ -5,22 +5,30 @@
 //      paper trajectory's oscillation stretched over the hour (trajectory.half_cycles =
 //      446: ramp-up 3..11 s, oscillation 11..3579 s, ramp-down 3579..3587 s, rest after),
 //      so that the active set of the shaper changes every 8 s, 450 times: the demanding
-//      case. Here the issue's claims are checked as stated: no stop, the integrators (plant
-//      state, xi, gamma, u) finite, gamma and xi bounded by 1.5 times what the first 70 s
-//      reached, tracking not degraded, the hard constraint kept, memory flat.
+//      case. Checked: no stop, the integrators (plant state, xi, gamma, u) finite, the hard
+//      constraint kept, memory flat, and the README's figures (max |gamma| 14.4 in the
+//      first 70 s and 19.3 over the hour; rms error 0.0132 rad over the first three
+//      periods and 0.0137 over the last three), each on both sides at the precision it is
+//      printed: the run is deterministic. max |xi| over the hour is the one of the first
+//      70 s, exactly.
 //   2. scenarios/paper.yaml as written (the law as printed; q_d at rest from 67 s on) with
 //      only the duration changed. Checked: no stop, everything finite, the hard
 //      constraint kept, memory flat. The law as printed is NOT stationary over an hour:
 //      its gamma, which changes sign (README), keeps swinging and slowly grows, and the
-//      error at rest grows with it (measured: max |gamma| 20.7 in the first 70 s, 37.4 over
-//      the hour; rms error 0.032 rad in [1, 70] s, 0.20 rad in [3530, 3600] s). The bounds
-//      on these two are regression guards around those measurements, not claims of the
-//      method.
+//      error at rest grows with it (README: max |gamma| 20.7 in the first 70 s, 37.4 over
+//      the hour; rms error 0.033 rad in [1, 70] s, 0.20 rad in [3530, 3600] s). These are
+//      bounded on both sides at the README's precision, as measurements of the drift, not
+//      claims of the method.
 //
 // Memory flat: the allocation counter sees no allocation over the stepping loop, and VmRSS
-// (/proc/self/status) grows by less than 1 MB from before the loop to after it. The log
-// keeps one row in 10000 (SimulationSettings::log_decimation; one row per tick would be
-// 3.6 million preallocated rows, ~860 MB).
+// (/proc/self/status) grows by less than 1 MB from before the loop to after it. VmRSS is
+// not deterministic (README: +388 kB on one machine, +0 kB on another), so it gets an
+// upper bound only, chosen from what may legitimately become resident during the loop:
+// the preallocated decimated log as its rows are first written (361 rows of 30 doubles,
+// 85 kB) and code and data pages touched for the first time (a few hundred kB). A leak of
+// one byte every 3 ticks would exceed it (3.6 million ticks). The log keeps one row in
+// 10000 (SimulationSettings::log_decimation; one row per tick would be 3.6 million
+// preallocated rows, ~860 MB).
 //
 // Why the tracking bound of run 1 holds. On the oscillation q_d is 16 s periodic, and the
 // loop (plant, shaper, controller) is time-invariant but for the disturbance (periods
@@ -29,8 +37,8 @@
 // comparison uses windows of three periods with the same phase of q_d: [11, 59] s (the
 // first three, gamma still growing from 0) and [3531, 3579] s (the last three), and the 70 s
 // windows the issue names, [1, 70] s and [3530, 3600] s (the last one ends in the
-// ramp-down and at rest, where the error is smaller). Measured, the ratios are about 1.0;
-// the factor 1.5 leaves room for the adaptation, which does not settle to one exact cycle.
+// ramp-down and at rest, where the error is smaller). Measured, the ratios are about 1.0
+// (0.0137 / 0.0132 and 0.0115 / 0.0124).
 
 #include <gtest/gtest.h>
 
@@ -183,22 +191,37 @@ HourRun runHour(const std::vector<std::string>& overrides) {
   return run;
 }
 
+/// Expects `value` within [low, high]: a printed figure's rounding interval.
+void expectWithin(double value, double low, double high, const char* what) {
+  EXPECT_GE(value, low) << what;
+  EXPECT_LE(value, high) << what;
+}
+
 TEST(LongRun, GuardedLawOverAnHourOfOscillationStaysFiniteBoundedAndFlat) {
   const HourRun run =
       runHour({"duration=3600", "trajectory.half_cycles=446", "controller.gamma_min=0"});
-  EXPECT_GT(run.start.max_gamma, 1.0);  // the law adapts (README: gamma reaches about 14)
-  EXPECT_LE(run.hour.max_gamma, 1.5 * run.start.max_gamma);
-  EXPECT_LE(run.hour.max_xi, 1.5 * run.start.max_xi);
-  EXPECT_LE(run.last_periods.rmsError(), 1.5 * run.first_periods.rmsError());
-  EXPECT_LE(run.last70.rmsError(), 1.5 * run.first70.rmsError());
+  // README "Reliability": max |gamma| 14.4 in the first 70 s and 19.3 over the hour.
+  expectWithin(run.start.max_gamma, 14.35, 14.45, "max |gamma|, first 70 s");
+  expectWithin(run.hour.max_gamma, 19.25, 19.35, "max |gamma|, hour");
+  // xi = integral of sgn(sigma) reaches its largest value in the first 70 s (2.14).
+  EXPECT_EQ(run.hour.max_xi, run.start.max_xi);
+  expectWithin(run.start.max_xi, 2.135, 2.145, "max |xi|, first 70 s");
+  // README: rms error 0.0137 rad over the last three periods against 0.0132 over the first
+  // three; the 70 s windows (this file's comment): 0.0124 in [1, 70] s, 0.0115 at the end.
+  expectWithin(run.first_periods.rmsError(), 0.01315, 0.01325, "rms e, [11, 59] s");
+  expectWithin(run.last_periods.rmsError(), 0.01365, 0.01375, "rms e, [3531, 3579] s");
+  expectWithin(run.first70.rmsError(), 0.01235, 0.01245, "rms e, [1, 70] s");
+  expectWithin(run.last70.rmsError(), 0.01145, 0.01155, "rms e, [3530, 3600] s");
 }
 
 TEST(LongRun, ThePaperScenarioAsWrittenRunsAnHourFiniteAndFlat) {
   const HourRun run = runHour({"duration=3600"});
-  // Regression guards around the measured drift of the law as printed (file comment:
-  // 20.7 -> 37.4 and 0.032 -> 0.20 rad), so that a change making it worse is seen.
-  EXPECT_LE(run.hour.max_gamma, 2.5 * run.start.max_gamma);
-  EXPECT_LE(run.last70.rmsError(), 10.0 * run.first70.rmsError());
+  // The measured drift of the law as printed (README): max |gamma| 20.7 -> 37.4, rms error
+  // 0.033 -> 0.20 rad.
+  expectWithin(run.start.max_gamma, 20.65, 20.75, "max |gamma|, first 70 s");
+  expectWithin(run.hour.max_gamma, 37.35, 37.45, "max |gamma|, hour");
+  expectWithin(run.first70.rmsError(), 0.0325, 0.0335, "rms e, [1, 70] s");
+  expectWithin(run.last70.rmsError(), 0.195, 0.205, "rms e, [3530, 3600] s");
 }
 
 }  // namespace

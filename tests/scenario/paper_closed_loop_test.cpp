@@ -1,8 +1,14 @@
-// The paper's Section 5 simulation, end to end, from the shipped scenario files.
-// Bounds are the measured values rounded up, so that a regression is caught; the README
-// quotes the measured values.
+// The paper's Section 5 simulation, end to end, from the shipped scenario files: the four
+// rows of the README's table "The paper's scenario, reproduced". The runs are
+// deterministic, so every figure of a row is bounded on both sides at the precision the
+// README prints it (a figure printed as 0.0329 must lie in [0.03285, 0.03295]); a change
+// that moves any printed figure fails here, and the README is updated with it.
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
 
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
@@ -22,43 +28,74 @@ sim::Metrics run(const std::string& path, const std::vector<std::string>& overri
                              simulator->controlPeriod());
 }
 
+/// Expects `value` to be what the README prints as `printed`: within half a unit of the
+/// printed number's last digit, on both sides ("-20.45" -> [-20.455, -20.445]). The
+/// half-unit is widened by 1e-9 of itself so that a value exactly on the rounding boundary
+/// (which the README may print either way) is not lost to the decimal's binary rounding.
+void expectPrinted(double value, const char* printed, const char* what) {
+  const char* point = std::strchr(printed, '.');
+  const int decimals = point ? static_cast<int>(std::strlen(point + 1)) : 0;
+  const double half = 0.5 * std::pow(10.0, -decimals) * (1.0 + 1e-9);
+  const double number = std::stod(printed);
+  EXPECT_GE(value, number - half) << what << " prints as " << printed;
+  EXPECT_LE(value, number + half) << what << " prints as " << printed;
+}
+
+/// One row of the README's table, as printed there.
+struct Row {
+  const char* max_phi;
+  const char* violation_time;  // [s]
+  const char* rms_error;       // [rad], t >= 1 s
+  const char* max_error;       // [rad], t >= 1 s
+  const char* rms_torque;      // [N m]
+  const char* torque_variation;  // [N m/s]
+  const char* gamma_min;
+  const char* gamma_max;  // max |gamma_i|
+};
+
+void expectRow(const sim::Metrics& m, const Row& row) {
+  expectPrinted(m.max_constraint_value, row.max_phi, "max phi(q)");
+  expectPrinted(m.violation_time, row.violation_time, "violation time");
+  expectPrinted(m.rms_tracking_error, row.rms_error, "rms e");
+  expectPrinted(m.max_tracking_error, row.max_error, "max |e|");
+  expectPrinted(m.rms_torque, row.rms_torque, "rms tau");
+  expectPrinted(m.torque_variation, row.torque_variation, "tau variation");
+  expectPrinted(m.gamma_min, row.gamma_min, "gamma min");
+  expectPrinted(m.gamma_max, row.gamma_max, "gamma max |.|");
+}
+
 TEST(PaperScenario, HardConstraintHoldsWithTheLawAsPrinted) {
   const sim::Metrics m = run(kPaper);
+  expectRow(m, {"-0.0084", "0", "0.0329", "0.0931", "5.33", "139.8", "-20.45", "20.68"});
   // The paper's claim: the hard constraint -3 <= q1 + q2 + q3 <= 3 holds over the 70 s.
   EXPECT_LE(m.max_constraint_value, 0.0);
   EXPECT_EQ(m.violation_time, 0.0);
   // ... while the desired trajectory leaves it by 3 (s(q_d) reaches 6).
   EXPECT_NEAR(m.max_desired_constraint_value, 3.0, 1e-6);
-  // Tracking after the first second: measured rms 0.033 rad, max 0.093 rad.
-  EXPECT_LT(m.rms_tracking_error, 0.04);
-  EXPECT_LT(m.max_tracking_error, 0.11);
-  // gamma stays bounded, but the law as printed lets it change sign (measured -20.4..20.7).
-  EXPECT_LT(m.gamma_max, 30.0);
+  // The law as printed lets gamma change sign.
   EXPECT_LT(m.gamma_min, 0.0);
 }
 
 TEST(PaperScenario, WithoutTheSafetyLayerTheConstraintIsViolated) {
-  // The same run with the safety stage switched off: s(q) follows s(q_d) to about 6.
+  // The same run with the safety stage switched off: s(q) follows s(q_d) to about 6, and
+  // the error stays inside the boundary layer, so gamma never leaves 0.
   const sim::Metrics m = run(kPaper, {"safety.method=none"});
-  EXPECT_GT(m.max_constraint_value, 2.9);
-  EXPECT_LT(m.max_constraint_value, 3.1);
-  EXPECT_GT(m.violation_time, 30.0);
+  expectRow(m, {"+3.003", "40.0", "0.0015", "0.0028", "0.61", "1.27", "0", "0"});
+  EXPECT_EQ(m.gamma_min, 0.0);
+  EXPECT_EQ(m.gamma_max, 0.0);
 }
 
 TEST(PaperScenario, GammaGuardKeepsGammaNonNegativeAndTightensTracking) {
-  const sim::Metrics printed = run(kPaper);
   const sim::Metrics guarded = run(kPaper, {"controller.gamma_min=0"});
-  EXPECT_LE(guarded.max_constraint_value, 0.0);
-  EXPECT_GE(guarded.gamma_min, 0.0);
-  EXPECT_LT(guarded.rms_tracking_error, printed.rms_tracking_error);
-  EXPECT_LT(guarded.torque_variation, printed.torque_variation);
+  expectRow(guarded, {"-0.0211", "0", "0.0113", "0.0341", "2.65", "27.2", "0", "14.02"});
+  EXPECT_EQ(guarded.violation_time, 0.0);
+  EXPECT_EQ(guarded.gamma_min, 0.0);  // the guard: gamma >= 0 exactly
 }
 
 TEST(PaperScenario, NominalModelTracksTighterThanTheCrudeModel) {
   const sim::Metrics nominal = run(kNominal);
-  EXPECT_LE(nominal.max_constraint_value, 0.0);
-  // measured rms 0.0036 rad with the perfect model and no disturbance
-  EXPECT_LT(nominal.rms_tracking_error, 0.005);
+  expectRow(nominal, {"-0.0650", "0", "0.0036", "0.0118", "4.12", "63.8", "-0.0046", "8.51"});
+  EXPECT_EQ(nominal.violation_time, 0.0);
 }
 
 }  // namespace
