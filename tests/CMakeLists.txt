@@ -44,6 +44,17 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
+# README promises of the CLI that cli_test.sh does not check (cli/promises_test.sh, one case
+# each; exit 77: the case cannot be checked in this build, e.g. under AddressSanitizer).
+if(TARGET safetwist_cli)
+  foreach(case unexpected_exception_exits_1)
+    add_test(NAME cli.promises.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/promises_test.sh ${case}
+                     $<TARGET_FILE:safetwist_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.promises.${case} PROPERTIES LABELS cli TIMEOUT 300
+                         SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/package/CMakeLists.txt)
   add_subdirectory(package)
 endif()

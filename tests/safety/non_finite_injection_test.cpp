@@ -161,7 +161,6 @@ void expectGovernorRecovers(ReferenceStage& stage, ReferenceStage& twin, const R
 
 TEST(NonFiniteInjection, EveryEntryOfEveryReferenceStageInput) {
   const char* input_names[] = {"q_d", "q_d'", "q_d''"};
-  int injections = 0;
   for (const ReferenceCase& c : referenceCases()) {
     for (int input = 0; input < 3; ++input) {
       for (int joint = 0; joint < 3; ++joint) {
@@ -182,9 +181,13 @@ TEST(NonFiniteInjection, EveryEntryOfEveryReferenceStageInput) {
           ReferenceInput in = referenceInput(kWarmUp, c.centre);
           in.v[input][joint] = bad_value;
           const ReferenceOutput bad = shape(*stage, in);
-          shape(*twin, referenceInput(kWarmUp, c.centre));
-          ++injections;
+          const ReferenceOutput clean = shape(*twin, referenceInput(kWarmUp, c.centre));
           EXPECT_EQ(bad.status, Status::kNonFiniteInput);
+          // The documented safe output is not what the clean call gives at this tick, so
+          // the checks below tell a stage that held (or braked) from one that ignored the
+          // bad entry: the reference moves here (q_d' != 0), the safe one does not.
+          EXPECT_EQ(clean.status, Status::kOk);
+          EXPECT_NE(bad.v[1], clean.v[1]);
           EXPECT_TRUE(bad.finite());
           EXPECT_EQ(stage->nonFiniteEvents(), 1);
           EXPECT_EQ(twin->nonFiniteEvents(), 0);
@@ -215,7 +218,6 @@ TEST(NonFiniteInjection, EveryEntryOfEveryReferenceStageInput) {
       }
     }
   }
-  EXPECT_EQ(injections, 5 * 3 * 3 * 3);
 }
 
 TEST(NonFiniteInjection, GovernorBeforeItsFirstValidInputOutputsZerosAndThenStartsAfresh) {
@@ -364,7 +366,7 @@ void injectIntoFilter(const TorqueCase& c, const std::shared_ptr<Poison>& poison
   poison->on = !corrupt;
   const TorqueOutput bad = filter(*stage, in);
   poison->on = false;
-  filter(*twin, torqueInput(kWarmUp));
+  const TorqueOutput clean = filter(*twin, torqueInput(kWarmUp));
   EXPECT_EQ(bad.status, expected);
   EXPECT_TRUE(bad.tau.allFinite()) << bad.tau.transpose();
   if (expected == Status::kSingularMatrix) {
@@ -372,8 +374,12 @@ void injectIntoFilter(const TorqueCase& c, const std::shared_ptr<Poison>& poison
     EXPECT_EQ(stage->nonFiniteEvents(), 0);
   } else {
     EXPECT_EQ(stage->nonFiniteEvents(), 1);
-    // tau = tau_nom if that is finite, else 0.
+    // tau = tau_nom if that is finite, else 0; neither is what the clean call gives at
+    // this tick (a condition binds), so a filter that ignored the bad entry fails here.
     EXPECT_EQ(bad.tau, expect_nominal ? in.v[2] : Vector::Zero(3));
+    EXPECT_EQ(clean.status, Status::kOk);
+    EXPECT_NE(clean.tau, torqueInput(kWarmUp).v[2]);
+    EXPECT_NE(clean.tau, Vector::Zero(3));
   }
   EXPECT_EQ(twin->nonFiniteEvents(), 0);
   for (int k = kWarmUp + 1; k < kWarmUp + 5; ++k) {
@@ -383,7 +389,6 @@ void injectIntoFilter(const TorqueCase& c, const std::shared_ptr<Poison>& poison
 
 TEST(NonFiniteInjection, EveryEntryOfEveryTorqueStageInput) {
   const char* input_names[] = {"q", "q'", "tau_nom"};
-  int injections = 0;
   for (const TorqueCase& c : kTorqueCases) {
     for (int input = 0; input < 3; ++input) {
       for (int joint = 0; joint < 3; ++joint) {
@@ -394,12 +399,10 @@ TEST(NonFiniteInjection, EveryEntryOfEveryTorqueStageInput) {
               c, std::make_shared<Poison>(), PoisonedOutput::kBias,
               [&](TorqueInput& in) { in.v[input][joint] = bad_value; }, Status::kNonFiniteInput,
               /*expect_nominal=*/input != 2);
-          ++injections;
         }
       }
     }
   }
-  EXPECT_EQ(injections, 4 * 3 * 3 * 3);
 }
 
 TEST(NonFiniteInjection, TorqueStageModelAndBarrierReturningNonFiniteValues) {

@@ -257,8 +257,79 @@ TEST(Metrics, HandMadeLog) {
   EXPECT_DOUBLE_EQ(m.max_desired_constraint_value, -10.0);
   // ||sigma|| over the settled ticks 2 and 3: max 10 * 0.003.
   EXPECT_DOUBLE_EQ(m.max_sigma_norm, 0.03);
-  // The safe desired q_d* = q_d = 0 (inside the set): the error to it is q (0 here).
-  EXPECT_DOUBLE_EQ(m.rms_safe_tracking_error, 0.0);
+  // (The error to the safe desired q_d*, with q_d outside the set, is checked by
+  // SafeTrackingErrorProjectsTheDesiredTrajectoryOntoTheTightenedSet.)
+}
+
+/// A log row of `log` with every entry 0 but time t, q, q_d and the phi columns.
+std::vector<double> metricsRow(const SimulationLog& log, double t, const Vector& q,
+                               const Vector& qd, const Vector& phi) {
+  std::vector<double> v(log.columns().size(), 0.0);
+  v[0] = t;
+  for (int j = 0; j < log.dof(); ++j) {
+    v[static_cast<std::size_t>(log.q() + j)] = q[j];
+    v[static_cast<std::size_t>(log.qd() + j)] = qd[j];
+  }
+  for (int i = 0; i < log.constraintCount(); ++i) v[static_cast<std::size_t>(log.phi() + i)] = phi[i];
+  return v;
+}
+
+TEST(Metrics, AConstraintValueOfExactlyZeroIsOnTheBoundNotAViolation) {
+  // phi <= 0 is the hard constraint: a tick with max_i phi_i = 0 exactly keeps it and does
+  // not count towards violation_time; only phi > 0 does. Two constraints, five ticks at 1 ms:
+  // max_i phi_i = -1, 0, 0 (one row on the bound, the other inside), 0.25, 0.
+  SimulationLog log(1, 2, 5);
+  const Vector zero = Vector::Zero(1);
+  const double phi[5][2] = {{-1.0, -2.0}, {0.0, -1.0}, {-3.0, 0.0}, {0.25, 0.0}, {0.0, 0.0}};
+  for (int k = 0; k < 5; ++k) {
+    const std::vector<double> v =
+        metricsRow(log, 1e-3 * k, zero, zero, Eigen::Vector2d(phi[k][0], phi[k][1]));
+    ASSERT_TRUE(log.append(v.data()));
+  }
+  const safety::LinearConstraintSet constraints(
+      1, {{Vector::Constant(1, 1.0), -1.0, 0.0}, {Vector::Constant(1, -1.0), -1.0, 0.0}});
+  const Metrics m = computeMetrics(log, constraints, 1e-3, 0.0);
+  EXPECT_EQ(m.max_constraint_value, 0.25);
+  EXPECT_DOUBLE_EQ(m.violation_time, 1e-3);  // tick 3 only
+
+  // Without the positive tick the maximum is 0 exactly: the constraint held, no violation.
+  SimulationLog held(1, 2, 3);
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<double> v =
+        metricsRow(held, 1e-3 * k, zero, zero, Eigen::Vector2d(phi[k][0], phi[k][1]));
+    ASSERT_TRUE(held.append(v.data()));
+  }
+  const Metrics h = computeMetrics(held, constraints, 1e-3, 0.0);
+  EXPECT_EQ(h.max_constraint_value, 0.0);
+  EXPECT_EQ(h.violation_time, 0.0);
+}
+
+TEST(Metrics, SafeTrackingErrorProjectsTheDesiredTrajectoryOntoTheTightenedSet) {
+  // Two joints, the constraint q1 - 1 <= 0 tightened by 0.25: S = {q1 <= 0.75}. q_d* is
+  // the point of S nearest to q_d; by hand:
+  //   tick 0 (t = 0, before settle_time = 1 ms, not counted): q_d = (5, 5), q = (-5, -5);
+  //   tick 1: q_d = (2, 3) outside S, q_d* = (0.75, 3); q = (1, 2.5), e = (0.25, -0.5);
+  //   tick 2: q_d = (0.5, -1) inside S, q_d* = q_d;     q = (0.5, -0.625), e = (0, 0.375).
+  // rms = sqrt((0.0625 + 0.25 + 0.140625) / 2), max = 0.5. (Against the hard set q1 <= 1
+  // tick 1's error would be (0, -0.5), against q_d itself (-1, -0.5).)
+  SimulationLog log(2, 1, 3);
+  const Vector qd[3] = {Eigen::Vector2d(5.0, 5.0), Eigen::Vector2d(2.0, 3.0),
+                        Eigen::Vector2d(0.5, -1.0)};
+  const Vector q[3] = {Eigen::Vector2d(-5.0, -5.0), Eigen::Vector2d(1.0, 2.5),
+                       Eigen::Vector2d(0.5, -0.625)};
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<double> v =
+        metricsRow(log, 1e-3 * k, q[k], qd[k], Vector::Constant(1, q[k][0] - 1.0));
+    ASSERT_TRUE(log.append(v.data()));
+  }
+  const safety::LinearConstraintSet constraints(2, {{Eigen::Vector2d(1.0, 0.0), -1.0, 0.25}});
+  const Metrics m = computeMetrics(log, constraints, 1e-3, 1e-3);
+  EXPECT_DOUBLE_EQ(m.rms_safe_tracking_error, std::sqrt((0.0625 + 0.25 + 0.140625) / 2.0));
+  EXPECT_DOUBLE_EQ(m.max_safe_tracking_error, 0.5);
+  // phi(q_d) over every tick (tick 0 included): 5 - 1.
+  EXPECT_DOUBLE_EQ(m.max_desired_constraint_value, 4.0);
+  // The error columns of the log are 0 here: the error to q_r is a different metric.
+  EXPECT_EQ(m.rms_tracking_error, 0.0);
 }
 
 TEST(Metrics, HighFrequencyShareSeparatesSlowFromFastTorque) {

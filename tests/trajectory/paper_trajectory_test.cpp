@@ -100,8 +100,17 @@ TEST(PaperTrajectory, ContinuityAndAccelerationJumpsAtJunctions) {
     expectVectorNear(right.v, left.v, 1e-9, "q' continuity", junction.time);
     expectVectorNear(right.a - left.a, junction.jump * q0, 1e-9, "q'' jump", junction.time);
   }
-  // The jump for the paper, stated numerically: w^2 q0 = (pi^2/64) q0.
-  EXPECT_NEAR(w2 * 1.5, 0.231319, 1e-6);
+  // The jump of the sampled q'' for the paper, against the figures the header prints,
+  // w^2 q0 = (pi^2/64) q0 = [0.2313, 0.0925, 0.1388] rad/s^2, at their precision (this
+  // does not go through kOmega: a wrong default omega in PaperTrajectory fails here).
+  const Eigen::Vector3d printed(0.2313, 0.0925, 0.1388);
+  for (const double time : {3.0, 59.0}) {
+    const Vector jump = sampleAt(trajectory, time + epsilon).a - sampleAt(trajectory, time - epsilon).a;
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_GE(jump[j], printed[j] - 5e-5) << "t = " << time << ", joint " << j + 1;
+      EXPECT_LE(jump[j], printed[j] + 5e-5) << "t = " << time << ", joint " << j + 1;
+    }
+  }
 }
 
 TEST(PaperTrajectory, DerivativesMatchCentralFiniteDifferences) {
