@@ -81,10 +81,12 @@ TEST(EnergyConservation, Rk4ConservesEnergyAndEulerDoesNot) {
   const double rk4_drift = relativeEnergyDrift(rk4Step);
   const double euler_drift = relativeEnergyDrift(eulerStep);
   // RK4's global error is O(h^4): with time scales ~ sqrt(l / g) ~ 0.1-0.2 s and fast
-  // phases when the links fold, the measured drift is 1.4e-7; 1e-6 leaves a 7x margin.
-  // Explicit Euler's error is O(h) (measured 0.25 over 10 s).
-  EXPECT_LT(rk4_drift, 1e-6);
-  EXPECT_GT(euler_drift, 1e-3);
+  // phases when the links fold, the drift is 1.4e-7. Explicit Euler's error is O(h): 0.25
+  // over 10 s. The run is deterministic: both README figures at their precision.
+  EXPECT_GE(rk4_drift, 1.35e-7);
+  EXPECT_LE(rk4_drift, 1.45e-7);
+  EXPECT_GE(euler_drift, 0.245);
+  EXPECT_LE(euler_drift, 0.255);
   EXPECT_GT(euler_drift, 1e3 * rk4_drift);
   RecordProperty("rk4_relative_drift", testing::PrintToString(rk4_drift));
   RecordProperty("euler_relative_drift", testing::PrintToString(euler_drift));
