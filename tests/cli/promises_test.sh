@@ -10,6 +10,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 skip() { echo "SKIP: $*"; exit 77; }
+ulimit -c 0  # a broken build that aborts leaves no core file
 
 case $case_name in
   unexpected_exception_exits_1)
