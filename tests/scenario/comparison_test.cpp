@@ -149,6 +149,8 @@ TEST(ComparisonClosedLoop, CbfQpKeepsTheConstraintOnTheNominalPaperScenario) {
     // 1e-3 of the tightened bound.
     if (std::string(method) != "scenario+cbf_qp") {
       EXPECT_LE(m.max_constraint_value, -0.1 + 1e-3) << method << ": tightened bound";
+    } else {
+      expectWithin(m.max_constraint_value + 0.1, 2.25e-3, 2.35e-3, "scenario+cbf_qp: crossing");
     }
   }
   // ... and without any safety stage the same runs leave the set by 3 (q_d's excursion;

@@ -51,8 +51,9 @@ TEST(GovernorClosedLoop, HoldsThePaperScenarioDownToTheReadmesSmallestDelta) {
   EXPECT_EQ(held.violation_time, 0.0);
   EXPECT_GT(below.max_constraint_value, 0.0);
   EXPECT_GT(below.violation_time, 0.0);
-  // The paper's shaper with the same law needs 0.079: at the target delta = 0.03 it
-  // breaks the bound.
+  // The target delta = 0.03: the governor holds it, the paper's shaper with the
+  // same law (which needs 0.079) breaks the bound.
+  EXPECT_LE(run("paper.yaml", {kGuard, tolerance("0.03"), kGovernor}).max_constraint_value, 0.0);
   EXPECT_GT(run("paper.yaml", {kGuard, tolerance("0.03")}).max_constraint_value, 0.0);
 }
 

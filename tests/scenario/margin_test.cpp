@@ -47,7 +47,8 @@ TEST(Margin, TheBracketEndsAreOnEitherSideAndTheResultHoldsEveryRun) {
   MarginOptions ten = o;
   ten.sweep.runs = 10;
   ten.steps = 0;
-  EXPECT_NEAR(findMargin(s, ten).violation_probability_upper_95, 0.25887, 1e-5);
+  // (1 - 0.05^0.1 = 0.258866..., bounded at the precision it is written here.)
+  EXPECT_NEAR(findMargin(s, ten).violation_probability_upper_95, 0.25887, 5e-6);
 }
 
 TEST(Margin, BadOptionsAndATooLargeDeltaAreErrors) {
