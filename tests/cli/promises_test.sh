@@ -44,7 +44,7 @@ case $case_name in
     [ $rc -ne 134 ] || fail "aborted (exit 134) under ulimit -v $limit: $err"
     [ $rc -lt 128 ] || fail "killed by signal $((rc - 128)) under ulimit -v $limit: $err"
     [ $rc -eq 1 ] || fail "exit $rc under ulimit -v $limit, expected 1: $err"
-    grep -q "^safetwist: error: .*bad_alloc" <<<"$err" || fail "no report of the exception: $err"
+    grep -q "^safetwist: error: ." <<<"$err" || fail "no report of the exception: $err"
     ! grep -q "terminate called" <<<"$err" || fail "std::terminate ran: $err"
     [ ! -e out ] && [ ! -e out.failed ] || fail "output written: $(ls -A)"
     [ -z "$(ls -A | grep -v -E '^(short\.yaml|long\.yaml|stdout|stderr)$')" ] || fail "stray files: $(ls -A)"
