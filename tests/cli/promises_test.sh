@@ -47,7 +47,8 @@ case $case_name in
     grep -q "^safetwist: error: ." <<<"$err" || fail "no report of the exception: $err"
     ! grep -q "terminate called" <<<"$err" || fail "std::terminate ran: $err"
     [ ! -e out ] && [ ! -e out.failed ] || fail "output written: $(ls -A)"
-    [ -z "$(ls -A | grep -v -E '^(short\.yaml|long\.yaml|stdout|stderr)$')" ] || fail "stray files: $(ls -A)"
+    [ -z "$(ls -A | grep -v -E '^(short\.yaml|long\.yaml|stdout|stderr)$')" ] ||
+      fail "stray files: $(ls -A)"
     # With 256 MB more the same scenario builds its simulator, log included (check): the
     # failure above was the limit, not the scenario.
     (ulimit -v $((limit + 262144)) && exec "$bin" check long.yaml) >/dev/null 2>"$work/stderr"

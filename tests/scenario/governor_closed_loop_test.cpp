@@ -138,7 +138,8 @@ TEST(GovernorClosedLoop, KeepsTheTipOnItsSideOfTheWall) {
   expectWithin(governed.max_constraint_value, -0.0135, -0.0125, "governor");
   // The CBF filter keeps it too (the tip barrier through the controller's model), 0.0035 m
   // short, with an error to q_r = q_d of 0.54 rad rms (README).
-  const sim::Metrics cbf = run("planar-wall.yaml", {"safety={method: cbf_qp, metric: acceleration}"});
+  const sim::Metrics cbf =
+      run("planar-wall.yaml", {"safety={method: cbf_qp, metric: acceleration}"});
   EXPECT_LE(cbf.max_constraint_value, 0.0);
   expectWithin(cbf.max_constraint_value, -0.00355, -0.00345, "cbf_qp");
   expectWithin(cbf.rms_tracking_error, 0.535, 0.545, "cbf_qp: rms error");

@@ -270,7 +270,9 @@ std::vector<double> metricsRow(const SimulationLog& log, double t, const Vector&
     v[static_cast<std::size_t>(log.q() + j)] = q[j];
     v[static_cast<std::size_t>(log.qd() + j)] = qd[j];
   }
-  for (int i = 0; i < log.constraintCount(); ++i) v[static_cast<std::size_t>(log.phi() + i)] = phi[i];
+  for (int i = 0; i < log.constraintCount(); ++i) {
+    v[static_cast<std::size_t>(log.phi() + i)] = phi[i];
+  }
   return v;
 }
 

@@ -105,7 +105,8 @@ TEST(PaperTrajectory, ContinuityAndAccelerationJumpsAtJunctions) {
   // does not go through kOmega: a wrong default omega in PaperTrajectory fails here).
   const Eigen::Vector3d printed(0.2313, 0.0925, 0.1388);
   for (const double time : {3.0, 59.0}) {
-    const Vector jump = sampleAt(trajectory, time + epsilon).a - sampleAt(trajectory, time - epsilon).a;
+    const Vector jump =
+        sampleAt(trajectory, time + epsilon).a - sampleAt(trajectory, time - epsilon).a;
     for (int j = 0; j < 3; ++j) {
       EXPECT_GE(jump[j], printed[j] - 5e-5) << "t = " << time << ", joint " << j + 1;
       EXPECT_LE(jump[j], printed[j] + 5e-5) << "t = " << time << ", joint " << j + 1;
