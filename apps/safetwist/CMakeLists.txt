@@ -1,9 +1,16 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   find_package(CLI11 REQUIRED)
-  add_executable(safetwist_cli main.cpp output_directory.cpp)
+  # The output directory handling (manifest, atomic replacement), a library of its own so that
+  # tests/cli/output_directory_test.cpp can drive it step by step.
+  add_library(safetwist_cli_output STATIC output_directory.cpp)
+  target_include_directories(safetwist_cli_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  safetwist_warnings(safetwist_cli_output)
+
+  add_executable(safetwist_cli main.cpp)
   set_target_properties(safetwist_cli PROPERTIES OUTPUT_NAME safetwist
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-  target_link_libraries(safetwist_cli PRIVATE safetwist::safetwist CLI11::CLI11)
+  target_link_libraries(safetwist_cli PRIVATE safetwist_cli_output safetwist::safetwist
+                        CLI11::CLI11)
   safetwist_warnings(safetwist_cli)
   target_compile_definitions(safetwist_cli PRIVATE
     SAFETWIST_SCRIPTS_SOURCE="${PROJECT_SOURCE_DIR}/python"

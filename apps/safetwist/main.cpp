@@ -120,12 +120,20 @@ void writeFile(const fs::path& path, const std::string& text) {
 }
 
 /// Checks --out (and --force) before anything runs; prints the usage error and returns false
-/// if DIR may not be written.
-bool validOutput(const std::string& out_dir, bool force) {
-  const std::string problem = OutputDirectory::check(out_dir, force);
+/// if DIR may not be written. `inputs`: what the command reads, which DIR may not hold.
+bool validOutput(const std::string& out_dir, bool force,
+                 const std::vector<std::string>& inputs = {}) {
+  const std::string problem = OutputDirectory::check(out_dir, force, inputs);
   if (problem.empty()) return true;
   std::cerr << "safetwist: error: " << problem << "\n";
   return false;
+}
+
+/// The files a scenario read (itself, its models and CSV files): never inside an output.
+std::vector<std::string> inputsOf(const safetwist::scenario::Scenario& scenario) {
+  std::vector<std::string> inputs = scenario.input_files;
+  inputs.push_back(scenario.source_path);
+  return inputs;
 }
 
 /// Draws the figures of the output directory `dir` into `figures` with
@@ -159,6 +167,10 @@ int failOutput(OutputDirectory& output, const std::string& reason) {
               << OutputDirectory::kReasonFile << "); " << output.path().string()
               << " was not written\n";
   }
+  if (!kept.empty() && kept != output.failedPath()) {
+    std::cerr << "safetwist: " << output.failedPath().string()
+              << " is not an earlier safetwist output; it was left as it was\n";
+  }
   return kExitRunFailed;
 }
 
@@ -174,8 +186,8 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
+  if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputsOf(scenario));
 
   // 2. Run.
   const Status status = simulator->run();
@@ -294,8 +306,7 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
     }
     output.commit();
   } catch (const safetwist::ConfigError& e) {  // a drawn model was invalid: bad input
-    std::error_code ignored;
-    fs::remove_all(output.temporary(), ignored);
+    output.discard();
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
@@ -328,8 +339,12 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
+  std::vector<std::string> inputs = inputsOf(base);
+  for (const auto& [method, scenario] : prepared) {
+    for (const std::string& file : inputsOf(scenario)) inputs.push_back(file);
+  }
+  if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputs);
   if (sweep.runs < 1 || sweep.jobs < 1) {
     std::cerr << "safetwist: error: --runs and --jobs: expected whole numbers >= 1\n";
     return kExitBadInput;
@@ -432,8 +447,6 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
     std::cerr << "safetwist: error: --shard: expected K/M (e.g. 3/8), got '" << shard << "'\n";
     return kExitBadInput;
   }
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
   sc::Scenario scenario;
   try {
     scenario = sc::loadScenario(scenario_path, overrides);
@@ -441,6 +454,8 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputsOf(scenario));
   if (!quiet && isatty(STDERR_FILENO)) {
     options.progress = [](long done, long total) {
       const int width = 40;
@@ -478,8 +493,8 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
 int commandMerge(const std::vector<std::string>& inputs, const std::string& out_dir,
                  bool force, bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
+  if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputs);
   sc::SweepIdentity merged;
   sc::RunsTable table;
   try {
@@ -512,17 +527,17 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir, 
                   const std::vector<std::string>& overrides,
                   const safetwist::scenario::MarginOptions& options, bool quiet) {
   namespace sc = safetwist::scenario;
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
   sc::Scenario scenario;
   sc::MarginResult result;
   try {
     scenario = sc::loadScenario(scenario_path, overrides);
+    if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
     result = sc::findMargin(scenario, options);
   } catch (const safetwist::ConfigError& e) {
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  OutputDirectory output(out_dir, force, inputsOf(scenario));
   try {
     const fs::path& temporary = output.begin();
     writeFile(temporary / "margin.csv", sc::marginCsv(result));
