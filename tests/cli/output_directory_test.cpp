@@ -267,6 +267,8 @@ TEST_F(OutputDirectoryTest, NoDirectoryHoldingAnInputIsAnOutput) {
         << out;
   }
   EXPECT_EQ(OutputDirectory::check(project.string(), true), "");  // without the inputs: ours
+  // The link alone: compared after resolving it, not by name.
+  EXPECT_NE(OutputDirectory::check(project.string(), true, {inputs[0]}), "");
   // merge: its shard directories are inputs too.
   const std::vector<std::string> shards = {(project / "models").string()};
   EXPECT_NE(OutputDirectory::check(project.string(), true, shards), "");
