@@ -10,11 +10,15 @@
 //                    [--high B] [--steps K] [--set KEY=VALUE]...
 //   safetwist check SCENARIO.yaml [--set KEY=VALUE]...
 //
-// Every command that writes takes --force to replace an existing DIR (output_directory.hpp).
+// Every command that writes takes --force to replace an existing DIR, which it does only if
+// DIR is empty or an earlier safetwist output (its .safetwist-manifest lists everything in
+// it), in one atomic exchange; the working directory, $HOME, / and any directory holding a
+// file the command reads are never an output (output_directory.hpp, docs/scenario.md).
 //
 // Exit status: 0 success; 1 the run failed (non-finite state, a write failed, figures could
-// not be drawn): the partial output is then in DIR.failed with the reason in FAILED.txt
-// (figures: DIR is complete but for them); 2 bad input (a scenario or argument error), in
+// not be drawn): the partial output is then in DIR.failed with the reason in FAILED.txt, or
+// in DIR.failed-PID if DIR.failed is not an earlier safetwist output (figures: DIR is
+// complete but for them); 2 bad input (a scenario or argument error), in
 // which case nothing is written.
 
 #include <spawn.h>

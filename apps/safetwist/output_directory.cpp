@@ -126,9 +126,9 @@ bool validRelative(const std::string& path) {
   }
 }
 
-/// Every entry below `root` (not following symbolic links), but the top-level manifest,
-/// sorted by path; a directory of kind kOther is not descended into. False, with `problem`,
-/// if the tree cannot be read.
+/// Every entry below `root`, but the top-level manifest, sorted by path. Symbolic links are
+/// entries of kind kOther, never followed: what they point to is not looked at. False, with
+/// `problem`, if the tree cannot be read.
 bool scanTree(const fs::path& root, std::vector<Entry>& entries, std::string& problem) {
   entries.clear();
   std::error_code ec;
@@ -343,6 +343,8 @@ bool renameNoReplace(const fs::path& from, const fs::path& to) {
   return ::rename(from.c_str(), to.c_str()) == 0;
 }
 
+/// `path` absolute, with every symbolic link of its existing part resolved (weakly_canonical),
+/// for comparing paths by what they name rather than how.
 fs::path resolvedPath(const fs::path& path) {
   std::error_code ec;
   fs::path resolved = fs::weakly_canonical(path, ec);
