@@ -191,13 +191,19 @@ TEST_F(OutputDirectoryTest, ForceRefusesAnOutputWhoseFileChangedOrBecameALink) {
   writeOutput(out, kOld);
   writeText(out / "log.csv", "edited by the user, longer than before\n");
   EXPECT_NE(OutputDirectory::check(out.string(), true).find("log.csv"), std::string::npos);
-  // A listed directory replaced by a link to the user's data: the link is foreign, and what
-  // it points to is never looked into.
+  // A listed directory replaced by a link to the user's data, which holds a file of the
+  // listed name and size: the link is foreign, and what it points to is never looked into
+  // (followed, the directory would pass for the output and the user's file be removed).
   const fs::path second = root_ / "second";
   writeOutput(second, kOld);
   fs::remove_all(second / "figures");
-  fs::create_directory_symlink(root_ / "mine", second / "figures");
-  EXPECT_NE(OutputDirectory::check(second.string(), true).find("figures"), std::string::npos);
+  const fs::path pictures = root_ / "pictures";
+  writeText(pictures / "fig1.png", std::string(kOld.at("figures/fig1.png").size(), 'u'));
+  fs::create_directory_symlink(pictures, second / "figures");
+  const std::string problem = OutputDirectory::check(second.string(), true);
+  EXPECT_NE(problem.find("did not write: figures"), std::string::npos) << problem;
+  EXPECT_THROW(writeOutput(second, kNew), std::runtime_error);
+  EXPECT_EQ(snapshot(pictures), (Files{{"fig1.png", "uuuuuuuuuu"}}));
   expectUserFilesIntact();
 }
 
