@@ -127,9 +127,11 @@ bool validRelative(const std::string& path) {
 }
 
 /// Every entry below `root`, but the top-level manifest, sorted by path. Symbolic links are
-/// entries of kind kOther, never followed: what they point to is not looked at. False, with
-/// `problem`, if the tree cannot be read.
-bool scanTree(const fs::path& root, std::vector<Entry>& entries, std::string& problem) {
+/// entries of kind kOther, never followed: what they point to is not looked at. With
+/// `listed`, only the directories it lists are descended into (a foreign directory is one
+/// entry, however large). False, with `problem`, if the tree cannot be read.
+bool scanTree(const fs::path& root, std::vector<Entry>& entries, std::string& problem,
+              const std::map<std::string, Entry>* listed = nullptr) {
   entries.clear();
   std::error_code ec;
   fs::recursive_directory_iterator it(root, fs::directory_options::none, ec);
@@ -146,6 +148,12 @@ bool scanTree(const fs::path& root, std::vector<Entry>& entries, std::string& pr
       if (ec) break;
     } else if (status.type() == fs::file_type::directory) {
       entry.kind = Entry::Kind::kDirectory;
+      if (listed != nullptr) {
+        const auto it_listed = listed->find(entry.path);
+        if (it_listed == listed->end() || it_listed->second.kind != entry.kind) {
+          it.disable_recursion_pending();
+        }
+      }
     }
     entries.push_back(std::move(entry));
   }
@@ -244,11 +252,11 @@ std::string whyNotReplaceable(const fs::path& dir, bool allow_empty) {
   const fs::file_status status = fs::symlink_status(dir, ec);
   if (status.type() == fs::file_type::symlink) return "is a symbolic link";
   if (status.type() != fs::file_type::directory) return "exists and is not a directory";
-  std::vector<Entry> entries;
-  std::string problem;
-  if (!scanTree(dir, entries, problem)) return problem;
   std::map<std::string, Entry> listed;
+  std::string problem;
   const bool has_manifest = readManifest(dir, listed, problem);
+  std::vector<Entry> entries;
+  if (std::string unread; !scanTree(dir, entries, unread, &listed)) return unread;
   if (!has_manifest && entries.empty() && !present(dir / OutputDirectory::kManifestFile)) {
     return allow_empty ? "" : "is empty (" + problem + ")";
   }
@@ -257,11 +265,7 @@ std::string whyNotReplaceable(const fs::path& dir, bool allow_empty) {
     const auto it = listed.find(e.path);
     const std::string name = shown(e.path) + (e.kind == Entry::Kind::kDirectory ? "/" : "");
     if (it == listed.end() || it->second.kind != e.kind) {
-      // A foreign directory is named once, not with everything below it.
-      const bool below_foreign = std::any_of(foreign.begin(), foreign.end(), [&](const auto& f) {
-        return f.back() == '/' && name.rfind(f, 0) == 0;
-      });
-      if (!below_foreign) foreign.push_back(name);
+      foreign.push_back(name);  // a foreign directory once: scanTree did not descend into it
     } else if (e.kind == Entry::Kind::kFile && it->second.size != e.size) {
       changed.push_back(name + " (" + std::to_string(e.size) + " bytes; safetwist wrote " +
                         std::to_string(it->second.size) + ")");
@@ -295,8 +299,9 @@ std::string removeListed(const fs::path& dir, const std::function<void()>& after
   std::vector<Entry> entries;
   std::string problem;
   std::error_code ec;
-  if (!scanTree(dir, entries, problem)) return problem;
-  if (!readManifest(dir, listed, problem)) {
+  const bool has_manifest = readManifest(dir, listed, problem);
+  if (!scanTree(dir, entries, problem, &listed)) return problem;
+  if (!has_manifest) {
     // The empty directory that --force may replace has no manifest.
     if (entries.empty() && !present(dir / OutputDirectory::kManifestFile) && fs::remove(dir, ec)) {
       return "";
@@ -454,7 +459,13 @@ std::string OutputDirectory::check(const std::string& out_dir, bool force,
   } else if (!force) {
     return "--out: '" + out.string() + "' exists (hint: pass --force to replace it)";
   } else if (std::string why = whyNotReplaceable(out, true); !why.empty()) {
-    return "--out: '" + out.string() + "' " + why + "; not replacing it, even with --force";
+    std::string message =
+        "--out: '" + out.string() + "' " + why + "; not replacing it, even with --force";
+    if (!present(out / kManifestFile)) {
+      message += " (if it is the output of an older safetwist, which wrote no manifest, remove it "
+                 "by hand)";
+    }
+    return message;
   }
   if (present(names.temporary())) {
     return "--out: '" + names.temporary().string() +
