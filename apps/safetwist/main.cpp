@@ -18,8 +18,8 @@
 // Exit status: 0 success; 1 the run failed (non-finite state, a write failed, figures could
 // not be drawn): the partial output is then in DIR.failed with the reason in FAILED.txt, or
 // in DIR.failed-PID if DIR.failed is not an earlier safetwist output (figures: DIR is
-// complete but for them); 2 bad input (a scenario or argument error), in
-// which case nothing is written.
+// complete but for them); 2 bad input (a scenario or argument error), in which case nothing
+// is written.
 
 #include <spawn.h>
 #include <sys/wait.h>

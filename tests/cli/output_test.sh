@@ -253,7 +253,7 @@ case $case_name in
          sort) >"$work/found"
       sed -n 's/^[df] \([0-9]* \)\{0,1\}//p' "$manifest" | sort >"$work/listed"
       cmp -s "$work/found" "$work/listed" ||
-        fail "$dir: the manifest does not list exactly its entries: $(diff "$work/found" "$work/listed")"
+        fail "$dir: the manifest does not list its entries: $(diff "$work/found" "$work/listed")"
     done
     grep -q "^f [0-9]* figures/fig1_reference.png$" "$work/run/.safetwist-manifest" ||
       fail "the figures are not in the manifest"
