@@ -107,7 +107,7 @@ bool unescaped(const std::string& text, std::string& path) {
 /// For messages: escaped and, if long, cut in the middle (the end of a derived name says
 /// what it is).
 std::string shown(const std::string& name) {
-  const std::string text = escaped(name);
+  std::string text = escaped(name);
   if (text.size() <= kShownNameBytes) return text;
   return text.substr(0, kShownNameBytes / 2) + "..." +
          text.substr(text.size() - kShownNameBytes / 2);
@@ -585,7 +585,7 @@ fs::path OutputDirectory::fail(const std::string& reason) noexcept {
     }
     writeManifest(temporary_);
     step("fail");
-    const fs::path failed = failedPath();
+    fs::path failed = failedPath();
     if (!present(failed)) {
       if (renameNoReplace(temporary_, failed)) {
         step("renamed");
@@ -602,7 +602,7 @@ fs::path OutputDirectory::fail(const std::string& reason) noexcept {
       }
     }
     // DIR.failed is someone else's (or appeared): left as it is.
-    const fs::path aside = failedAsidePath();
+    fs::path aside = failedAsidePath();
     if (renameNoReplace(temporary_, aside)) return aside;
     return temporary_;
   } catch (...) {

@@ -2,12 +2,12 @@
 // what is never an output, and that a process killed at any step of a replacement leaves DIR
 // the complete old output or the complete new one, and every file of the user's in place.
 
-#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <climits>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
