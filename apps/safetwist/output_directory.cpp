@@ -4,17 +4,20 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+// renameat2() with RENAME_EXCHANGE and RENAME_NOREPLACE: glibc's wrapper, declared in
+// <stdio.h> under _GNU_SOURCE (which g++ defines) since glibc 2.28; Debian 12 has 2.36.
+// Linux has the call since 3.15; a file system without the flag answers EINVAL.
+#include <cstdio>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <climits>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <system_error>
 
