@@ -67,6 +67,29 @@ const CLI::Validator kSeedValidator(
     },
     "UINT");
 
+/// --runs and --jobs: digits only, from 1 to `max` (CLI11 alone says "Could not convert" for
+/// "1e26" and lets 2^63 through to a sweep that allocates until it is killed).
+CLI::Validator countValidator(long max, const std::string& why) {
+  return CLI::Validator(
+      [max, why](std::string& text) -> std::string {
+        const std::string expected =
+            "expected a whole number from 1 to " + std::to_string(max) + why + ", got '" + text + "'";
+        if (text.empty() || text.size() > 18 ||
+            text.find_first_not_of("0123456789") != std::string::npos) {
+          return expected;
+        }
+        const long value = std::stol(text);
+        return value >= 1 && value <= max ? "" : expected;
+      },
+      "1.." + std::to_string(max));
+}
+const CLI::Validator kRunsValidator =
+    countValidator(safetwist::scenario::kMaxSweepRuns, " (more: shards, or several seeds)");
+CLI::Validator jobsValidator() {
+  const int max = safetwist::scenario::maxSweepJobs();
+  return countValidator(max, " (4 x the " + std::to_string(max / 4) + " hardware threads)");
+}
+
 /// The directory holding the Python package `safetwist` whose safetwist.plot draws the
 /// figures: $SAFETWIST_SCRIPTS_DIR, else the source tree's python/, else the installed copy.
 std::string figuresPackageDir() {
@@ -275,16 +298,27 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
                      const safetwist::scenario::SweepOptions& options, bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
   std::vector<sc::ComparisonSweepRow> rows;
+  // Every method's bounds and identity (its resolved scenario and input files) before any run.
+  std::vector<sc::SweepIdentity> ids;
+  try {
+    for (const auto& [method, scenario] : prepared) {
+      sc::checkSweepOptions(options, scenario);
+      ids.push_back(sc::sweepIdentity(scenario, options));
+    }
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   int exit_code = 0;
   try {
     const fs::path& temporary = output.begin();
-    for (const auto& [method, scenario] : prepared) {
+    for (std::size_t k = 0; k < prepared.size(); ++k) {
+      const auto& [method, scenario] = prepared[k];
       sc::ComparisonSweepRow row{method.name, scenario.controller_type,
                                  sc::toString(scenario.safety), sc::runSweep(scenario, options)};
       const fs::path dir = temporary / "methods" / method.name;
       fs::create_directories(dir);
-      writeSweep(dir, {scenario.name, options.runs, options.seed, 1, 1}, sc::runsCsv(row.runs),
-                 false);
+      writeSweep(dir, ids[k], sc::runsCsv(row.runs), false);
       if (!quiet) std::cerr << "  " << method.name << ": " << options.runs << " runs\n";
       rows.push_back(std::move(row));
     }
@@ -328,12 +362,14 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
-  if (sweep.runs < 1 || sweep.jobs < 1) {
-    std::cerr << "safetwist: error: --runs and --jobs: expected whole numbers >= 1\n";
+  try {
+    sc::checkSweepOptions(sweep);
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  if (!validOutput(out_dir, force)) return kExitBadInput;
+  OutputDirectory output(out_dir, force);
   if (sweep.runs > 1) return compareOverSweep(prepared, base, output, sweep, figures, quiet);
 
   // 2. Run each method, writing its outputs into the temporary directory as it finishes.
@@ -379,12 +415,27 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
   return exit_code;
 }
 
-/// Reads a whole file (for merge); throws ConfigError naming it.
-std::string readFile(const fs::path& path) {
+/// Reads a whole regular file of at most `limit` bytes (for merge); throws ConfigError naming
+/// it (a FIFO or a device would hang or never end).
+std::string readFile(const fs::path& path, std::uintmax_t limit) {
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (error || !fs::exists(status)) {
+    throw safetwist::ConfigError(path.string() + ": cannot read (no such file: not a sweep output?)");
+  }
+  if (!fs::is_regular_file(status)) {
+    throw safetwist::ConfigError(path.string() + ": expected a regular file (a sweep's output)");
+  }
+  const std::uintmax_t size = fs::file_size(path, error);
+  if (error || size > limit) {
+    throw safetwist::ConfigError(path.string() + ": larger than the " + std::to_string(limit) +
+                                 " bytes a sweep's file may have");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw safetwist::ConfigError(path.string() + ": cannot read (not a sweep output?)");
   std::stringstream text;
   text << in.rdbuf();
+  if (in.bad()) throw safetwist::ConfigError(path.string() + ": cannot read (a read failed)");
   return text.str();
 }
 
@@ -432,11 +483,20 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
     std::cerr << "safetwist: error: --shard: expected K/M (e.g. 3/8), got '" << shard << "'\n";
     return kExitBadInput;
   }
+  try {
+    sc::checkSweepOptions(options);
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   if (!validOutput(out_dir, force)) return kExitBadInput;
   OutputDirectory output(out_dir, force);
   sc::Scenario scenario;
+  sc::SweepIdentity id;
   try {
     scenario = sc::loadScenario(scenario_path, overrides);
+    sc::checkSweepOptions(options, scenario);  // runs x ticks, before any run
+    id = sc::sweepIdentity(scenario, options);
   } catch (const safetwist::ConfigError& e) {
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
@@ -456,7 +516,6 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  const sc::SweepIdentity id{scenario.name, runs, seed, options.shard_index, options.shard_count};
   int exit_code = 0;
   try {
     exit_code = writeSweep(output.begin(), id, sc::runsCsv(results), figures);
@@ -475,6 +534,11 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
   return exit_code;
 }
 
+/// The largest sweep.txt and runs.csv merge reads: a sweep.txt is a few lines per input
+/// file; a runs.csv of kMaxSweepRuns runs is some hundred bytes per run.
+constexpr std::uintmax_t kMaxIdentityBytes = std::uintmax_t{1} << 20;
+constexpr std::uintmax_t kMaxRunsCsvBytes = std::uintmax_t{1} << 30;
+
 int commandMerge(const std::vector<std::string>& inputs, const std::string& out_dir,
                  bool force, bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
@@ -486,10 +550,11 @@ int commandMerge(const std::vector<std::string>& inputs, const std::string& out_
     std::vector<sc::SweepIdentity> ids;
     std::vector<sc::RunsTable> tables;
     for (const std::string& dir : inputs) {
-      ids.push_back(sc::parseIdentity(readFile(fs::path(dir) / "sweep.txt"), dir + "/sweep.txt"));
-      tables.push_back(sc::parseRunsCsv(readFile(fs::path(dir) / "runs.csv"), dir + "/runs.csv"));
+      const fs::path identity = fs::path(dir) / "sweep.txt", runs = fs::path(dir) / "runs.csv";
+      ids.push_back(sc::parseIdentity(readFile(identity, kMaxIdentityBytes), identity.string()));
+      tables.push_back(sc::parseRunsCsv(readFile(runs, kMaxRunsCsvBytes), runs.string()));
     }
-    table = sc::mergeShards(ids, tables, merged);
+    table = sc::mergeShards(ids, tables, merged, inputs);
   } catch (const safetwist::ConfigError& e) {
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
@@ -512,12 +577,19 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir, 
                   const std::vector<std::string>& overrides,
                   const safetwist::scenario::MarginOptions& options, bool quiet) {
   namespace sc = safetwist::scenario;
+  try {
+    sc::checkSweepOptions(options.sweep);
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   if (!validOutput(out_dir, force)) return kExitBadInput;
   OutputDirectory output(out_dir, force);
   sc::Scenario scenario;
   sc::MarginResult result;
   try {
     scenario = sc::loadScenario(scenario_path, overrides);
+    sc::checkSweepOptions(options.sweep, scenario);
     result = sc::findMargin(scenario, options);
   } catch (const safetwist::ConfigError& e) {
     std::cerr << "safetwist: error: " << e.what() << "\n";
@@ -612,10 +684,11 @@ int main(int argc, char** argv) {
   long compare_runs = 1;
   compare->add_option("--runs,-n", compare_runs,
                       "Compare over N runs of a sweep (the scenario's uncertainty block), the "
-                      "same runs for every method");
+                      "same runs for every method")
+      ->check(kRunsValidator);
   compare->add_option("--seed", seed, "Seed of the sweep (with --runs)")
       ->check(kSeedValidator);
-  compare->add_option("--jobs,-j", jobs, "Threads (with --runs)");
+  compare->add_option("--jobs,-j", jobs, "Threads (with --runs)")->check(jobsValidator());
   compare->add_flag("--no-figures", no_figures, "Do not draw the figures");
   compare->add_flag("--quiet,-q", quiet, "No progress on stderr, no table on stdout");
 
@@ -625,12 +698,15 @@ int main(int argc, char** argv) {
       "sweep", "Run N episodes with random draws from the scenario's uncertainty block and "
                "write runs.csv, summary.json, sweep.txt and figures/ to --out");
   sweep->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
-  sweep->add_option("--runs,-n", runs, "Number of runs N of the whole sweep")->required();
+  sweep->add_option("--runs,-n", runs, "Number of runs N of the whole sweep")
+      ->required()
+      ->check(kRunsValidator);
   sweep->add_option("--out,-o", out_dir, "Output directory")->required();
   sweep->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
   sweep->add_option("--seed", seed, "Seed S of the sweep (run i uses a seed derived from S and i)")
       ->check(kSeedValidator);
-  sweep->add_option("--jobs,-j", jobs, "Threads (the runs do not depend on it)");
+  sweep->add_option("--jobs,-j", jobs, "Threads (the runs do not depend on it)")
+      ->check(jobsValidator());
   sweep->add_option("--shard", shard, "K/M: run only shard K of M (runs i with i mod M = K-1)");
   sweep->add_option("--set", overrides, "Override a scenario key: KEY=VALUE (repeatable)");
   sweep->add_flag("--no-figures", no_figures, "Do not draw the figures");
@@ -651,12 +727,14 @@ int main(int argc, char** argv) {
                 "all N runs of a sweep keep the hard constraints; writes margin.csv, "
                 "summary.json and steps/");
   margin->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
-  margin->add_option("--runs,-n", margin_options.sweep.runs, "Runs per tested delta")->required();
+  margin->add_option("--runs,-n", margin_options.sweep.runs, "Runs per tested delta")
+      ->required()
+      ->check(kRunsValidator);
   margin->add_option("--out,-o", out_dir, "Output directory")->required();
   margin->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
   margin->add_option("--seed", margin_options.sweep.seed, "Seed of the sweeps")
       ->check(kSeedValidator);
-  margin->add_option("--jobs,-j", margin_options.sweep.jobs, "Threads");
+  margin->add_option("--jobs,-j", margin_options.sweep.jobs, "Threads")->check(jobsValidator());
   margin->add_option("--low", margin_options.low, "Lower end of the bracket of delta (default 0)");
   margin->add_option("--high", margin_options.high, "Upper end of the bracket (default 0.2)");
   margin->add_option("--steps", margin_options.steps, "Bisection steps (default 8)");

@@ -125,7 +125,10 @@ py::dict sweepScenario(const scenario::Scenario& s, long runs, std::uint64_t see
     results = scenario::runSweep(s, options);
   }
   const std::string runs_csv = scenario::runsCsv(results);
-  const scenario::SweepIdentity id{s.name, runs, seed, 1, 1};
+  scenario::SweepIdentity id;  // what summary.json shows: name, N, seed, shard 1/1
+  id.scenario = s.name;
+  id.runs = runs;
+  id.seed = seed;
   py::dict result;
   result["runs_csv"] = runs_csv;
   result["summary_json"] =

@@ -169,6 +169,7 @@ std::unique_ptr<sim::Simulator> Scenario::makeSimulator(const RunVariation& vari
   }
   sim::SimulationSettings run_settings = settings;
   run_settings.seed = subSeed(variation.seed, SeedStream::kMeasurement);
+  run_settings.keep_log = variation.keep_log;
   auto simulator = std::make_unique<sim::Simulator>(
       robot->clone(), trajectory->clone(), set, std::move(stages),
       make_controller(std::move(model)),

@@ -99,114 +99,158 @@ void accumulateSpectralPower(const double* signal, long rows, double period, dou
 
 }  // namespace
 
-Metrics computeMetrics(const SimulationLog& log, const safety::LinearConstraintSet& constraints,
-                       double control_period, double settle_time, double high_frequency_cutoff) {
-  const int n = log.dof();
-  const int r = log.constraintCount();
-  const long rows = log.rows();
+/// What MetricsAccumulator keeps between rows: the running sums and extremes, the previous
+/// row's torque and the torque columns for the spectrum.
+struct MetricsAccumulator::State {
+  State(const SimulationLog& layout, const safety::LinearConstraintSet& set, double period,
+        double settle, double cutoff)
+      : constraints(set),
+        projector(set.normals(), set.tightenedOffsets()),
+        n(layout.dof()),
+        r(layout.constraintCount()),
+        r_linear(set.size()),
+        control_period(period),
+        settle_time(settle),
+        high_frequency_cutoff(cutoff),
+        qd(n),
+        phi_d(r_linear),
+        safe_qd(n),
+        gamma_final(Vector::Zero(n)),
+        torques(static_cast<std::size_t>(n)) {}
+
+  const safety::LinearConstraintSet constraints;  // a copy: the run's may go first
+  safety::PolyhedralProjector projector;
+  int n, r, r_linear;
+  double control_period, settle_time, high_frequency_cutoff;
   Metrics m;
+  long rows = 0, settled = 0, violating_ticks = 0, safe_settled = 0;
+  double sum_sq_error = 0.0, sum_sq_torque = 0.0, variation = 0.0, sum_sq_safe = 0.0;
+  double last_time = 0.0;
+  Vector qd, phi_d, safe_qd, gamma_final;
+  // The torque columns, joint by joint, for the spectrum at finish().
+  std::vector<std::vector<double>> torques;
+};
+
+MetricsAccumulator::MetricsAccumulator(const SimulationLog& layout,
+                                       const safety::LinearConstraintSet& constraints,
+                                       double control_period, double settle_time,
+                                       double high_frequency_cutoff, long expected_rows)
+    : state_(std::make_unique<State>(layout, constraints, control_period, settle_time,
+                                     high_frequency_cutoff)) {
+  State& s = *state_;
+  Metrics& m = s.m;
   m.settle_time = settle_time;
   m.high_frequency_cutoff = high_frequency_cutoff;
-  m.ticks = rows;
-  m.duration = rows > 0 ? log.at(rows - 1, log.time()) : 0.0;
-  m.rms_tracking_error_per_joint = Vector::Zero(n);
-  m.max_tracking_error_per_joint = Vector::Zero(n);
-  m.gamma_final = Vector::Zero(n);
-  m.max_constraint_value = r > 0 ? -std::numeric_limits<double>::infinity() : 0.0;
+  m.rms_tracking_error_per_joint = Vector::Zero(s.n);
+  m.max_tracking_error_per_joint = Vector::Zero(s.n);
+  m.max_constraint_value = s.r > 0 ? -std::numeric_limits<double>::infinity() : 0.0;
   m.max_desired_constraint_value =
-      constraints.size() > 0 ? -std::numeric_limits<double>::infinity() : 0.0;
-  m.gamma_min = rows > 0 ? std::numeric_limits<double>::infinity() : 0.0;
+      s.r_linear > 0 ? -std::numeric_limits<double>::infinity() : 0.0;
+  m.gamma_min = std::numeric_limits<double>::infinity();  // 0 if no row comes (finish())
+  for (auto& column : s.torques) column.reserve(static_cast<std::size_t>(std::max(expected_rows, 0L)));
+}
 
-  // The torque columns, joint by joint, for the spectrum below: copied in the one pass over
-  // the log's rows (a column read from the row-major log costs a pass over all of it).
-  std::vector<double> torques(static_cast<std::size_t>(n) * static_cast<std::size_t>(rows));
-  long settled = 0;
-  double sum_sq_error = 0.0, sum_sq_torque = 0.0, variation = 0.0;
-  long violating_ticks = 0;
-  for (long k = 0; k < rows; ++k) {
-    const double t = log.at(k, log.time());
-    double worst = -std::numeric_limits<double>::infinity();
-    for (int i = 0; i < r; ++i) worst = std::max(worst, log.at(k, log.phi() + i));
-    if (r > 0) {
-      m.max_constraint_value = std::max(m.max_constraint_value, worst);
-      if (worst > 0.0) ++violating_ticks;
-    }
+MetricsAccumulator::~MetricsAccumulator() = default;
+
+void MetricsAccumulator::add(const SimulationLog& log, long k) {
+  State& s = *state_;
+  Metrics& m = s.m;
+  const int n = s.n;
+  const double t = log.at(k, log.time());
+  double worst = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < s.r; ++i) worst = std::max(worst, log.at(k, log.phi() + i));
+  if (s.r > 0) {
+    m.max_constraint_value = std::max(m.max_constraint_value, worst);
+    if (worst > 0.0) ++s.violating_ticks;
+  }
+  for (int j = 0; j < n; ++j) {
+    const double tau = log.at(k, log.tau() + j);
+    std::vector<double>& column = s.torques[static_cast<std::size_t>(j)];
+    s.sum_sq_torque += tau * tau;
+    if (!column.empty()) s.variation += std::abs(tau - column.back());
+    column.push_back(tau);
+    const double gamma = log.at(k, log.gamma() + j);
+    m.gamma_max = std::max(m.gamma_max, std::abs(gamma));
+    m.gamma_min = std::min(m.gamma_min, gamma);
+    s.gamma_final[j] = gamma;
+  }
+  const bool after_settling = t >= s.settle_time - 1e-12;
+  if (after_settling) {
+    ++s.settled;
+    double sigma_sq = 0.0;
+    for (int j = 0; j < n; ++j) sigma_sq += log.at(k, log.sigma() + j) * log.at(k, log.sigma() + j);
+    m.max_sigma_norm = std::max(m.max_sigma_norm, std::sqrt(sigma_sq));
     for (int j = 0; j < n; ++j) {
-      const double tau = log.at(k, log.tau() + j);
-      torques[static_cast<std::size_t>(j) * static_cast<std::size_t>(rows) +
-              static_cast<std::size_t>(k)] = tau;
-      sum_sq_torque += tau * tau;
-      if (k > 0) variation += std::abs(tau - log.at(k - 1, log.tau() + j));
-      const double gamma = log.at(k, log.gamma() + j);
-      m.gamma_max = std::max(m.gamma_max, std::abs(gamma));
-      m.gamma_min = std::min(m.gamma_min, gamma);
-    }
-    if (t >= settle_time - 1e-12) {
-      ++settled;
-      double sigma_sq = 0.0;
-      for (int j = 0; j < n; ++j) sigma_sq += log.at(k, log.sigma() + j) * log.at(k, log.sigma() + j);
-      m.max_sigma_norm = std::max(m.max_sigma_norm, std::sqrt(sigma_sq));
-      for (int j = 0; j < n; ++j) {
-        const double e = log.at(k, log.error() + j);
-        sum_sq_error += e * e;
-        m.rms_tracking_error_per_joint[j] += e * e;
-        m.max_tracking_error_per_joint[j] =
-            std::max(m.max_tracking_error_per_joint[j], std::abs(e));
-      }
+      const double e = log.at(k, log.error() + j);
+      s.sum_sq_error += e * e;
+      m.rms_tracking_error_per_joint[j] += e * e;
+      m.max_tracking_error_per_joint[j] = std::max(m.max_tracking_error_per_joint[j], std::abs(e));
     }
   }
-  m.violation_time = static_cast<double>(violating_ticks) * control_period;
-  if (settled > 0) {
-    m.rms_tracking_error = std::sqrt(sum_sq_error / static_cast<double>(settled));
+  // The desired trajectory against the linear constraints: phi(q_d), and q_d* = Pi_S(q_d)
+  // (the log may hold more phi columns: measured nonlinear barriers, not projected here).
+  for (int j = 0; j < n; ++j) s.qd[j] = log.at(k, log.qd() + j);
+  if (s.r_linear > 0) {
+    s.constraints.hardValues(s.qd, s.phi_d);
+    m.max_desired_constraint_value = std::max(m.max_desired_constraint_value, s.phi_d.maxCoeff());
+  }
+  if (after_settling) {
+    s.projector.solve(s.qd, s.safe_qd);
+    double sq = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double e = log.at(k, log.q() + j) - s.safe_qd[j];
+      sq += e * e;
+      m.max_safe_tracking_error = std::max(m.max_safe_tracking_error, std::abs(e));
+    }
+    s.sum_sq_safe += sq;
+    ++s.safe_settled;
+  }
+  s.last_time = t;
+  ++s.rows;
+}
+
+Metrics MetricsAccumulator::finish() {
+  State& s = *state_;
+  Metrics m = s.m;
+  const long rows = s.rows;
+  m.ticks = rows;
+  m.duration = rows > 0 ? s.last_time : 0.0;
+  if (rows == 0) m.gamma_min = 0.0;
+  m.gamma_final = rows > 0 ? s.gamma_final : Vector::Zero(s.n);
+  m.violation_time = static_cast<double>(s.violating_ticks) * s.control_period;
+  if (s.settled > 0) {
+    m.rms_tracking_error = std::sqrt(s.sum_sq_error / static_cast<double>(s.settled));
     m.rms_tracking_error_per_joint =
-        (m.rms_tracking_error_per_joint / static_cast<double>(settled)).cwiseSqrt();
+        (m.rms_tracking_error_per_joint / static_cast<double>(s.settled)).cwiseSqrt();
     m.max_tracking_error = m.max_tracking_error_per_joint.maxCoeff();
   }
   if (rows > 0) {
-    m.rms_torque = std::sqrt(sum_sq_torque / static_cast<double>(rows));
-    m.torque_variation = m.duration > 0.0 ? variation / m.duration : 0.0;
-    for (int j = 0; j < n; ++j) m.gamma_final[j] = log.at(rows - 1, log.gamma() + j);
+    m.rms_torque = std::sqrt(s.sum_sq_torque / static_cast<double>(rows));
+    m.torque_variation = m.duration > 0.0 ? s.variation / m.duration : 0.0;
   }
-
-  // The desired trajectory against the linear constraints: phi(q_d), and q_d* = Pi_S(q_d)
-  // (the log may hold more phi columns: measured nonlinear barriers, not projected here).
-  {
-    const int r_linear = constraints.size();
-    Vector qd(n), phi_d(r_linear), safe_qd(n);
-    safety::PolyhedralProjector projector(constraints.normals(), constraints.tightenedOffsets());
-    long safe_settled = 0;
-    double sum_sq_safe = 0.0;
-    for (long k = 0; k < rows; ++k) {
-      for (int j = 0; j < n; ++j) qd[j] = log.at(k, log.qd() + j);
-      if (r_linear > 0) {
-        constraints.hardValues(qd, phi_d);
-        m.max_desired_constraint_value = std::max(m.max_desired_constraint_value, phi_d.maxCoeff());
-      }
-      if (log.at(k, log.time()) < settle_time - 1e-12) continue;
-      projector.solve(qd, safe_qd);
-      double sq = 0.0;
-      for (int j = 0; j < n; ++j) {
-        const double e = log.at(k, log.q() + j) - safe_qd[j];
-        sq += e * e;
-        m.max_safe_tracking_error = std::max(m.max_safe_tracking_error, std::abs(e));
-      }
-      sum_sq_safe += sq;
-      ++safe_settled;
-    }
-    if (safe_settled > 0) m.rms_safe_tracking_error = std::sqrt(sum_sq_safe / static_cast<double>(safe_settled));
+  if (s.safe_settled > 0) {
+    m.rms_safe_tracking_error = std::sqrt(s.sum_sq_safe / static_cast<double>(s.safe_settled));
   }
   if (rows > 1) {
     double total = 0.0, high = 0.0;
     Fft fft;
     std::vector<std::complex<double>> buffer;
-    for (int j = 0; j < n; ++j) {
-      accumulateSpectralPower(torques.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(rows),
-                              rows, control_period, high_frequency_cutoff, fft, buffer, total,
-                              high);
+    for (auto& column : s.torques) {
+      accumulateSpectralPower(column.data(), rows, s.control_period, s.high_frequency_cutoff,
+                              fft, buffer, total, high);
+      std::vector<double>().swap(column);  // done with it: its memory goes before the next
     }
     m.torque_high_frequency_share = total > 0.0 ? high / total : 0.0;
   }
   return m;
+}
+
+Metrics computeMetrics(const SimulationLog& log, const safety::LinearConstraintSet& constraints,
+                       double control_period, double settle_time, double high_frequency_cutoff) {
+  MetricsAccumulator accumulator(log, constraints, control_period, settle_time,
+                                 high_frequency_cutoff, log.rows());
+  for (long k = 0; k < log.rows(); ++k) accumulator.add(log, k);
+  return accumulator.finish();
 }
 
 }  // namespace safetwist::sim

@@ -12,10 +12,15 @@
 
 namespace safetwist::sim {
 
+long tickCount(const SimulationSettings& settings) noexcept {
+  return std::lround(settings.duration * settings.control_rate) + 1;
+}
+
 // ---- SimulationLog ---------------------------------------------------------------------
 
-SimulationLog::SimulationLog(int dof, int constraints, long rows)
-    : dof_(dof), constraints_(constraints) {
+SimulationLog::SimulationLog(int dof, int constraints, long rows, bool latest_only)
+    : dof_(dof), constraints_(constraints), latest_only_(latest_only) {
+  if (latest_only_) rows = std::min(rows, 1L);
   columns_.push_back("t");
   for (const char* block : {"q", "dq", "qd", "qr", "dqr", "e", "sigma", "gamma", "tau"}) {
     for (int i = 1; i <= dof; ++i) columns_.push_back(block + std::to_string(i));
@@ -25,7 +30,13 @@ SimulationLog::SimulationLog(int dof, int constraints, long rows)
 }
 
 double* SimulationLog::appendRow() noexcept {
+  if (latest_only_ && data_.rows() == 1) {
+    rows_used_ = 1;
+    ++rows_logged_;
+    return data_.row(0).data();
+  }
   if (rows_used_ >= data_.rows()) return nullptr;
+  ++rows_logged_;
   return data_.row(rows_used_++).data();
 }
 
@@ -227,13 +238,13 @@ Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
                       std::to_string(a.delay_ticks));
   }
   dt_ = 1.0 / settings_.control_rate;
-  ticks_ = std::lround(settings_.duration * settings_.control_rate) + 1;
+  ticks_ = sim::tickCount(settings_);
   const int r = constraints_.size() + static_cast<int>(settings_.measured_barriers.size());
   for (const auto& barrier : settings_.measured_barriers) {
     if (!barrier) throw ConfigError("simulator: a measured barrier is null");
     checkSize("measured barrier (joints)", barrier->dof(), n_);
   }
-  log_ = SimulationLog(n_, r, (ticks_ - 1) / settings_.log_decimation + 1);
+  log_ = SimulationLog(n_, r, (ticks_ - 1) / settings_.log_decimation + 1, !settings_.keep_log);
   q_ = settings_.q0;
   q_dot_ = settings_.q_dot0;
   qd_ = qd_dot_ = qd_ddot_ = qr_ = qr_dot_ = qr_ddot_ = tau_nominal_ = tau_ = tau_d_ =

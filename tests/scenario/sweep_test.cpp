@@ -130,7 +130,7 @@ TEST(Sweep, ShardsMergeIntoTheUnshardedSweepByteForByte) {
   all.seed = 3;
   const std::vector<SweepRun> whole = runSweep(s, all);
   ASSERT_EQ(whole.size(), 7u);
-  const SweepIdentity whole_id{s.name, 7, 3, 1, 1};
+  const SweepIdentity whole_id = sweepIdentity(s, all);
   const std::string whole_csv = runsCsv(whole);
   std::vector<SweepIdentity> ids;
   std::vector<RunsTable> tables;
@@ -140,7 +140,7 @@ TEST(Sweep, ShardsMergeIntoTheUnshardedSweepByteForByte) {
     shard.shard_count = 3;
     const std::vector<SweepRun> part = runSweep(s, shard);
     for (const SweepRun& r : part) EXPECT_EQ(r.index % 3, k - 1);
-    ids.push_back({s.name, 7, 3, k, 3});
+    ids.push_back(sweepIdentity(s, shard));
     tables.push_back(parseRunsCsv(runsCsv(part), "shard"));
   }
   SweepIdentity merged_id;
@@ -190,7 +190,7 @@ TEST(SweepSummary, StatisticsByHand) {
     runs[i].metrics.rms_tracking_error = i + 1.0;
   }
   const std::string json =
-      sweepSummaryJson({"x", 5, 0, 1, 1}, parseRunsCsv(runsCsv(runs), "runs"));
+      sweepSummaryJson({"x", 5, 0, 1, 1, "", {}}, parseRunsCsv(runsCsv(runs), "runs"));
   EXPECT_DOUBLE_EQ(jsonNumber(json, "constraint_held_share", ""), 0.8) << json;
   EXPECT_DOUBLE_EQ(jsonNumber(json, "max_constraint_value", "min"), -0.3);
   EXPECT_DOUBLE_EQ(jsonNumber(json, "max_constraint_value", "p50"), -0.1);

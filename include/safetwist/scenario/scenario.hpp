@@ -95,6 +95,9 @@ struct RunVariation {
   /// The drawn values as (column name, value), for runs.csv: "mismatch.NAME" per drawn
   /// parameter and "disturbance_scale" when drawn.
   std::vector<std::pair<std::string, double>> drawn;
+  /// false: the run's log keeps only its latest row (SimulationSettings::keep_log), for a
+  /// caller that accumulates the metrics as the run goes (runSweep()).
+  bool keep_log = true;
 };
 
 /// One `workspace` entry: the tip of a planar arm kept on one side of a line (a table, a

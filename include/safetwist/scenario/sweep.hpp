@@ -57,21 +57,55 @@ struct OutcomeColumn {
 /// stopped_at, safety_warnings, then every metric of summary.json that is a number.
 const std::vector<OutcomeColumn>& outcomeColumns();
 
-/// What identifies a sweep (written to sweep.txt, checked by merge).
+/// The bounds of a sweep, checked before any run: a larger sweep would hold more memory
+/// (its draws, rows and runs.csv grow with N) or take longer than one process should
+/// (ticks); shard it, or split it over seeds.
+inline constexpr long kMaxSweepRuns = 1000000;  ///< N, the whole sweep
+/// Runs of this shard x ticks per run.
+inline constexpr double kMaxSweepTicks = 1e10;
+
+/// The most threads a sweep takes: 4 x std::thread::hardware_concurrency() (4 x 1 when the
+/// hardware does not say).
+int maxSweepJobs();
+
+/// Throws ConfigError naming --runs, --jobs or --shard when an option is out of its range
+/// (runs 1..kMaxSweepRuns, jobs 1..maxSweepJobs(), 1 <= K <= M). runSweep() checks it too.
+void checkSweepOptions(const SweepOptions& options);
+
+/// The same, and this shard's runs x the scenario's ticks per run against kMaxSweepTicks.
+void checkSweepOptions(const SweepOptions& options, const Scenario& scenario);
+
+/// What identifies a sweep (written to sweep.txt, checked by merge): shards of one sweep
+/// agree on everything here but the shard index.
 struct SweepIdentity {
   std::string scenario;  ///< the scenario's name
   long runs = 0;         ///< N
   std::uint64_t seed = 0;
   int shard_index = 1;
   int shard_count = 1;
+  /// SHA-256 (hex) of Scenario::resolved_text: the scenario as run, after every --set.
+  std::string scenario_sha256;
+  /// Every file the scenario read (Scenario::input_files, in order): (its path, SHA-256
+  /// (hex) of its contents). merge compares the digests, not the paths (the shards of a
+  /// sweep may run on machines with other directories).
+  std::vector<std::pair<std::string, std::string>> inputs;
 };
+
+/// The identity of `options`' shard of a sweep of `scenario`; reads every input file.
+/// Throws ConfigError if one cannot be read.
+SweepIdentity sweepIdentity(const Scenario& scenario, const SweepOptions& options);
 
 /// The p-quantile (p in [0, 1]) of values (not empty), interpolating linearly between the
 /// order statistics (numpy's default): position p (N - 1) in the sorted values.
 double percentile(std::vector<double> values, double p);
 
-/// Runs this shard's runs of the sweep; the result is sorted by index. Throws ConfigError
-/// for bad options (naming --runs, --jobs, --shard) or a drawn model that is invalid.
+/// Runs this shard's runs of the sweep; the result is sorted by index. A run that stops
+/// early (Simulator::stopReason()) is a result like any other: its status and the metrics
+/// up to the stop. Throws ConfigError for bad options (checkSweepOptions(), naming --runs,
+/// --jobs, --shard) or a drawn model that is invalid, before any run. Each run keeps only
+/// its metrics (its log holds only the latest row, SimulationSettings::keep_log), so memory
+/// does not grow with the runs' duration beyond the torque columns the spectrum needs. When
+/// fewer threads can be started than asked (std::system_error), runs on those that could.
 std::vector<SweepRun> runSweep(const Scenario& scenario, const SweepOptions& options);
 
 /// runs.csv: a header `run,seed,<drawn>...,status,stopped_at,safety_warnings,<metrics>...`
@@ -84,7 +118,11 @@ struct RunsTable {
   std::vector<std::vector<std::string>> rows;
   std::string text() const;  ///< back to runs.csv, byte for byte
 };
-/// Throws ConfigError ("<where>: line L: ...") on a malformed table.
+/// Checks the table as runsCsv() writes it: LF line ends, a final line end, the header
+/// (run, seed, the drawn columns, status, outcomeColumns() in order), per row a run index
+/// and a seed (whole numbers), a known status and numbers elsewhere. Throws ConfigError
+/// "<where>:LINE:COLUMN: <column>: expected ..., got '...'" (1-based; the column counts
+/// characters) on the first problem.
 RunsTable parseRunsCsv(const std::string& text, const std::string& where);
 
 /// summary.json of a sweep, from its runs.csv: the identity, and per numeric column (all
@@ -93,14 +131,21 @@ RunsTable parseRunsCsv(const std::string& text, const std::string& where);
 /// and the count of each status.
 std::string sweepSummaryJson(const SweepIdentity& identity, const RunsTable& table);
 
-/// sweep.txt: the identity as KEY=VALUE lines; and back (throws ConfigError).
+/// sweep.txt: the identity as KEY=VALUE lines (scenario, runs, seed, shard K/M,
+/// scenario_sha256, then one `input=SHA256 PATH` per input file); and back: throws
+/// ConfigError "<where>:LINE:COLUMN: ..." on a malformed line or value, "<where>: ..." for a
+/// missing key.
 std::string identityText(const SweepIdentity& identity);
 SweepIdentity parseIdentity(const std::string& text, const std::string& where);
 
-/// Joins shard tables of one sweep (same scenario, N, seed, shard count, header) into the
-/// table the unsharded sweep writes. Throws ConfigError naming what differs, or a run index
-/// that is missing or duplicated.
+/// Joins shard tables of one sweep (same scenario name, N, seed, shard count, scenario
+/// digest, input file digests and header) into the table the unsharded sweep writes.
+/// Throws ConfigError naming what differs (and the shard, by `names[k]` if given, else
+/// "shard k+1"), a run that does not belong to its shard (index out of range, another
+/// shard's index, a seed that is not runSeed(S, index)), or a run index that is missing or
+/// duplicated.
 RunsTable mergeShards(const std::vector<SweepIdentity>& ids,
-                      const std::vector<RunsTable>& tables, SweepIdentity& merged);
+                      const std::vector<RunsTable>& tables, SweepIdentity& merged,
+                      const std::vector<std::string>& names = {});
 
 }  // namespace safetwist::scenario

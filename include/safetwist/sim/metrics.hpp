@@ -3,6 +3,8 @@
 /// Per-run metrics of method.md section 7, computed from a finished SimulationLog.
 /// Not real-time (reads the whole log once).
 
+#include <memory>
+
 #include "safetwist/common/types.hpp"
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/sim/simulator.hpp"
@@ -54,5 +56,32 @@ struct Metrics {
 Metrics computeMetrics(const SimulationLog& log, const safety::LinearConstraintSet& constraints,
                        double control_period, double settle_time = 1.0,
                        double high_frequency_cutoff = 50.0);
+
+/// The same metrics one log row at a time, as a run logs them (a run whose log keeps only
+/// its latest row, SimulationSettings::keep_log): add() every row in order, then finish().
+/// computeMetrics() is this over the rows of a whole log, so both give the same numbers,
+/// bit for bit. Memory: the torque columns (for the spectrum), n doubles per row, and the
+/// spectrum's buffers at finish(). Not real-time (add() may allocate past expected_rows).
+class MetricsAccumulator {
+ public:
+  /// `layout` gives the columns (its dof and constraint count); `constraints` (copied) are
+  /// the ones the phi columns were measured against; `expected_rows` (if known) reserves
+  /// the torque columns.
+  MetricsAccumulator(const SimulationLog& layout, const safety::LinearConstraintSet& constraints,
+                     double control_period, double settle_time = 1.0,
+                     double high_frequency_cutoff = 50.0, long expected_rows = 0);
+  ~MetricsAccumulator();
+  MetricsAccumulator(const MetricsAccumulator&) = delete;
+  MetricsAccumulator& operator=(const MetricsAccumulator&) = delete;
+
+  /// Row `row` of `log` (laid out as `layout`), the next in time.
+  void add(const SimulationLog& log, long row);
+  /// The metrics of the rows added; call once.
+  Metrics finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace safetwist::sim

@@ -107,7 +107,16 @@ struct SimulationSettings {
   /// million rows). Metrics (metrics.hpp) assume one row per tick, so keep the default 1
   /// for runs whose log is measured. Validated by the Simulator ("log_decimation").
   long log_decimation = 1;
+  /// false: the log keeps only the latest row logged (SimulationLog::latestOnly()), for a
+  /// caller that reads every row as it is logged (a sweep's runs accumulate their metrics
+  /// tick by tick, MetricsAccumulator), so that memory does not grow with the duration.
+  bool keep_log = true;
 };
+
+/// The number of control ticks of a run with these settings: round(duration x
+/// control_rate) + 1 (t = 0 included). Assumes both are finite and > 0 (the Simulator
+/// checks them).
+long tickCount(const SimulationSettings& settings) noexcept;
 
 /// The part of the loop that stopped a run (Simulator::stopReason()).
 enum class LoopPart {
@@ -156,9 +165,14 @@ std::string describe(const StopReason& reason);
 /// starts at t (after saturation and the delay line), not the one computed at t.
 class SimulationLog {
  public:
-  SimulationLog(int dof, int constraints, long rows);
+  /// Room for `rows` rows; latest_only: room for one, which every appendRow() reuses (the
+  /// log then holds only the latest row logged; rowsLogged() counts them all).
+  SimulationLog(int dof, int constraints, long rows, bool latest_only = false);
   const std::vector<std::string>& columns() const noexcept { return columns_; }
   long rows() const noexcept { return rows_used_; }
+  /// Rows logged so far: rows(), or for a latest_only log every row it was given.
+  long rowsLogged() const noexcept { return rows_logged_; }
+  bool latestOnly() const noexcept { return latest_only_; }
   long capacity() const noexcept { return data_.rows(); }
   int dof() const noexcept { return dof_; }
   int constraintCount() const noexcept { return constraints_; }
@@ -192,6 +206,8 @@ class SimulationLog {
   std::vector<std::string> columns_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> data_;
   long rows_used_ = 0;
+  long rows_logged_ = 0;
+  bool latest_only_ = false;
 };
 
 /// The safety stages of a run; either may be null.
