@@ -47,3 +47,14 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/package/CMakeLists.txt)
   add_subdirectory(package)
 endif()
+# End-to-end tests of sweep, merge and compare --runs under malformed shards, shards of
+# another sweep, limits, runs that stop, and the run seeds.
+if(TARGET safetwist_cli)
+  foreach(case merge_malformed_shards_exit_2 merge_refuses_shards_of_another_sweep
+          sweep_limits_exit_2 sweep_stopped_runs_are_results sweep_seeds_depend_on_seed_and_index)
+    add_test(NAME cli.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/merge_test.sh ${case}
+                     $<TARGET_FILE:safetwist_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.${case} PROPERTIES LABELS cli TIMEOUT 300)
+  endforeach()
+endif()

@@ -12,6 +12,7 @@
 #include <iterator>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 #include <string>
 #include <thread>
@@ -363,13 +364,20 @@ TEST(SweepBounds, RunsAndRunsTimesTicksAreBoundedBeforeAnyRun) {
   // just above the bound. Refused at once (the runs would take hours).
   const Scenario long_runs = shortUncertain({"duration=19999"});
   o.runs = 501;
-  const std::string message = errorOf([&] { runSweep(long_runs, o); });
+  const std::string message = errorOf([&] { checkSweepOptions(o, long_runs); });
   EXPECT_TRUE(contains(message, "--runs: 501 runs x 19999001 ticks")) << message;
   EXPECT_TRUE(contains(message, "more than the 1e+10 a sweep may take")) << message;
   // Shard 2 of 2 holds 250 of the 501 runs: 5.0e9 ticks, within the bound.
   o.shard_index = 2;
   o.shard_count = 2;
   EXPECT_NO_THROW(checkSweepOptions(o, long_runs));
+  // runSweep refuses before any run: 1e6 runs of 10001 ticks (a run that finished would
+  // throw from the progress callback, and not a ConfigError).
+  SweepOptions many;
+  many.runs = 1000000;
+  many.progress = [](long, long) { throw std::runtime_error("a run was started"); };
+  EXPECT_TRUE(contains(errorOf([&] { runSweep(shortUncertain({"duration=10"}), many); }),
+                       "--runs: 1000000 runs x 10001 ticks"));
 }
 
 #ifndef SAFETWIST_SANITIZED

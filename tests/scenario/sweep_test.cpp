@@ -35,8 +35,11 @@ Scenario shortUncertain(const std::vector<std::string>& extra = {}) {
 TEST(SweepSeeds, RunSeedsAreDistinctAndDependOnlyOnSeedAndIndex) {
   std::set<std::uint64_t> seen;
   for (std::uint64_t i = 0; i < 10000; ++i) seen.insert(runSeed(7, i));
-  EXPECT_EQ(seen.size(), 10000u);
-  EXPECT_EQ(runSeed(7, 3), runSeed(7, 3));
+  EXPECT_EQ(seen.size(), 10000u);  // no two runs of a sweep share a seed
+  // The seed of a run is a function of (S, i) alone, the same in every build and on every
+  // platform: splitMix64(splitMix64(7) ^ splitMix64(4)), worked out from seeds.hpp's
+  // definition with Python's integers.
+  EXPECT_EQ(runSeed(7, 3), 8498319673030426786ULL);
   EXPECT_NE(runSeed(7, 3), runSeed(8, 3));
   EXPECT_NE(subSeed(5, SeedStream::kModel), subSeed(5, SeedStream::kMeasurement));
   // The portable draws: uniform in [lo, hi), normal with mean 0 and variance 1.
