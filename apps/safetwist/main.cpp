@@ -72,7 +72,7 @@ const CLI::Validator kSeedValidator(
 CLI::Validator countValidator(long max, const std::string& why) {
   return CLI::Validator(
       [max, why](std::string& text) -> std::string {
-        const std::string expected =
+        std::string expected =
             "expected a whole number from 1 to " + std::to_string(max) + why + ", got '" + text + "'";
         if (text.empty() || text.size() > 18 ||
             text.find_first_not_of("0123456789") != std::string::npos) {

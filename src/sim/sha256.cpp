@@ -47,11 +47,11 @@ Sha256::Sha256() noexcept
 
 // Section 6.2.2.
 void Sha256::compress(const std::uint8_t* block) noexcept {
-  std::array<std::uint32_t, 64> w;
-  for (int t = 0; t < 16; ++t) {
-    w[t] = static_cast<std::uint32_t>(block[4 * t]) << 24 |
-           static_cast<std::uint32_t>(block[4 * t + 1]) << 16 |
-           static_cast<std::uint32_t>(block[4 * t + 2]) << 8 | block[4 * t + 3];
+  std::array<std::uint32_t, 64> w{};
+  for (std::size_t t = 0; t < 16; ++t) {
+    const std::uint8_t* word = block + 4 * t;
+    w[t] = static_cast<std::uint32_t>(word[0]) << 24 | static_cast<std::uint32_t>(word[1]) << 16 |
+           static_cast<std::uint32_t>(word[2]) << 8 | word[3];
   }
   for (int t = 16; t < 64; ++t) {
     const std::uint32_t s0 = rotr(w[t - 15], 7) ^ rotr(w[t - 15], 18) ^ (w[t - 15] >> 3);
@@ -118,7 +118,7 @@ std::array<std::uint8_t, 32> Sha256::digest() noexcept {
   std::uint8_t length[8];
   for (int i = 0; i < 8; ++i) length[i] = static_cast<std::uint8_t>(bits >> (56 - 8 * i));
   update(length, 8);
-  std::array<std::uint8_t, 32> out;
+  std::array<std::uint8_t, 32> out{};
   for (int i = 0; i < 8; ++i) {
     for (int j = 0; j < 4; ++j) out[4 * i + j] = static_cast<std::uint8_t>(state_[i] >> (24 - 8 * j));
   }

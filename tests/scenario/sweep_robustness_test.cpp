@@ -87,7 +87,7 @@ TEST(Sha256, Fips180TestVectors) {
   hash.update(a.data() + at, a.size() - at);
   const auto digest = hash.digest();
   char hex[65];
-  for (int i = 0; i < 32; ++i) std::snprintf(hex + 2 * i, 3, "%02x", digest[i]);
+  for (std::size_t i = 0; i < 32; ++i) std::snprintf(hex + 2 * i, 3, "%02x", digest[i]);
   EXPECT_EQ(std::string(hex),
             "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }

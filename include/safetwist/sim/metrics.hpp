@@ -74,8 +74,8 @@ class MetricsAccumulator {
   MetricsAccumulator(const MetricsAccumulator&) = delete;
   MetricsAccumulator& operator=(const MetricsAccumulator&) = delete;
 
-  /// Row `row` of `log` (laid out as `layout`), the next in time.
-  void add(const SimulationLog& log, long row);
+  /// Row k of `log` (laid out as `layout`), the next in time.
+  void add(const SimulationLog& log, long k);
   /// The metrics of the rows added; call once.
   Metrics finish();
 
