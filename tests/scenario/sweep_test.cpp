@@ -35,8 +35,11 @@ Scenario shortUncertain(const std::vector<std::string>& extra = {}) {
 TEST(SweepSeeds, RunSeedsAreDistinctAndDependOnlyOnSeedAndIndex) {
   std::set<std::uint64_t> seen;
   for (std::uint64_t i = 0; i < 10000; ++i) seen.insert(runSeed(7, i));
-  EXPECT_EQ(seen.size(), 10000u);
-  EXPECT_EQ(runSeed(7, 3), runSeed(7, 3));
+  EXPECT_EQ(seen.size(), 10000u);  // no two runs of a sweep share a seed
+  // The seed of a run is a function of (S, i) alone, the same in every build and on every
+  // platform: splitMix64(splitMix64(7) ^ splitMix64(4)), worked out from seeds.hpp's
+  // definition with Python's integers.
+  EXPECT_EQ(runSeed(7, 3), 8498319673030426786ULL);
   EXPECT_NE(runSeed(7, 3), runSeed(8, 3));
   EXPECT_NE(subSeed(5, SeedStream::kModel), subSeed(5, SeedStream::kMeasurement));
   // The portable draws: uniform in [lo, hi), normal with mean 0 and variance 1.
@@ -130,7 +133,7 @@ TEST(Sweep, ShardsMergeIntoTheUnshardedSweepByteForByte) {
   all.seed = 3;
   const std::vector<SweepRun> whole = runSweep(s, all);
   ASSERT_EQ(whole.size(), 7u);
-  const SweepIdentity whole_id{s.name, 7, 3, 1, 1};
+  const SweepIdentity whole_id = sweepIdentity(s, all);
   const std::string whole_csv = runsCsv(whole);
   std::vector<SweepIdentity> ids;
   std::vector<RunsTable> tables;
@@ -140,7 +143,7 @@ TEST(Sweep, ShardsMergeIntoTheUnshardedSweepByteForByte) {
     shard.shard_count = 3;
     const std::vector<SweepRun> part = runSweep(s, shard);
     for (const SweepRun& r : part) EXPECT_EQ(r.index % 3, k - 1);
-    ids.push_back({s.name, 7, 3, k, 3});
+    ids.push_back(sweepIdentity(s, shard));
     tables.push_back(parseRunsCsv(runsCsv(part), "shard"));
   }
   SweepIdentity merged_id;
@@ -190,7 +193,7 @@ TEST(SweepSummary, StatisticsByHand) {
     runs[i].metrics.rms_tracking_error = i + 1.0;
   }
   const std::string json =
-      sweepSummaryJson({"x", 5, 0, 1, 1}, parseRunsCsv(runsCsv(runs), "runs"));
+      sweepSummaryJson({"x", 5, 0, 1, 1, "", {}}, parseRunsCsv(runsCsv(runs), "runs"));
   EXPECT_DOUBLE_EQ(jsonNumber(json, "constraint_held_share", ""), 0.8) << json;
   EXPECT_DOUBLE_EQ(jsonNumber(json, "max_constraint_value", "min"), -0.3);
   EXPECT_DOUBLE_EQ(jsonNumber(json, "max_constraint_value", "p50"), -0.1);
