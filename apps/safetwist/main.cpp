@@ -558,6 +558,13 @@ int commandCheck(const std::string& scenario_path, const std::vector<std::string
   try {
     const auto scenario = safetwist::scenario::loadScenario(scenario_path, overrides);
     auto simulator = scenario.makeSimulator();
+    // The compare block as `compare` would use it: each listed method and named block.
+    safetwist::scenario::validateComparison(
+        scenario,
+        [&](const std::vector<std::string>& all) {
+          return safetwist::scenario::loadScenario(scenario_path, all);
+        },
+        overrides);
     std::cout << scenario_path << ": ok (" << scenario.name << ", " << scenario.robot->dof()
               << " joints, " << simulator->tickCount() << " ticks)\n";
     return 0;

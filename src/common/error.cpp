@@ -1,5 +1,6 @@
 #include "safetwist/common/error.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 
@@ -13,9 +14,16 @@ void checkSize(const std::string& what, long got, long expected) {
 }
 
 std::string formatNumber(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
+  // Shortest round-trip form: 1.0000000001 must not read "1" in "expected a whole number,
+  // got 1". NaN and infinities as the stream writes them.
+  if (!std::isfinite(value)) {
+    std::ostringstream out;
+    out << value;
+    return out.str();
+  }
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
 }
 
 void requirePositiveFactor(const std::string& what, double k) {

@@ -14,23 +14,16 @@ namespace safetwist::safety {
 
 namespace {
 
-std::string formatNumber(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
-
 std::string constraintPrefix(int i) {
-  return "LinearConstraintSet: constraint " + std::to_string(i) + " (0-based)";
+  return "LinearConstraintSet: constraint " + std::to_string(i + 1);  // 1-based, as in files
 }
 
-// "1 and 3", "0, 2 and 5".
+// "1 and 3", "1, 2 and 5": the 1-based numbers of the constraints at 0-based `indices`.
 std::string formatIndexList(std::span<const int> indices) {
   std::string text;
   for (std::size_t k = 0; k < indices.size(); ++k) {
     if (k > 0) text += (k + 1 == indices.size()) ? " and " : ", ";
-    text += std::to_string(indices[k]);
+    text += std::to_string(indices[k] + 1);
   }
   return text;
 }
@@ -43,7 +36,7 @@ void validateConstraint(int i, int dof, const LinearConstraint& constraint) {
   }
   for (int j = 0; j < dof; ++j) {
     if (!std::isfinite(constraint.w(j))) {
-      throw ConfigError(prefix + ": w[" + std::to_string(j) +
+      throw ConfigError(prefix + ": w[" + std::to_string(j + 1) +
                         "] = " + formatNumber(constraint.w(j)) + "; expected finite values");
     }
   }
@@ -87,7 +80,7 @@ std::string describeConflict(const std::vector<LinearConstraint>& constraints,
   std::string message =
       "LinearConstraintSet: the tightened constraints s_i(q) = w_i^T q + b_i + tolerance_i "
       "<= 0 have no common point (the safe set S is empty): constraints " +
-      list + " (0-based) conflict. With weights y = (" + weight_text +
+      list + " conflict. With weights y = (" + weight_text +
       "), sum_i y_i w_i = 0, so sum_i y_i s_i(q) = " + formatNumber(tightened_sum) +
       " > 0 for every q. Hint: ";
   if (hard_sum > 0.0) {

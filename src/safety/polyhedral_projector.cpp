@@ -34,13 +34,13 @@ PolyhedralProjector::PolyhedralProjector(Matrix normals, Vector offsets)
   for (int i = 0; i < r; ++i) {
     const double norm = normals_transposed_.col(i).norm();
     if (!normals_transposed_.col(i).allFinite() || !std::isfinite(offsets_(i))) {
-      throw ConfigError("PolyhedralProjector: constraint " + std::to_string(i) +
+      throw ConfigError("PolyhedralProjector: constraint " + std::to_string(i + 1) +
                         ": expected finite w and c, found a NaN or Inf");
     }
     if (!(norm > 0.0) || !std::isfinite(norm)) {
-      throw ConfigError("PolyhedralProjector: constraint " + std::to_string(i) +
+      throw ConfigError("PolyhedralProjector: constraint " + std::to_string(i + 1) +
                         ": expected a normal w with nonzero, finite norm, got norm " +
-                        std::to_string(norm));
+                        formatNumber(norm));
     }
     normal_norms_(i) = norm;
   }

@@ -25,7 +25,7 @@ void checkLimits(const std::string& what, const Vector& limits, int dof) {
   checkSize("ReferenceConstraintSet: " + what, limits.size(), dof);
   for (Eigen::Index i = 0; i < limits.size(); ++i) {
     if (!(limits(i) > 0.0)) {
-      throw ConfigError("ReferenceConstraintSet: " + what + " of joint " + std::to_string(i) +
+      throw ConfigError("ReferenceConstraintSet: " + what + " of joint " + std::to_string(i + 1) +
                         ": expected a value > 0 (inf for none), got " + formatNumber(limits(i)));
     }
   }

@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <set>
 
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/sim/csv_number.hpp"
+#include "yaml_reader.hpp"
 
 namespace safetwist::scenario {
 namespace {
@@ -125,34 +127,37 @@ const std::vector<std::string> kSafetyPresets = [] {
   return out;
 }();
 
-std::vector<std::string> controllerOverrides(const PresetContext& p, const std::string& name,
-                                             const std::string& method) {
+/// Where `name` is found among the controller (or safety) names: a block of the compare
+/// section, a preset, "scenario"; "" when known, else the message.
+std::string unknownPart(const std::string& kind, const std::string& name,
+                        const std::vector<std::string>& presets,
+                        const std::map<std::string, std::string>& custom) {
+  if (name == kScenarioPart || custom.contains(name)) return "";
+  if (std::find(presets.begin(), presets.end(), name) != presets.end()) return "";
+  std::string known;
+  for (const auto& n : presets) known += (known.empty() ? "" : ", ") + n;
+  for (const auto& [n, _] : custom) known += ", " + n;
+  return "unknown " + kind + " '" + name + "' (known: " + known + ", scenario)";
+}
+
+std::vector<std::string> controllerOverrides(const PresetContext& p, const std::string& name) {
   if (name == kScenarioPart) return {};
   const auto& custom = p.base.comparison.controllers;
   if (auto it = custom.find(name); it != custom.end()) return {"controller=" + it->second};
   for (const auto& [preset, build] : controllerPresetTable()) {
     if (preset == name) return build(p);
   }
-  std::string known;
-  for (const auto& n : controllerPresets()) known += (known.empty() ? "" : ", ") + n;
-  for (const auto& [n, _] : custom) known += ", " + n;
-  throw ScenarioError(p.base.source_path + ": compare: method '" + method +
-                      "': unknown controller '" + name + "' (known: " + known + ", scenario)");
+  return {};  // not reached: methodProblem() checked the name
 }
 
-std::vector<std::string> safetyOverrides(const PresetContext& p, const std::string& name,
-                                         const std::string& method) {
+std::vector<std::string> safetyOverrides(const PresetContext& p, const std::string& name) {
   if (name == kScenarioPart) return {};
   const auto& custom = p.base.comparison.safety;
   if (auto it = custom.find(name); it != custom.end()) return {"safety=" + it->second};
   for (const auto& [preset, block] : kSafetyPresetBlocks) {
     if (preset == name) return {"safety=" + block};
   }
-  std::string known;
-  for (const auto& n : kSafetyPresets) known += (known.empty() ? "" : ", ") + n;
-  for (const auto& [n, _] : custom) known += ", " + n;
-  throw ScenarioError(p.base.source_path + ": compare: method '" + method +
-                      "': unknown safety stage '" + name + "' (known: " + known + ", scenario)");
+  return {};  // not reached: methodProblem() checked the name
 }
 
 }  // namespace
@@ -167,6 +172,32 @@ const std::vector<std::string>& controllerPresets() {
 }
 
 const std::vector<std::string>& safetyPresets() { return kSafetyPresets; }
+
+std::string methodProblem(const ComparisonSettings& settings, const std::string& name) {
+  // The name is a directory of compare's output (methods/NAME/) and a cell of its tables.
+  if (const std::string problem = detail::nameProblem(name); !problem.empty()) return problem;
+  if (name.find(',') != std::string::npos) return "',' separates methods in --methods";
+  const auto plus = name.find('+');
+  const std::string controller = name.substr(0, plus);
+  const std::string safety = plus == std::string::npos ? kScenarioPart : name.substr(plus + 1);
+  if (std::string problem =
+          unknownPart("controller", controller, controllerPresets(), settings.controllers);
+      !problem.empty()) {
+    return problem;
+  }
+  return unknownPart("safety stage", safety, kSafetyPresets, settings.safety);
+}
+
+void validateComparison(const Scenario& base, const ScenarioLoader& load,
+                        const std::vector<std::string>& overrides) {
+  std::vector<std::string> names = base.comparison.methods;
+  const auto add = [&](const std::string& name) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  };
+  for (const auto& [name, _] : base.comparison.controllers) add(name + "+" + kScenarioPart);
+  for (const auto& [name, _] : base.comparison.safety) add(kScenarioPart + "+" + name);
+  if (!names.empty()) prepareComparison(base, load, overrides, names);
+}
 
 std::vector<std::string> defaultMethods(const Scenario& base) {
   if (!base.comparison.methods.empty()) return base.comparison.methods;
@@ -196,13 +227,17 @@ std::vector<ComparisonMethod> resolveMethods(const Scenario& base,
     if (!seen.insert(name).second) {
       throw ScenarioError(base.source_path + ": compare: method '" + name + "' is listed twice");
     }
+    if (const std::string problem = methodProblem(base.comparison, name); !problem.empty()) {
+      throw ScenarioError(base.source_path + ": compare: method '" + detail::printable(name) +
+                          "': " + problem);
+    }
     ComparisonMethod m;
     m.name = name;
     const auto plus = name.find('+');
     m.controller = name.substr(0, plus);
     m.safety = plus == std::string::npos ? kScenarioPart : name.substr(plus + 1);
-    m.overrides = controllerOverrides(p, m.controller, name);
-    for (auto& o : safetyOverrides(p, m.safety, name)) m.overrides.push_back(std::move(o));
+    m.overrides = controllerOverrides(p, m.controller);
+    for (auto& o : safetyOverrides(p, m.safety)) m.overrides.push_back(std::move(o));
     out.push_back(std::move(m));
   }
   return out;

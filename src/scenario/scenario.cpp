@@ -6,7 +6,10 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include "safetwist/control/computed_torque_pd.hpp"
@@ -22,6 +25,8 @@
 #include "safetwist/trajectory/paper_trajectory.hpp"
 #include "safetwist/trajectory/tabulated_trajectory.hpp"
 #include "safetwist/trajectory/csv_trajectory.hpp"
+#include "safetwist/common/input_file.hpp"
+#include "safetwist/scenario/comparison.hpp"
 #include "robustness_sections.hpp"
 #include "yaml_reader.hpp"
 
@@ -32,6 +37,11 @@ namespace {
 /// the log holds every tick, ~10 GB at 60 columns) and 10^4 plant steps per tick.
 constexpr double kMaxTicks = 2e7;
 constexpr long kMaxSubsteps = 10000;
+/// A scenario file is a page of settings (the shipped ones are below 4 KiB): 1 MiB bounds
+/// what the YAML parser reads (it keeps ~100 bytes per value) before anything is checked.
+constexpr std::uintmax_t kMaxScenarioBytes = std::uintmax_t{1} << 20;
+/// The most joints a planar_arm may have (its length is that of `masses`).
+constexpr std::size_t kMaxJoints = 64;
 
 using detail::Context;
 using detail::MapReader;
@@ -73,6 +83,12 @@ BuiltModel buildRobot(MapReader& in, const std::string& type, int expected_dof) 
     std::filesystem::path file(in.text("file"));
     in.finish();
     if (file.is_relative()) file = std::filesystem::path(in.context().directory) / file;
+    // A FIFO or a device would block or never end in the model parser: refuse it unopened.
+    if (pathKind(file.string()) == PathKind::kOther) {
+      in.context().fail(in.node()["file"], in.key("file"),
+                        file.string() + " is " + describeNonRegular(file.string()) +
+                            ", expected a regular file (MJCF or URDF)");
+    }
     in.context().files_read->push_back(file.string());
     auto model = std::make_unique<mujoco::MujocoModel>(file.string());
     if (expected_dof > 0 && model->dof() != expected_dof) {
@@ -96,7 +112,7 @@ BuiltModel buildRobot(MapReader& in, const std::string& type, int expected_dof) 
             "planar3r_lumped"};
   }
   // planar_arm: the number of links is the length of `masses`.
-  const Vector masses = in.anyVector("masses");
+  const Vector masses = in.anyVector("masses", kMaxJoints);
   const int n = static_cast<int>(masses.size());
   if (expected_dof > 0 && n != expected_dof) {
     in.context().fail(in.node()["masses"], in.key("masses"),
@@ -467,17 +483,6 @@ std::string flowText(const YAML::Node& node) {
 void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
   if (!node.IsDefined() || node.IsNull()) return;
   MapReader in(ctx, node, "compare");
-  if (in.has("methods")) {
-    const YAML::Node methods = in.optional("methods");
-    if (!methods.IsSequence()) {
-      ctx.fail(methods, "compare.methods", "expected a list of CONTROLLER+SAFETY names, got " +
-               describe(methods));
-    }
-    for (const auto& m : methods) {
-      if (!m.IsScalar()) ctx.fail(m, "compare.methods", "expected a name, got " + describe(m));
-      s.comparison.methods.push_back(m.Scalar());
-    }
-  }
   auto blocks = [&](const std::string& key, const char* required_key,
                     std::map<std::string, std::string>& into) {
     if (!in.has(key)) return;
@@ -485,9 +490,12 @@ void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
     if (!map.IsMap()) ctx.fail(map, "compare." + key, "expected a map NAME: {block}, got " + describe(map));
     for (const auto& entry : map) {
       const std::string name = entry.first.Scalar();
-      if (name.empty() || name.find_first_of("+,/ ") != std::string::npos || name == "scenario") {
-        ctx.fail(entry.first, "compare." + key + "." + name,
-                 "a name must be one word without '+', ',', '/' and not 'scenario'");
+      const std::string problem = detail::nameProblem(name);
+      if (!problem.empty() || name.find_first_of("+, ") != std::string::npos ||
+          name == "scenario") {
+        ctx.fail(entry.first, "compare." + key + "." + detail::printable(name),
+                 "a name must be one word without '+', ',', '/' and not 'scenario'" +
+                     (problem.empty() ? std::string() : " (" + problem + ")"));
       }
       if (!entry.second.IsMap() || !entry.second[required_key]) {
         ctx.fail(entry.second, "compare." + key + "." + name,
@@ -497,28 +505,66 @@ void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
       into[name] = flowText(entry.second);
     }
   };
+  // The named blocks first: the methods may refer to them.
   blocks("controllers", "type", s.comparison.controllers);
   blocks("safety", "method", s.comparison.safety);
+  if (in.has("methods")) {
+    const YAML::Node methods = in.optional("methods");
+    if (!methods.IsSequence()) {
+      ctx.fail(methods, "compare.methods", "expected a list of CONTROLLER+SAFETY names, got " +
+               describe(methods));
+    }
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+      const YAML::Node m = methods[i];
+      const std::string key = "compare.methods[" + std::to_string(i + 1) + "]";
+      if (!m.IsScalar()) ctx.fail(m, key, "expected a name, got " + describe(m));
+      const std::string& name = m.Scalar();
+      const auto& listed = s.comparison.methods;
+      if (const auto first = std::find(listed.begin(), listed.end(), name); first != listed.end()) {
+        ctx.fail(m, key, "method '" + name + "' is listed twice (first as compare.methods[" +
+                             std::to_string(first - listed.begin() + 1) + "])");
+      }
+      if (const std::string problem = methodProblem(s.comparison, name); !problem.empty()) {
+        ctx.fail(m, key, "method '" + detail::printable(name) + "': " + problem,
+                 "CONTROLLER+SAFETY; docs/scenario.md lists the presets");
+      }
+      s.comparison.methods.push_back(name);
+    }
+  }
   in.finish();
 }
 
 
 // ---- --set overrides -------------------------------------------------------------------
 
-void applyOverride(YAML::Node& root, const std::string& assignment, const std::string& file) {
+/// Parses one --set value: one YAML document, nested within kMaxNesting.
+YAML::Node parseOverrideValue(const std::string& assignment, std::size_t eq,
+                              const std::string& file) {
+  const std::string text = assignment.substr(eq + 1);
+  const std::string where = file + ": --set " + assignment;
+  detail::checkNesting(text, where, false);
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(file + ": --set '" + assignment + "': the value is not valid YAML: " +
+                        e.msg);
+  }
+  if (documents.size() > 1) {
+    throw ScenarioError(where + ": the value holds more than one YAML document ('---')");
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
+detail::Override applyOverride(YAML::Node& root, const std::string& assignment,
+                               const std::string& file) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw ScenarioError(file + ": --set '" + assignment +
                         "': expected KEY=VALUE (hint: --set safety.method=none)");
   }
   const std::string dotted = assignment.substr(0, eq);
-  YAML::Node value;
-  try {
-    value = YAML::Load(assignment.substr(eq + 1));
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(file + ": --set '" + assignment + "': the value is not valid YAML: " +
-                        e.msg);
-  }
+  YAML::Node value = parseOverrideValue(assignment, eq, file);
   std::vector<std::string> parts;
   std::stringstream in(dotted);
   for (std::string part; std::getline(in, part, '.');) {
@@ -526,6 +572,9 @@ void applyOverride(YAML::Node& root, const std::string& assignment, const std::s
       throw ScenarioError(file + ": --set '" + assignment + "': empty key in '" + dotted + "'");
     }
     parts.push_back(part);
+  }
+  if (dotted.back() == '.') {
+    throw ScenarioError(file + ": --set '" + assignment + "': empty key in '" + dotted + "'");
   }
   // yaml-cpp nodes are handles: walk down with reset() so assignment edits the document.
   YAML::Node cursor;
@@ -545,6 +594,7 @@ void applyOverride(YAML::Node& root, const std::string& assignment, const std::s
                         describe(cursor));
   }
   cursor[parts.back()] = value;
+  return {assignment, dotted, value};
 }
 
 Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::string& stem) {
@@ -555,8 +605,11 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   Scenario s;
   s.source_path = ctx.file;
   s.name = top.text("name", stem);
-  if (s.name.empty() || s.name.find_first_of("/\\\n") != std::string::npos) {
-    ctx.fail(root["name"], "name", "expected a non-empty name without '/', got '" + s.name + "'");
+  // The name reaches summary.json, comparison.md and file names.
+  if (const std::string problem = detail::nameProblem(s.name); !problem.empty()) {
+    ctx.fail(root["name"], "name",
+             "expected a name of printable UTF-8 text without '/', got '" +
+                 detail::printable(s.name) + "': " + problem);
   }
 
   // Robot first: its number of joints sizes every other key.
@@ -679,6 +732,27 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   return s;
 }
 
+/// The blocks of the document's compare section, by the text a compared method's --set
+/// gives them ("controller=<flow text>"), with their dotted key.
+std::vector<std::tuple<std::string, YAML::Node, std::string>> comparisonBlocks(
+    const YAML::Node& root) {
+  std::vector<std::tuple<std::string, YAML::Node, std::string>> out;
+  if (!root.IsMap()) return out;
+  const YAML::Node compare = root["compare"];
+  if (!compare.IsDefined() || !compare.IsMap()) return out;
+  for (const auto& [section, key] : {std::pair<std::string, std::string>{"controllers", "controller"},
+                                     std::pair<std::string, std::string>{"safety", "safety"}}) {
+    const YAML::Node blocks = compare[section];
+    if (!blocks.IsDefined() || !blocks.IsMap()) continue;
+    for (const auto& entry : blocks) {
+      if (!entry.first.IsScalar()) continue;
+      out.emplace_back(key + "=" + flowText(entry.second), entry.second,
+                       "compare." + section + "." + entry.first.Scalar());
+    }
+  }
+  return out;
+}
+
 Scenario loadFromNode(YAML::Node root, const Context& ctx, const std::string& stem,
                       const std::vector<std::string>& overrides) {
   if (!root.IsDefined() || root.IsNull()) {
@@ -686,44 +760,80 @@ Scenario loadFromNode(YAML::Node root, const Context& ctx, const std::string& st
                         "(hint: see scenarios/paper.yaml)");
   }
   Context with_overrides = ctx;
+  // Before any --set: the file's own compare blocks, so that an error in a compared
+  // method's block points at the block in the file rather than at its --set text.
+  const auto blocks = comparisonBlocks(root);
   for (const std::string& o : overrides) {
-    applyOverride(root, o, ctx.file);
-    with_overrides.overridden.push_back(o.substr(0, o.find('=')));
+    detail::Override applied = applyOverride(root, o, ctx.file);
+    for (const auto& [text, node, key] : blocks) {
+      if (text == o) applied.block = node, applied.block_key = key;
+    }
+    with_overrides.overrides.push_back(std::move(applied));
   }
+  detail::checkDocument(with_overrides, root);
   return buildScenario(root, with_overrides, stem);
+}
+
+/// Parses a scenario's text: nesting bounded before the parser recurses, one document.
+YAML::Node parseScenarioText(const std::string& text, const std::string& where) {
+  detail::checkNesting(text, where);
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::DeepRecursion& e) {  // not reached after checkNesting; kept as a guard
+    throw ScenarioError(where + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": nesting too deep for the YAML "
+                        "parser");
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(where + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(where + ": cannot read: " + e.what());
+  }
+  if (documents.size() > 1) {
+    const YAML::Mark mark = documents[1].Mark();
+    throw ScenarioError(where +
+                        (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) + ":" +
+                                              std::to_string(mark.column + 1)
+                                        : std::string()) +
+                        ": a second YAML document (after '---'); a scenario file holds one "
+                        "(hint: remove the '---' line and what follows it)");
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 }  // namespace
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  if (std::filesystem::is_directory(path)) {
-    throw ScenarioError(path + ": is a directory, expected a scenario file (YAML)");
+  switch (pathKind(path)) {
+    case PathKind::kMissing: throw ScenarioError(path + ": no such scenario file");
+    case PathKind::kDirectory:
+      throw ScenarioError(path + ": is a directory, expected a scenario file (YAML)");
+    case PathKind::kOther:
+      throw ScenarioError(path + ": is " + describeNonRegular(path) +
+                          ", expected a scenario file (YAML), a regular file");
+    case PathKind::kRegular: break;
   }
-  if (!std::filesystem::is_regular_file(path)) {
-    throw ScenarioError(path + ": no such scenario file");
-  }
-  YAML::Node root;
+  std::string text;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(path + ": cannot read: " + e.what());
+    text = readBoundedFile(path, "scenario file", kMaxScenarioBytes);
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const ConfigError& e) {
+    throw ScenarioError(e.what());
   }
+  const YAML::Node root = parseScenarioText(text, path);
   Context ctx{path, std::filesystem::path(path).parent_path().string(), {}};
   return loadFromNode(root, ctx, std::filesystem::path(path).stem().string(), overrides);
 }
 
 Scenario loadScenarioFromString(const std::string& yaml, const std::string& name_for_messages,
                                 const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(name_for_messages + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+  if (yaml.size() > kMaxScenarioBytes) {
+    throw ScenarioError(name_for_messages + ": scenario text is " + std::to_string(yaml.size()) +
+                        " bytes, larger than the limit of " + formatBytes(kMaxScenarioBytes));
   }
+  const YAML::Node root = parseScenarioText(yaml, name_for_messages);
   Context ctx{name_for_messages, ".", {}};
   return loadFromNode(root, ctx, name_for_messages, overrides);
 }

@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -38,43 +40,394 @@ inline std::size_t editDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
+/// A scalar written in quotes (or with the non-specific tag '!'): text, never a number or
+/// a boolean. yaml-cpp gives such scalars the tag "!" and plain ones "?".
+inline bool isQuoted(const YAML::Node& node) { return node.IsScalar() && node.Tag() == "!"; }
+
 inline std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Scalar:
+      return isQuoted(node) ? "the quoted text '" + node.Scalar() + "'" : "'" + node.Scalar() + "'";
     case YAML::NodeType::Sequence: return "a list of " + std::to_string(node.size());
     case YAML::NodeType::Map: return "a map";
     default: return "an undefined value";
   }
 }
 
+/// The deepest nesting of lists and maps a scenario may have (the shipped ones need 5): a
+/// bound on the recursion of the YAML parser, of the emitter and of the readers.
+constexpr int kMaxNesting = 64;
+/// The most nodes a document may have, aliases counted each time they are used (an alias of
+/// an alias of ... would otherwise expand exponentially in the emitter).
+constexpr long kMaxNodes = 1000000;
+
+/// The length of the valid UTF-8 sequence at text[i] (shortest form, no surrogate, at
+/// most U+10FFFF), or 0.
+inline std::size_t utf8SequenceAt(std::string_view text, std::size_t i) {
+  const auto c = static_cast<unsigned char>(text[i]);
+  std::size_t length = 0;
+  std::uint32_t code = 0;
+  if (c < 0x80) return 1;
+  if (c >= 0xC2 && c <= 0xDF) {
+    length = 2, code = c & 0x1F;
+  } else if (c >= 0xE0 && c <= 0xEF) {
+    length = 3, code = c & 0x0F;
+  } else if (c >= 0xF0 && c <= 0xF4) {
+    length = 4, code = c & 0x07;
+  } else {
+    return 0;
+  }
+  if (i + length > text.size()) return 0;
+  for (std::size_t k = 1; k < length; ++k) {
+    const auto next = static_cast<unsigned char>(text[i + k]);
+    if ((next & 0xC0) != 0x80) return 0;
+    code = (code << 6) | (next & 0x3F);
+  }
+  const bool overlong = (length == 3 && code < 0x800) || (length == 4 && code < 0x10000);
+  if (overlong || (code >= 0xD800 && code <= 0xDFFF) || code > 0x10FFFF) return 0;
+  return length;
+}
+
+/// "" when `text` is valid UTF-8, else where it is not, e.g. "byte 3 (0xff) is not UTF-8".
+inline std::string utf8Problem(std::string_view text) {
+  static const char* const kHex = "0123456789abcdef";
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t length = utf8SequenceAt(text, i);
+    if (length == 0) {
+      const auto byte = static_cast<unsigned char>(text[i]);
+      return "byte " + std::to_string(i + 1) + " (0x" + kHex[byte >> 4] + kHex[byte & 15] +
+             ") is not UTF-8";
+    }
+    i += length;
+  }
+  return "";
+}
+
+/// `text` for a message: control characters and bytes that are not UTF-8 as \\xNN.
+inline std::string printable(std::string_view text) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const std::size_t length = utf8SequenceAt(text, i);
+    if (length > 0 && c >= 0x20 && c != 0x7F) {
+      out.append(text.substr(i, length));
+      i += length;
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+      ++i;
+    }
+  }
+  return out;
+}
+
+/// "" when `name` may name an output (a directory, a file, a JSON string, a table cell):
+/// non-empty UTF-8 without control characters, not "." or "..", without '/' or '\\'.
+/// Else what is wrong with it.
+inline std::string nameProblem(std::string_view name) {
+  if (name.empty()) return "expected a non-empty name";
+  if (std::string problem = utf8Problem(name); !problem.empty()) return problem;
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    // C0 controls, DEL, and the C1 controls U+0080..U+009F (UTF-8 0xC2 0x80..0x9F).
+    const bool c1 = c == 0xC2 && i + 1 < name.size() &&
+                    static_cast<unsigned char>(name[i + 1]) >= 0x80 &&
+                    static_cast<unsigned char>(name[i + 1]) <= 0x9F;
+    if (c < 0x20 || c == 0x7F || c1) {
+      return "character " + std::to_string(i + 1) + " is a control character";
+    }
+  }
+  if (name == "." || name == "..") return "'.' and '..' name directories";
+  if (name.find_first_of("/\\") != std::string_view::npos) return "'/' and '\\' separate paths";
+  return "";
+}
+
+/// One --set assignment as the loader applied it.
+struct Override {
+  std::string assignment;  ///< KEY=VALUE, as given
+  std::string key;         ///< the dotted KEY
+  YAML::Node value;        ///< the parsed VALUE (its marks are in the --set text)
+  /// The block of the scenario's `compare:` section this assignment is the text of (a
+  /// compared method's controller or safety stage), and its dotted key there
+  /// ("compare.controllers.NAME"); undefined for a user's --set.
+  YAML::Node block = YAML::Node(YAML::NodeType::Undefined);
+  std::string block_key = {};
+};
+
+/// Whether `node` is `root` or inside it (by identity; bounded by kMaxNodes).
+inline bool isWithin(const YAML::Node& node, const YAML::Node& root) {
+  if (!node.IsDefined() || !root.IsDefined()) return false;
+  std::vector<YAML::Node> stack{root};
+  long visited = 0;
+  while (!stack.empty() && ++visited <= kMaxNodes) {
+    const YAML::Node at = stack.back();
+    stack.pop_back();
+    if (at.is(node)) return true;
+    if (at.IsSequence()) {
+      for (const auto& child : at) stack.push_back(child);
+    } else if (at.IsMap()) {
+      for (const auto& entry : at) stack.push_back(entry.first), stack.push_back(entry.second);
+    }
+  }
+  return false;
+}
+
+/// The node at `path` (".name" and "[i]" steps, i 1-based) below `node`, or `node` itself
+/// where a step does not resolve.
+inline YAML::Node nodeAtPath(const YAML::Node& node, std::string_view path) {
+  YAML::Node at;
+  at.reset(node);
+  while (!path.empty()) {
+    YAML::Node next;
+    if (path.front() == '.') {
+      const std::size_t end = std::min(path.find_first_of(".[", 1), path.size());
+      const std::string name(path.substr(1, end - 1));
+      if (!at.IsMap() || !at[name].IsDefined()) return at;
+      next = at[name];
+      path.remove_prefix(end);
+    } else if (path.front() == '[') {
+      const std::size_t end = path.find(']');
+      if (end == std::string_view::npos || !at.IsSequence()) return at;
+      std::size_t index = 0;
+      try {
+        index = std::stoul(std::string(path.substr(1, end - 1)));
+      } catch (const std::exception&) {
+        return at;
+      }
+      if (index < 1 || index > at.size()) return at;
+      next = at[index - 1];
+      path.remove_prefix(end + 1);
+    } else {
+      return at;
+    }
+    at.reset(next);
+  }
+  return at;
+}
+
 /// Where a key is read from: the file, and the dotted path of the key.
 struct Context {
   std::string file;
   std::string directory;  ///< for relative paths inside the scenario
-  std::vector<std::string> overridden;  ///< dotted keys set by --set
+  std::vector<Override> overrides;  ///< the --set assignments, in order
   /// Every file the scenario reads besides itself (models, CSV tables), in reading order;
   /// shared by the copies of the context so that a section can record what it opened.
   std::shared_ptr<std::vector<std::string>> files_read =
       std::make_shared<std::vector<std::string>>();
 
+  /// The --set that gave the value at `at` (or `key`): the last one whose key is `key` or
+  /// a parent of it, else the one whose value holds `at`, else the last one setting a key
+  /// inside `key` (an error of a whole section caused by one of its keys). Null: the file.
+  const Override* overrideFor(const YAML::Node& at, const std::string& key) const {
+    const auto inside = [](const std::string& child, const std::string& parent) {
+      return child == parent || child.rfind(parent + ".", 0) == 0 ||
+             child.rfind(parent + "[", 0) == 0;
+    };
+    for (auto o = overrides.rbegin(); o != overrides.rend(); ++o) {
+      if (inside(key, o->key)) return &*o;
+    }
+    for (auto o = overrides.rbegin(); o != overrides.rend(); ++o) {
+      if (isWithin(at, o->value)) return &*o;
+    }
+    for (auto o = overrides.rbegin(); o != overrides.rend(); ++o) {
+      if (inside(o->key, key)) return &*o;
+    }
+    return nullptr;
+  }
+
   [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
                          const std::string& message, const std::string& hint = "") const {
     std::ostringstream out;
     out << file;
-    const auto from_override = std::find_if(overridden.begin(), overridden.end(), [&](auto& o) {
-      return key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0;
-    });
-    if (from_override != overridden.end()) {
-      out << " (from --set " << *from_override << ")";
-    } else if (at.IsDefined() && at.Mark().line >= 0) {
-      out << ':' << at.Mark().line + 1 << ':' << at.Mark().column + 1;
+    std::string shown_key = key;
+    const auto mark = [&](const YAML::Node& node) {
+      if (node.IsDefined() && node.Mark().line >= 0) {
+        out << ':' << node.Mark().line + 1 << ':' << node.Mark().column + 1;
+      }
+    };
+    if (const Override* o = overrideFor(at, key)) {
+      const bool in_block = key == o->key || key.rfind(o->key + ".", 0) == 0 ||
+                            key.rfind(o->key + "[", 0) == 0;
+      if (o->block.IsDefined() && in_block) {
+        // A compared method's block: point at the key inside the block in the file.
+        const std::string rest = key.substr(o->key.size());
+        mark(nodeAtPath(o->block, rest));
+        shown_key = o->block_key + rest;
+      } else if (o->block.IsDefined()) {
+        mark(o->block);
+        out << ": " << o->block_key;
+      } else {
+        out << ": --set " << o->assignment;
+      }
+    } else {
+      mark(at);
     }
-    out << ": " << key << ": " << message;
+    out << ": " << shown_key << ": " << message;
     if (!hint.empty()) out << " (hint: " << hint << ")";
     throw ScenarioError(out.str());
   }
 };
+
+/// Refuses a text whose lists and maps nest deeper than kMaxNesting, before the YAML parser
+/// (which recurses once per level) reads it: "<where>:LINE:COLUMN: nesting too deep".
+/// A conservative scan: flow brackets outside quotes and comments, compact "- " entries and
+/// block indentation levels; block scalars are skipped. `where` names the text in the
+/// message (a file, or "FILE: --set KEY=VALUE" without line numbers when `lines` is false).
+inline void checkNesting(std::string_view text, const std::string& where, bool lines = true) {
+  std::vector<std::size_t> indents;  // the block levels open, by indentation
+  int flow = 0;                      // [ and { open
+  char quote = 0;                    // inside '...' or "..."
+  long block_scalar = -1;            // inside a | or > scalar: lines more indented than this
+  int line = 0;
+  for (std::size_t pos = 0; pos <= text.size();) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view l = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line;
+    const std::size_t indent = std::min(l.find_first_not_of(' '), l.size());
+    const bool blank = indent == l.size() || l[indent] == '#' || l[indent] == '\r';
+    if (block_scalar >= 0) {
+      if (blank || static_cast<long>(indent) > block_scalar) continue;
+      block_scalar = -1;
+    }
+    if (blank && quote == 0) continue;
+    int compact = 0;
+    std::size_t i = 0;
+    const auto fail = [&](std::size_t column) {
+      throw ScenarioError(where +
+                          (lines ? ":" + std::to_string(line) + ":" + std::to_string(column + 1)
+                                 : std::string()) +
+                          ": nesting too deep: more than " + std::to_string(kMaxNesting) +
+                          " levels of lists and maps (a scenario needs about 5)");
+    };
+    const auto check = [&](std::size_t column) {
+      if (static_cast<long>(indents.size()) + compact + flow > kMaxNesting) fail(column);
+    };
+    if (quote == 0 && flow == 0) {
+      while (!indents.empty() && indents.back() >= indent) indents.pop_back();
+      indents.push_back(indent);
+      i = indent;
+    }
+    bool node_start = true;  // a bracket or a quote here opens a collection or a string
+    for (; i < l.size(); ++i) {
+      const char c = l[i];
+      if (quote != 0) {
+        if (quote == '"' && c == '\\') {
+          ++i;
+        } else if (c == quote) {
+          if (quote == '\'' && i + 1 < l.size() && l[i + 1] == '\'') {
+            ++i;
+          } else {
+            quote = 0;
+            node_start = false;
+          }
+        }
+        continue;
+      }
+      if (c == '#' && (i == 0 || l[i - 1] == ' ' || l[i - 1] == '\t')) break;
+      if (c == ' ' || c == '\t') continue;
+      const bool separated = i + 1 == l.size() || l[i + 1] == ' ' || l[i + 1] == '\t';
+      if (flow > 0) {
+        if (c == '[' || c == '{') {
+          ++flow;
+          check(i);
+        } else if (c == ']' || c == '}') {
+          --flow;
+        } else if ((c == '"' || c == '\'') && node_start) {
+          quote = c;
+          continue;
+        }
+        node_start = c == '[' || c == '{' || c == ',' || c == ':' || (c == '?' && separated);
+        continue;
+      }
+      if (node_start && (c == '[' || c == '{')) {
+        ++flow;
+        check(i);
+        continue;
+      }
+      if (node_start && (c == '"' || c == '\'')) {
+        quote = c;
+        continue;
+      }
+      if (node_start && (c == '|' || c == '>')) {
+        block_scalar = static_cast<long>(indent);
+        break;
+      }
+      if (node_start && (c == '&' || c == '!')) {  // an anchor or a tag before the node
+        while (i + 1 < l.size() && l[i + 1] != ' ' && l[i + 1] != '\t') ++i;
+        continue;
+      }
+      if ((c == '-' || c == '?' || c == ':') && separated) {
+        if (c != ':' || node_start) ++compact;  // "- - x", "? x", ": x": one level each
+        check(i);
+        node_start = true;
+        continue;
+      }
+      node_start = false;
+    }
+    check(l.size());
+  }
+}
+
+/// Walks the whole document once, without recursion, before anything reads it: nesting
+/// within kMaxNesting, at most kMaxNodes nodes (aliases expanded), no explicit YAML tag
+/// (`!!str 1.0`, `!!python/object:...`: a scenario is plain data), every scalar valid
+/// UTF-8 (names reach summary.json and file names).
+inline void checkDocument(const Context& ctx, const YAML::Node& root) {
+  struct Entry {
+    YAML::Node node;
+    std::string key;
+    int depth;
+  };
+  std::vector<Entry> stack;
+  stack.push_back({root, "scenario", 1});
+  long count = 0;
+  const auto check_scalar = [&](const YAML::Node& node, const std::string& key) {
+    const std::string& tag = node.Tag();
+    if (!tag.empty() && tag != "?" && tag != "!") {
+      ctx.fail(node, key, "YAML tags are not accepted, got the tag '" + tag + "'",
+               "remove the tag: numbers and true/false are written plain, text plain or in "
+               "quotes");
+    }
+    if (node.IsScalar()) {
+      if (const std::string problem = utf8Problem(node.Scalar()); !problem.empty()) {
+        ctx.fail(node, key, "expected UTF-8 text: " + problem);
+      }
+    }
+  };
+  while (!stack.empty()) {
+    const Entry entry = std::move(stack.back());
+    stack.pop_back();
+    if (++count > kMaxNodes) {
+      ctx.fail(entry.node, entry.key,
+               "the document has more than " + std::to_string(kMaxNodes) +
+                   " values (aliases counted each time they are used)");
+    }
+    if (entry.depth > kMaxNesting) {
+      ctx.fail(entry.node, entry.key,
+               "nesting too deep: more than " + std::to_string(kMaxNesting) +
+                   " levels of lists and maps (a scenario needs about 5)");
+    }
+    check_scalar(entry.node, entry.key);
+    if (entry.node.IsSequence()) {
+      for (std::size_t i = entry.node.size(); i-- > 0;) {
+        stack.push_back({entry.node[i], entry.key + "[" + std::to_string(i + 1) + "]",
+                         entry.depth + 1});
+      }
+    } else if (entry.node.IsMap()) {
+      const std::string prefix = entry.key == "scenario" ? "" : entry.key + ".";
+      for (const auto& child : entry.node) {
+        const std::string name = child.first.IsScalar() ? printable(child.first.Scalar()) : "?";
+        check_scalar(child.first, prefix + name);
+        stack.push_back({child.second, prefix + name, entry.depth + 1});
+      }
+    }
+  }
+}
 
 /// Reads one YAML map. Every key that is read is remembered; finish() rejects the rest.
 class MapReader {
@@ -163,13 +516,15 @@ class MapReader {
     }
     return static_cast<long>(v);
   }
+  /// Only the plain words true and false: YAML 1.1's yes, on, y and quoted "true" are text.
   bool boolean(const std::string& name, bool fallback) {
     if (!has(name)) return fallback;
-    try {
-      return node_[name].as<bool>();
-    } catch (const YAML::Exception&) {
-      context_.fail(node_[name], key(name), "expected true or false, got " + describe(node_[name]));
+    const YAML::Node v = node_[name];
+    if (v.IsScalar() && !isQuoted(v) && (v.Scalar() == "true" || v.Scalar() == "false")) {
+      return v.Scalar() == "true";
     }
+    context_.fail(v, key(name), "expected true or false, got " + describe(v),
+                  isQuoted(v) ? "write true or false without quotes" : "");
   }
   std::string text(const std::string& name) {
     const YAML::Node v = required(name);
@@ -214,11 +569,15 @@ class MapReader {
                 const Vector& fallback) {
     return has(name) ? toVector(node_[name], key(name), size, allow_scalar, unit_hint) : fallback;
   }
-  /// A list of numbers of any length >= 1.
-  Vector anyVector(const std::string& name) {
+  /// A list of 1 to `max_size` numbers (the length is checked before anything is built).
+  Vector anyVector(const std::string& name, std::size_t max_size) {
     const YAML::Node v = required(name);
     if (!v.IsSequence() || v.size() == 0) {
       context_.fail(v, key(name), "expected a list of numbers, got " + describe(v));
+    }
+    if (v.size() > max_size) {
+      context_.fail(v, key(name), "expected at most " + std::to_string(max_size) +
+                                      " values, got " + std::to_string(v.size()));
     }
     return toVector(v, key(name), static_cast<int>(v.size()), false, "");
   }
@@ -245,8 +604,13 @@ class MapReader {
     return out;
   }
 
+  /// A plain (unquoted, untagged) finite number: "1.0" in quotes is text.
   double toNumber(const YAML::Node& v, const std::string& where) const {
     if (!v.IsScalar()) context_.fail(v, where, "expected a number, got " + describe(v));
+    if (isQuoted(v)) {
+      context_.fail(v, where, "expected a number, got " + describe(v),
+                    "write numbers without quotes");
+    }
     const std::string& s = v.Scalar();
     std::size_t used = 0;
     double value = 0.0;

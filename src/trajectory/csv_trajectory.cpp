@@ -5,22 +5,17 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
 
 #include "safetwist/common/error.hpp"
+#include "safetwist/common/input_file.hpp"
 
 namespace safetwist::trajectory {
 namespace {
-
-std::string formatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.12g", value);
-  return buffer;
-}
 
 std::string_view trim(std::string_view text) {
   const auto is_blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
@@ -177,6 +172,10 @@ TabulatedTrajectory parseCsvTrajectory(std::istream& input, int dof,
                         formatNumber(times.back()) + " on line " +
                         std::to_string(row_lines.back()) + "; times must be strictly increasing");
     }
+    if (times.size() >= kMaxCsvTrajectoryRows) {
+      throw ConfigError(at + "more than " + std::to_string(kMaxCsvTrajectoryRows) +
+                        " data rows (the limit: a run has at most that many ticks)");
+    }
     times.push_back(time);
     row_lines.push_back(line_number);
     for (std::size_t column = 1; column < fields.size(); ++column) {
@@ -217,16 +216,17 @@ TabulatedTrajectory parseCsvTrajectory(std::istream& input, int dof,
 }
 
 TabulatedTrajectory loadCsvTrajectory(const std::string& path, int dof) {
-  std::error_code error;
-  const std::filesystem::file_status status = std::filesystem::status(path, error);
-  if (!std::filesystem::exists(status)) {
-    throw ConfigError(path + ": trajectory file not found");
+  switch (pathKind(path)) {
+    case PathKind::kMissing: throw ConfigError(path + ": trajectory file not found");
+    case PathKind::kDirectory:
+      throw ConfigError(path + ": expected a CSV trajectory file, found a directory");
+    case PathKind::kOther:
+      // A FIFO would block the reader and /dev/zero never ends: refuse them unopened.
+      throw ConfigError(path + ": expected a CSV trajectory file, found " +
+                        describeNonRegular(path) + " (a regular file is needed)");
+    case PathKind::kRegular: break;
   }
-  if (std::filesystem::is_directory(status)) {
-    throw ConfigError(path + ": expected a CSV trajectory file, found a directory");
-  }
-  std::ifstream input(path);
-  if (!input) throw ConfigError(path + ": cannot open the trajectory file for reading");
+  std::istringstream input(readBoundedFile(path, "CSV trajectory file", kMaxCsvTrajectoryBytes));
   return parseCsvTrajectory(input, dof, path);
 }
 

@@ -13,12 +13,6 @@ namespace {
 
 const std::string kWhere = "TabulatedTrajectory: ";
 
-std::string formatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.12g", value);
-  return buffer;
-}
-
 // Rows are samples k = 0..K-1 (0-based, as in the class documentation); columns joints 1..n.
 void checkTable(const std::string& name, const Matrix& table, Eigen::Index rows,
                 Eigen::Index columns) {
@@ -117,6 +111,29 @@ TabulatedTrajectory::TabulatedTrajectory(Vector times, Matrix positions,
     interpolation_ = Interpolation::kNaturalCubicSpline;
     degree_ = 3;
     buildNaturalCubicSpline(positions);
+  }
+  // Finite tables can still give a non-finite interpolation (knots 1e-300 s apart: the
+  // acceleration overflows; values near the largest double: the coefficients do). Refuse it
+  // now rather than at the first tick: the coefficients, and q, v, a at t = 0 and at every
+  // knot, must be finite.
+  if (!coefficients_.allFinite()) {
+    throw ConfigError(kWhere + "the " + toString(interpolation_) +
+                      " through these samples has non-finite coefficients (hint: samples too "
+                      "close in time, or values too large)");
+  }
+  Vector q(dof_), v(dof_), a(dof_);
+  for (Eigen::Index k = -1; k < sample_count; ++k) {
+    const double t = k < 0 ? 0.0 : times_[k];
+    sample(t, q, v, a);
+    for (int j = 0; j < dof_; ++j) {
+      if (!std::isfinite(q[j]) || !std::isfinite(v[j]) || !std::isfinite(a[j])) {
+        throw ConfigError(kWhere + "the " + toString(interpolation_) + " is not finite at t = " +
+                          formatNumber(t) + " (joint " + std::to_string(j + 1) + ": q = " +
+                          formatNumber(q[j]) + ", v = " + formatNumber(v[j]) + ", a = " +
+                          formatNumber(a[j]) + "; hint: samples too close in time, or values "
+                          "too large)");
+      }
+    }
   }
 }
 

@@ -31,11 +31,11 @@ std::string constructionError(int dof, std::vector<LinearConstraint> constraints
   return "";
 }
 
-// The list of constraints that the empty-set message names: "constraints <list> (0-based)
-// conflict".
+// The list of constraints that the empty-set message names: "constraints <list> conflict",
+// numbered from 1 as in a scenario file.
 std::string namedConflict(const std::string& message) {
   const std::string start = "constraints ";
-  const std::string end = " (0-based) conflict";
+  const std::string end = " conflict";
   const auto end_position = message.find(end);
   if (end_position == std::string::npos) return "<no conflict named>";
   const auto start_position = message.rfind(start, end_position);
@@ -67,57 +67,57 @@ TEST(LinearConstraintSetValidation, RejectsNonPositiveDof) {
 
 TEST(LinearConstraintSetValidation, RejectsWrongSizeOfW) {
   const std::string message = constructionError(3, {kValid, {Vector2d(1, 1), 0.0, 0.0}});
-  EXPECT_NE(message.find("constraint 1 (0-based): w: expected 3 values (one per joint), got 2"),
+  EXPECT_NE(message.find("constraint 2: w: expected 3 values (one per joint), got 2"),
             std::string::npos)
       << message;
 }
 
 TEST(LinearConstraintSetValidation, RejectsZeroW) {
   const std::string message = constructionError(3, {kValid, kValid, {Vector3d::Zero(), -1.0, 0.0}});
-  EXPECT_NE(message.find("constraint 2 (0-based): w is the zero vector"), std::string::npos)
+  EXPECT_NE(message.find("constraint 3: w is the zero vector"), std::string::npos)
       << message;
 }
 
 TEST(LinearConstraintSetValidation, RejectsWWhoseNormUnderflows) {
   const std::string message = constructionError(2, {{Vector2d(1e-200, 0.0), 0.0, 0.0}});
-  EXPECT_NE(message.find("constraint 0 (0-based): ||w||"), std::string::npos) << message;
+  EXPECT_NE(message.find("constraint 1: ||w||"), std::string::npos) << message;
   EXPECT_NE(message.find("rescale"), std::string::npos) << message;
 }
 
 TEST(LinearConstraintSetValidation, RejectsNanInW) {
   const std::string message = constructionError(3, {{Vector3d(1, kNan, 0), 0.0, 0.0}});
-  EXPECT_NE(message.find("constraint 0 (0-based): w[1] = nan; expected finite values"),
+  EXPECT_NE(message.find("constraint 1: w[2] = nan; expected finite values"),
             std::string::npos)
       << message;
 }
 
 TEST(LinearConstraintSetValidation, RejectsInfInW) {
   const std::string message = constructionError(3, {kValid, {Vector3d(0, 0, -kInf), 0.0, 0.0}});
-  EXPECT_NE(message.find("constraint 1 (0-based): w[2] = -inf"), std::string::npos) << message;
+  EXPECT_NE(message.find("constraint 2: w[3] = -inf"), std::string::npos) << message;
 }
 
 TEST(LinearConstraintSetValidation, RejectsNonFiniteB) {
   EXPECT_NE(constructionError(3, {{Vector3d(1, 0, 0), kNan, 0.0}})
-                .find("constraint 0 (0-based): b = nan; expected a finite value"),
+                .find("constraint 1: b = nan; expected a finite value"),
             std::string::npos);
   EXPECT_NE(constructionError(3, {kValid, {Vector3d(1, 0, 0), kInf, 0.0}})
-                .find("constraint 1 (0-based): b = inf"),
+                .find("constraint 2: b = inf"),
             std::string::npos);
 }
 
 TEST(LinearConstraintSetValidation, RejectsNegativeTolerance) {
   const std::string message = constructionError(3, {kValid, {Vector3d(1, 0, 0), -1.0, -0.1}});
-  EXPECT_NE(message.find("constraint 1 (0-based): tolerance = -0.1; expected a finite value >= 0"),
+  EXPECT_NE(message.find("constraint 2: tolerance = -0.1; expected a finite value >= 0"),
             std::string::npos)
       << message;
 }
 
 TEST(LinearConstraintSetValidation, RejectsNonFiniteTolerance) {
   EXPECT_NE(constructionError(3, {{Vector3d(1, 0, 0), -1.0, kNan}})
-                .find("constraint 0 (0-based): tolerance = nan"),
+                .find("constraint 1: tolerance = nan"),
             std::string::npos);
   EXPECT_NE(constructionError(3, {{Vector3d(1, 0, 0), -1.0, kInf}})
-                .find("constraint 0 (0-based): tolerance = inf"),
+                .find("constraint 1: tolerance = inf"),
             std::string::npos);
 }
 
@@ -131,7 +131,7 @@ TEST(LinearConstraintSetEmptySet, NamesExactlyTheTwoConflictingConstraints) {
                                                        {Vector3d(-1, 0, 0), 1.0, 0.0},  // q1 >= 1
                                                        {Vector3d(0, 0, 1), -5.0, 0.0},
                                                    });
-  EXPECT_EQ(namedConflict(message), "1 and 3") << message;
+  EXPECT_EQ(namedConflict(message), "2 and 4") << message;
   EXPECT_NE(message.find("safe set S is empty"), std::string::npos) << message;
   EXPECT_NE(message.find("already conflict"), std::string::npos) << message;  // hard set too
 }
@@ -145,14 +145,14 @@ TEST(LinearConstraintSetEmptySet, NamesAllThreeSidesOfAnEmptyTriangle) {
                                                        {Vector3d(0, -1, 0), 1.0, 0.0},
                                                        {Vector3d(1, 1, 0), -1.0, 0.0},
                                                    });
-  EXPECT_EQ(namedConflict(message), "1, 3 and 4") << message;
+  EXPECT_EQ(namedConflict(message), "2, 4 and 5") << message;
 }
 
 TEST(LinearConstraintSetEmptySet, BlamesTheTolerancesWhenOnlyTheTightenedSetIsEmpty) {
   // Hard: 0 <= q1 <= 1 (nonempty). Tightened by 0.6 on both sides: 0.6 <= q1 <= 0.4, empty.
   const std::string message = constructionError(
       2, {{Vector2d(1, 0), -1.0, 0.6}, {Vector2d(0, 1), -1.0, 0.0}, {Vector2d(-1, 0), 0.0, 0.6}});
-  EXPECT_EQ(namedConflict(message), "0 and 2") << message;
+  EXPECT_EQ(namedConflict(message), "1 and 3") << message;
   EXPECT_NE(message.find("reduce the tolerances"), std::string::npos) << message;
   // With smaller tolerances the same constraints are accepted.
   EXPECT_NO_THROW(LinearConstraintSet(
@@ -163,7 +163,7 @@ TEST(LinearConstraintSetEmptySet, RejectsTheScaledOppositeOfAConstraint) {
   // 2 q1 + 2 q2 <= -2 and -(q1 + q2) <= 0: q1 + q2 <= -1 and >= 0.
   const std::string message =
       constructionError(2, {{Vector2d(2, 2), 2.0, 0.0}, {Vector2d(-1, -1), 0.0, 0.0}});
-  EXPECT_EQ(namedConflict(message), "0 and 1") << message;
+  EXPECT_EQ(namedConflict(message), "1 and 2") << message;
 }
 
 TEST(LinearConstraintSetValues, HardAndTightenedValues) {

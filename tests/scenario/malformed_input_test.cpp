@@ -185,7 +185,7 @@ const std::vector<MalformedCase>& catalogue() {
       {"constraints", kPaper, "{w: [1, 1, 1], b: -3", "{w: [0, 0, 0], b: -3",
        {"constraints", "zero vector"}},
       {"constraints", kPaper, "{w: [-1, -1, -1], b: -3, tolerance: 0.1}",
-       "{w: [-1, -1, -1], b: -3, tolerance: 6.5}", {"constraints", "empty", "constraints 0 and 1"}},
+       "{w: [-1, -1, -1], b: -3, tolerance: 6.5}", {"constraints", "empty", "constraints 1 and 2 conflict"}},
       {"constraints", kPaper, "{q: [0, 0, 0],", "{q: [2, 2, 0],",
        {"initial_state.q", "violates constraint 1", "allow_outside"}},
       {"constraints", kWall, "{q: [0, 0, 0],", "{q: [1.5, 0, 0],",
@@ -207,10 +207,10 @@ const std::vector<MalformedCase>& catalogue() {
        "type: mujoco\n  file: no_such.xml", {"robot", "no_such.xml"}},
       // --set overrides (the file is the shipped one)
       {"override", kPaper, "", "", {"--set", "KEY=VALUE"}, {"controller.c"}},
-      {"override", kPaper, "", "", {"from --set controller.c", "> 0"}, {"controller.c=-5"}},
+      {"override", kPaper, "", "", {": --set controller.c=-5: controller.c: expected > 0, got -5"}, {"controller.c=-5"}},
       {"override", kPaper, "", "", {"controller.gain", "unknown key"}, {"controller.gain=3"}},
       {"override", kPaper, "", "", {"--set", "empty key"}, {"controller..c=3"}},
-      {"override", kPaper, "", "", {"from --set duration", "finite"}, {"duration=.nan"}},
+      {"override", kPaper, "", "", {": --set duration=.nan: duration: expected a finite number"}, {"duration=.nan"}},
   };
   return cases;
 }

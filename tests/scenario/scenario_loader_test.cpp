@@ -126,7 +126,8 @@ TEST(ScenarioLoader, OverridesApplyBeforeValidation) {
   const Scenario moved = loadScenarioFromString(kBase, "test.yaml", {"initial_state.q=[0.1, 0, 0]"});
   EXPECT_EQ(moved.settings.q0[0], 0.1);
   expectError(kBase, {"--set", "KEY=VALUE"}, {"safety.method"});
-  expectError(kBase, {"from --set", "controller.c"}, {"controller.c=-5"});
+  expectError(kBase, {"test.yaml: --set controller.c=-5: controller.c: expected > 0"},
+              {"controller.c=-5"});
   expectError(kBase, {"controller.gain", "unknown key"}, {"controller.gain=3"});
 }
 

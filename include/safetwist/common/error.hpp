@@ -17,7 +17,8 @@ class ConfigError : public std::invalid_argument {
 /// Throws ConfigError("<what>: expected <expected> values, got <got>") unless got == expected.
 void checkSize(const std::string& what, long got, long expected);
 
-/// A number as it reads in messages (stream formatting: "0.25", "1e-09", "nan").
+/// A number as it reads in messages: the shortest text that reads back as the same double
+/// ("0.25", "1e-09", "1.0000000001"); "nan", "inf", "-inf".
 std::string formatNumber(double value);
 
 /// Throws ConfigError("<what>: expected a finite factor > 0, got <k>") unless k is finite

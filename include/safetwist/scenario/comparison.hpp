@@ -44,6 +44,13 @@ const std::vector<std::string>& safetyPresets();
 /// "+none" variants when the scenario has no constraints).
 std::vector<std::string> defaultMethods(const Scenario& base);
 
+/// "" when `name` ("CONTROLLER+SAFETY" or "CONTROLLER") is a method of a scenario whose
+/// compare block is `settings`: each part a preset, a block of the compare section or
+/// "scenario", the name usable as a directory name. Else what is wrong, e.g. "unknown
+/// controller 'x' (known: ...)". The loader checks compare.methods with it; resolveMethods
+/// checks the names given to `compare --methods`.
+std::string methodProblem(const ComparisonSettings& settings, const std::string& name);
+
 /// Resolves names ("CONTROLLER+SAFETY", or "CONTROLLER" alone for the scenario's safety)
 /// against `base`. Throws ScenarioError naming an unknown or duplicate method.
 std::vector<ComparisonMethod> resolveMethods(const Scenario& base,
@@ -71,6 +78,14 @@ using ScenarioLoader = std::function<Scenario(const std::vector<std::string>& ov
 std::vector<std::pair<ComparisonMethod, Scenario>> prepareComparison(
     const Scenario& base, const ScenarioLoader& load, const std::vector<std::string>& overrides,
     const std::vector<std::string>& names);
+
+/// Validates the scenario's compare block as `safetwist compare` would use it, without
+/// running anything: every method of compare.methods and every named block is turned into
+/// its scenario (loaded by `load` with `overrides` first) and its simulator. Throws
+/// ConfigError naming the method and, for a named block, the block's line and column in
+/// the file. `safetwist check` calls it.
+void validateComparison(const Scenario& base, const ScenarioLoader& load,
+                        const std::vector<std::string>& overrides);
 
 /// Runs one prepared method to its end: the row, and the finished simulator in `simulator`
 /// (for its log).

@@ -24,17 +24,29 @@
 ///   - Times strictly increase from row to row; at least 2 data rows (the cubic spline needs
 ///     two knots, an interval, to be defined).
 ///
+///   - Bounds, checked before the work they would cause: the file is a regular file (a FIFO
+///     or a device is refused unopened) of at most kMaxCsvTrajectoryBytes (256 MiB), with
+///     at most kMaxCsvTrajectoryRows data rows (2e7: the scenario's bound on the ticks of a
+///     run; a table finer than the control period adds nothing).
+///
 /// Every error throws ConfigError with a message "<path>:<line>: <what was expected>, found
 /// <what was found>", line numbers 1-based and counting every physical line of the file
 /// (comments and blank lines included), or "<path>: ..." for errors of the whole file
 /// (missing, unreadable, empty, too few rows).
 
+#include <cstddef>
+#include <cstdint>
 #include <istream>
 #include <string>
 
 #include "safetwist/trajectory/tabulated_trajectory.hpp"
 
 namespace safetwist::trajectory {
+
+/// The largest CSV trajectory file loadCsvTrajectory reads.
+constexpr std::uintmax_t kMaxCsvTrajectoryBytes = std::uintmax_t{256} << 20;
+/// The most data rows a CSV trajectory may have (the scenario loader's tick bound).
+constexpr std::size_t kMaxCsvTrajectoryRows = 20000000;
 
 /// Reads the CSV file at path as a trajectory with dof joints (dof >= 1). Throws ConfigError.
 TabulatedTrajectory loadCsvTrajectory(const std::string& path, int dof);
