@@ -111,7 +111,8 @@ inline std::string printable(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const auto c = static_cast<unsigned char>(text[i]);
     const std::size_t length = utf8SequenceAt(text, i);
-    if (length > 0 && c >= 0x20 && c != 0x7F) {
+    const bool c1 = length == 2 && c == 0xC2 && static_cast<unsigned char>(text[i + 1]) <= 0x9F;
+    if (length > 0 && c >= 0x20 && c != 0x7F && !c1) {
       out.append(text.substr(i, length));
       i += length;
     } else {
@@ -137,7 +138,7 @@ inline std::string nameProblem(std::string_view name) {
                     static_cast<unsigned char>(name[i + 1]) >= 0x80 &&
                     static_cast<unsigned char>(name[i + 1]) <= 0x9F;
     if (c < 0x20 || c == 0x7F || c1) {
-      return "character " + std::to_string(i + 1) + " is a control character";
+      return "byte " + std::to_string(i + 1) + " is a control character";
     }
   }
   if (name == "." || name == "..") return "'.' and '..' name directories";

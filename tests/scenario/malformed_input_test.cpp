@@ -7,7 +7,9 @@
 // The families (README "Reliability" counts them): YAML syntax; missing keys; unknown or
 // duplicate keys; wrong types; wrong sizes against the number of joints; out-of-range
 // values; non-finite numbers; bad choices; constraint sets (zero normal, empty tightened
-// set, initial state outside); resource bounds; referenced files; --set overrides.
+// set, initial state outside); resource bounds; referenced files; YAML tags; quoted numbers
+// and booleans; a second document; names (UTF-8, control characters, '.', '..', '/'); the
+// compare block; numbers printed exactly; nesting depth; --set overrides.
 
 #include <unistd.h>
 
@@ -40,14 +42,18 @@ std::string readText(const fs::path& path) {
 struct MalformedCase {
   const char* family;
   const char* base;  ///< shipped scenario file name
-  const char* from;  ///< text of the base to replace ("" appends `to` at the end)
-  const char* to;
+  std::string from;  ///< text of the base to replace ("" appends `to` at the end)
+  std::string to;
   std::vector<std::string> needles;  ///< each must appear in the message
   std::vector<std::string> overrides = {};
 };
 
 std::ostream& operator<<(std::ostream& out, const MalformedCase& c) {
-  return out << c.family << ": '" << c.from << "' -> '" << c.to << "'";
+  const auto shorten = [](const std::string& text) {
+    return text.size() > 200 ? text.substr(0, 200) + "... (" + std::to_string(text.size()) + " bytes)"
+                             : text;
+  };
+  return out << c.family << ": '" << shorten(c.from) << "' -> '" << shorten(c.to) << "'";
 }
 
 // Shorthand: the paper scenario (3 joints) and the planar wall (workspace, governor).
@@ -205,7 +211,116 @@ const std::vector<MalformedCase>& catalogue() {
        "type: csv\n  file: no_such.csv", {"trajectory", "no_such.csv", "not found"}},
       {"files", kPaper, "type: planar3r_lumped\n  theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]\n  viscous_friction: 2.6e-4",
        "type: mujoco\n  file: no_such.xml", {"robot", "no_such.xml"}},
+      // YAML tags: a scenario is plain data, never an object to construct
+      {"tags", kPaper, "duration: 70.0", "duration: !!str 70.0", {"duration", "YAML tags"}},
+      {"tags", kPaper, "duration: 70.0", "duration: !!python/object:os.system 70.0",
+       {"duration", "YAML tags", "python/object"}},
+      {"tags", kPaper, "  type: planar3r_lumped", "  type: !local planar3r_lumped",
+       {"robot.type", "YAML tags", "'!local'"}},
+      {"tags", kPaper, "initial_state: {q:", "initial_state: !!map {q:", {"initial_state", "YAML tags"}},
+      // quoted numbers and booleans: text, not a value
+      {"quoted", kPaper, "duration: 70.0", "duration: \"70.0\"",
+       {"duration", "expected a number, got the quoted text '70.0'"}},
+      {"quoted", kPaper, "  c: 50", "  c: '50'", {"controller.c", "quoted text '50'"}},
+      {"quoted", kPaper, "amplitude: [1.5, 0.6, 0.9]", "amplitude: [1.5, \"0.6\", 0.9]",
+       {"trajectory.amplitude[2]", "quoted"}},
+      {"quoted", kPaper, "qdot: [0, 0, 0]}", "qdot: [0, 0, 0], allow_outside: \"true\"}",
+       {"initial_state.allow_outside", "true or false", "quoted text 'true'"}},
+      {"quoted", kPaper, "qdot: [0, 0, 0]}", "qdot: [0, 0, 0], allow_outside: yes}",
+       {"initial_state.allow_outside", "expected true or false, got 'yes'"}},
+      {"quoted", kPaper, "qdot: [0, 0, 0]}", "qdot: [0, 0, 0], allow_outside: True}",
+       {"initial_state.allow_outside", "got 'True'"}},
+      // one document per file
+      {"documents", kPaper, "", "---\nname: other\n", {"second YAML document", "'---'"}},
+      {"documents", kPaper, "", "...\n---\nduration: 1\n", {"second YAML document"}},
+      // names that reach summary.json and file names
+      {"names", kPaper, "name: paper", "name: \"pa\\x01per\"",
+       {"name", "control character", "pa\\x01per"}},
+      {"names", kPaper, "name: paper", "name: \"pa\\tper\"", {"name", "control character"}},
+      {"names", kPaper, "name: paper", "name: pa\xff\xfeper", {"name", "not UTF-8", "0xff"}},
+      {"names", kPaper, "name: paper", "name: \"pa\xc0\xafper\"", {"name", "not UTF-8"}},
+      {"names", kPaper, "name: paper", "name: ..", {"name", "'.' and '..'"}},
+      {"names", kPaper, "name: paper", "name: a/b", {"name", "'/'"}},
+      {"names", kPaper, "", "compare: {methods: [..]}\n", {"compare.methods[1]", "'..'"}},
+      {"names", kPaper, "", "compare: {methods: [pd+none, ../x]}\n",
+       {"compare.methods[2]", "'/'"}},
+      {"names", kPaper, "", "compare: {methods: [\"pd\\n+none\"]}\n",
+       {"compare.methods[1]", "control character"}},
+      {"names", kPaper, "", "compare: {controllers: {..: {type: pd, kp: 1, kd: 1}}}\n",
+       {"compare.controllers..", "one word"}},
+      {"names", kPaper, "", "compare: {safety: {\"a\\u0085b\": {method: none}}}\n",
+       {"compare.safety.a\\xc2\\x85b", "control character"}},
+      // the compare block, checked at load (compare would fail on it later)
+      {"compare", kPaper, "", "compare:\n  methods: [adaptive_super_twisting+none, nosuch+none]\n",
+       {"case.yaml:50:43: compare.methods[2]: method 'nosuch+none'", "unknown controller 'nosuch'", "known: "}},
+      {"compare", kPaper, "", "compare:\n  methods: [pd+nosafety]\n",
+       {"compare.methods[1]", "unknown safety stage 'nosafety'"}},
+      {"compare", kPaper, "", "compare:\n  methods: [pd+none, pd+none]\n",
+       {"compare.methods[2]", "listed twice", "compare.methods[1]"}},
+      {"compare", kPaper, "", "compare:\n  methods: [mine+none]\n  controllers: {other: {type: pd}}\n",
+       {"compare.methods[1]", "unknown controller 'mine'", "other"}},
+      {"compare", kPaper, "", "compare:\n  methods: [pd+none+clamp]\n",
+       {"compare.methods[1]", "unknown safety stage 'none+clamp'"}},
+      // numbers are printed as they were read (shortest round-trip form)
+      {"numbers", kPaper, "substeps: 1}", "substeps: 1.0000000001}",
+       {"integrator.substeps", "expected a whole number, got 1.0000000001"}},
+      {"numbers", kPaper, "  c: 50", "  c: -0.30000000000000004",
+       {"controller.c", "got -0.30000000000000004"}},
+      // nesting, bounded before the YAML parser recurses
+      {"nesting", kPaper, "", std::string("deep: ") + std::string(500, '[') + std::string(500, ']') + "\n",
+       {"case.yaml:49:70: nesting too deep", "64 levels"}},
+      {"nesting", kPaper, "", std::string("deep: ") + std::string(100000, '{') + "\n",
+       {"nesting too deep"}},
+      {"nesting", kPaper, "", "deep:\n" + [] {
+         std::string s;
+         for (int i = 0; i < 70; ++i) s += "- ";
+         return s + "x\n";
+       }(), {"nesting too deep"}},
+      {"nesting", kPaper, "", "deep:\n" + [] {
+         std::string s;
+         for (int i = 0; i < 70; ++i) s += std::string(static_cast<std::size_t>(i + 1), ' ') + "k:\n";
+         return s;
+       }(), {"nesting too deep"}},
+      {"nesting", kPaper, "", "a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n" + [] {
+         std::string s;  // 10^8 values once the aliases are expanded
+         for (char c = 'b'; c < 'j'; ++c) {
+           s += std::string(1, c) + ": &" + c + " [*" + static_cast<char>(c - 1);
+           for (int k = 0; k < 9; ++k) s += std::string(", *") + static_cast<char>(c - 1);
+           s += "]\n";
+         }
+         return s;
+       }(), {"more than 1000000 values"}},
+      // sizes bounded before anything is built from them
+      {"bounds", kWall, "masses: [2.0, 1.2, 0.6]", "masses: [" + [] {
+         std::string s = "1";
+         for (int i = 1; i < 5000; ++i) s += ", 1";
+         return s;
+       }() + "]", {"robot.masses", "expected at most 64 values, got 5000"}},
+      {"bounds", kPaper, "", "# " + std::string(std::size_t{1} << 20, 'x') + "\n",
+       {"larger than the limit of 1 MiB"}},
       // --set overrides (the file is the shipped one)
+      {"override", kPaper, "", "", {"case.yaml: --set controller.rho=abc: controller.rho: expected a number, got 'abc'"},
+       {"controller.rho=abc"}},
+      {"override", kPaper, "", "", {"--set controller.rho=\"5\": controller.rho", "quoted text '5'"},
+       {"controller.rho=\"5\""}},
+      {"override", kPaper, "", "", {"--set controller.rho=!!str 5", "YAML tags"},
+       {"controller.rho=!!str 5"}},
+      {"override", kPaper, "", "", {"--set integrator.substeps=1.0000000001", "got 1.0000000001"},
+       {"integrator.substeps=1.0000000001"}},
+      {"override", kPaper, "", "", {"--set initial_state.allow_outside=yes", "true or false"},
+       {"initial_state.allow_outside=yes"}},
+      {"override", kPaper, "", "", {"--set name=..", "'.' and '..'"}, {"name=.."}},
+      {"override", kPaper, "", "", {"--set controller", "more than one YAML document"},
+       {"controller.rho=5\n---\n6"}},
+      {"override", kPaper, "", "", {"--set controller.rho", "nesting too deep"},
+       {"controller.rho=" + std::string(300, '[')}},
+      {"override", kPaper, "", "", {"--set compare.methods=[nosuch]", "compare.methods[1]", "unknown controller"},
+       {"compare.methods=[nosuch]"}},
+      // A key inside a --set block: the --set, not line 1 of the file.
+      {"override", kPaper, "", "", {"--set safety={method: cbf_qp, k0: -1}: safety.k0", "> 0"},
+       {"safety={method: cbf_qp, k0: -1}"}},
+      {"override", kPaper, "", "", {"--set trajectory.omega=0", "trajectory.omega"},
+       {"trajectory.omega=0"}},
       {"override", kPaper, "", "", {"--set", "KEY=VALUE"}, {"controller.c"}},
       {"override", kPaper, "", "", {": --set controller.c=-5: controller.c: expected > 0, got -5"}, {"controller.c=-5"}},
       {"override", kPaper, "", "", {"controller.gain", "unknown key"}, {"controller.gain=3"}},
@@ -234,13 +349,13 @@ TEST_P(MalformedScenario, IsRefusedWithAMessageNamingTheKey) {
   const fs::path base = fs::path(SAFETWIST_SOURCE_DIR) / "scenarios" / c.base;
   std::string text = readText(base);
   ASSERT_FALSE(text.empty()) << base;
-  const bool edited = std::string(c.from).size() + std::string(c.to).size() > 0;
-  if (std::string(c.from).empty()) {
+  const bool edited = c.from.size() + c.to.size() > 0;
+  if (c.from.empty()) {
     text += c.to;
   } else {
     const auto at = text.find(c.from);
     ASSERT_NE(at, std::string::npos) << "the base file no longer contains '" << c.from << "'";
-    text.replace(at, std::string(c.from).size(), c.to);
+    text.replace(at, c.from.size(), c.to);
   }
   // Beside the shipped file's folder layout, so that relative model paths resolve alike.
   fs::create_directories(dir_ / "scenarios");
@@ -263,10 +378,16 @@ TEST_P(MalformedScenario, IsRefusedWithAMessageNamingTheKey) {
   // Every message starts with the file; an error inside the file gives line and column.
   EXPECT_EQ(message.rfind(file.string(), 0), 0u) << message;
   const bool names_a_file = message.find(".csv") != std::string::npos ||
-                            message.find(".xml") != std::string::npos;
+                            message.find(".xml") != std::string::npos ||
+                            message.find("larger than the limit") != std::string::npos;
   if (edited && c.overrides.empty() && !names_a_file) {
     EXPECT_TRUE(std::regex_search(message, std::regex("case\\.yaml:[0-9]+:[0-9]+: ")))
         << "no file:line:column in: " << message;
+  }
+  // An error in a --set points at the --set, never at a line of the file it did not edit.
+  if (!c.overrides.empty()) {
+    EXPECT_FALSE(std::regex_search(message, std::regex("case\\.yaml:[0-9]+")))
+        << "a --set error with a line of the file: " << message;
   }
 }
 
