@@ -1,11 +1,19 @@
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <future>
 #include <regex>
 
 #include <gtest/gtest.h>
 
 #include "safetwist/model/constant_inertia_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
 
@@ -227,21 +235,41 @@ TEST(ScenarioLoader, FaultKeysReachTheSimulator) {
   EXPECT_EQ(s.seed, 42u);
   EXPECT_EQ(s.disturbance_spec.steps.size(), 1u);
   EXPECT_EQ(s.disturbance_description, "1 step(s) + random torque below 4 Hz, bounded by 3 N m");
-  // The bound holds on the built disturbance; the step is in it.
+  // The bound holds on the built disturbance.
   Vector tau(3);
   for (double t : {0.0, 0.05, 0.2, 0.3}) {
     s.disturbance->evaluate(t, tau);
     EXPECT_LE(tau.norm(), 3.0 + 1e-12);
   }
-  // The seed changes the random part, and only it.
+  // The step is in it: the disturbance without its random part is 0 before t = 0.1 and the
+  // step's amplitude after.
+  DisturbanceSpec steps_only = s.disturbance_spec;
+  steps_only.random_rms = Vector();
+  steps_only.bound.reset();
+  const auto step = steps_only.build(3, 1.0, s.seed);
+  ASSERT_NE(step, nullptr);
+  step->evaluate(0.05, tau);
+  EXPECT_EQ(tau, Eigen::Vector3d(0, 0, 0));
+  step->evaluate(0.2, tau);
+  EXPECT_EQ(tau, Eigen::Vector3d(1, 0, 0));
+  // The same seed gives the same run, every logged value of every tick; another seed
+  // another run (the noise and the random torque are drawn from it).
   auto a = s.makeSimulator(), b = s.makeSimulator();
-  ASSERT_EQ(a->run(), b->run());
-  EXPECT_EQ(a->log().at(a->log().rows() - 1, a->log().q()),
-            b->log().at(b->log().rows() - 1, b->log().q()));
+  ASSERT_EQ(a->run(), Status::kOk);
+  ASSERT_EQ(b->run(), Status::kOk);
+  ASSERT_EQ(a->log().rows(), b->log().rows());
+  ASSERT_EQ(a->log().rows(), 501);  // 0.5 s at 1 kHz, both ends
+  long differing = 0;
+  for (long k = 0; k < a->log().rows(); ++k) {
+    for (std::size_t c = 0; c < a->log().columns().size(); ++c) {
+      differing += a->log().at(k, static_cast<int>(c)) != b->log().at(k, static_cast<int>(c));
+    }
+  }
+  EXPECT_EQ(differing, 0);
   RunVariation other = s.nominal();
   other.seed = 43;
   auto c = s.makeSimulator(other);
-  c->run();
+  ASSERT_EQ(c->run(), Status::kOk);
   EXPECT_NE(a->log().at(a->log().rows() - 1, a->log().q()),
             c->log().at(c->log().rows() - 1, c->log().q()));
   // Errors name the key.
@@ -346,6 +374,199 @@ TEST(ScenarioLoader, ShippedScenariosLoad) {
 
 namespace safetwist::scenario {
 namespace {
+
+/// A FIFO in a fresh directory, with a writer end held open by the test (so that a reader
+/// that opens it does not block in open()); closed by the destructor.
+struct Fifo {
+  std::filesystem::path dir, path;
+  int writer = -1;
+  explicit Fifo(const std::string& name) {
+    dir = std::filesystem::temp_directory_path() /
+          ("safetwist-fifo-" + std::to_string(::getpid()) + "-" + name);
+    std::filesystem::create_directories(dir);
+    path = dir / name;
+    EXPECT_EQ(::mkfifo(path.c_str(), 0600), 0);
+    writer = ::open(path.c_str(), O_RDWR | O_NONBLOCK);
+    EXPECT_GE(writer, 0);
+  }
+  void closeWriter() {
+    if (writer >= 0) ::close(writer);
+    writer = -1;
+  }
+  ~Fifo() {
+    closeWriter();
+    std::filesystem::remove_all(dir);
+  }
+};
+
+/// Loads on another thread and gives it 10 s: a reader that waits on a FIFO would hang the
+/// test, so after the wait the writer is closed (the reader then sees the end of the data).
+std::string loadMessage(Fifo& fifo, const std::function<Scenario()>& load) {
+  auto result = std::async(std::launch::async, [&]() -> std::string {
+    try {
+      load();
+      return "accepted";
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+  });
+  const bool in_time = result.wait_for(std::chrono::seconds(10)) == std::future_status::ready;
+  fifo.closeWriter();
+  const std::string message = result.get();
+  EXPECT_TRUE(in_time) << "the loader waited on the FIFO: " << message;
+  return message;
+}
+
+TEST(ScenarioLoaderResources, AFifoIsRefusedUnopenedAsScenarioTrajectoryOrModel) {
+  {
+    Fifo fifo("scenario.yaml");
+    const std::string text = std::string(kBase);
+    EXPECT_EQ(::write(fifo.writer, text.data(), text.size()), static_cast<ssize_t>(text.size()));
+    const std::string message = loadMessage(fifo, [&] { return loadScenario(fifo.path.string()); });
+    EXPECT_NE(message.find(fifo.path.string() + ": is a FIFO"), std::string::npos) << message;
+  }
+  {
+    Fifo fifo("trajectory.csv");
+    const std::string csv = "t,q1,q2,q3\n0,0,0,0\n1,0.1,0.1,0.1\n";
+    EXPECT_EQ(::write(fifo.writer, csv.data(), csv.size()), static_cast<ssize_t>(csv.size()));
+    const std::string yaml = replace(kBase, "  type: paper\n  amplitude: [1.5, 0.6, 0.9]\n",
+                                     "  type: csv\n  file: " + fifo.path.string() + "\n");
+    const std::string message = loadMessage(fifo, [&] { return loadScenarioFromString(yaml, "t.yaml"); });
+    EXPECT_NE(message.find("t.yaml:9:3: trajectory: " + fifo.path.string() +
+                           ": expected a CSV trajectory file, found a FIFO"),
+              std::string::npos)
+        << message;
+  }
+  {
+    Fifo fifo("arm.xml");
+    const std::string yaml = replace(
+        kBase,
+        "  type: planar3r_lumped\n  theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]\n"
+        "  viscous_friction: 2.6e-4\n",
+        "  type: mujoco\n  file: " + fifo.path.string() + "\n");
+    const std::string message = loadMessage(fifo, [&] { return loadScenarioFromString(yaml, "t.yaml"); });
+    EXPECT_NE(message.find("t.yaml:6:9: robot.file: " + fifo.path.string() + " is a FIFO"),
+              std::string::npos)
+        << message;
+  }
+}
+
+TEST(ScenarioLoaderResources, DevicesAndOversizedFilesAreRefusedWithTheLimit) {
+  // /dev/zero never ends: refused before a byte is read.
+  const std::string yaml = replace(kBase, "  type: paper\n  amplitude: [1.5, 0.6, 0.9]\n",
+                                   "  type: csv\n  file: /dev/zero\n");
+  expectError(yaml, {"trajectory", "/dev/zero", "found a character device"});
+  try {
+    loadScenario("/dev/zero");
+    FAIL() << "accepted /dev/zero";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: is a character device"), std::string::npos)
+        << e.what();
+  }
+  // The text itself: at most 1 MiB, said in the message.
+  std::string big = kBase;
+  big += "# " + std::string(std::size_t{1} << 20, 'x') + "\n";
+  expectError(big, {"test.yaml: scenario text is " + std::to_string(big.size()) +
+                        " bytes, larger than the limit of 1 MiB"});
+}
+
+TEST(ScenarioLoaderResources, AHugeVectorIsRefusedBeforeItIsBuilt) {
+  // 5e6 entries cost the parser 18 s and 2.3 GB: the 1 MiB bound stops the file first, and a
+  // list within it that is not one entry per joint is refused by its length.
+  std::string long_list = "[0";
+  for (int i = 1; i < 200000; ++i) long_list += ",0";
+  long_list += "]";
+  ASSERT_LT(long_list.size() + std::string(kBase).size(), std::size_t{1} << 20);
+  const auto start = std::chrono::steady_clock::now();
+  expectError(replace(kBase, "amplitude: [1.5, 0.6, 0.9]", "amplitude: " + long_list),
+              {"test.yaml:10:14: trajectory.amplitude: expected 3 values", "got 200000"});
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 5.0);
+}
+
+TEST(ScenarioLoaderMessages, SetErrorsPointAtTheSetAndNumbersAreExact) {
+  expectError(kBase, {"test.yaml: --set controller.rho=abc: controller.rho: expected a number, got 'abc'"},
+              {"controller.rho=abc"});
+  // A bad key inside a --set block: the --set (its marks are in the --set text, line 1).
+  expectError(kBase, {"test.yaml: --set controller={type: pd, kp: 1, kd: [1, 2]}: controller.kd"},
+              {"controller={type: pd, kp: 1, kd: [1, 2]}"});
+  expectError(kBase, {"test.yaml: --set integrator.substeps=1.0000000001: integrator.substeps: "
+                      "expected a whole number, got 1.0000000001"},
+              {"integrator.substeps=1.0000000001"});
+  expectError(replace(kBase, "duration: 0.5", "duration: -1.0000000000000002"),
+              {"duration: expected a number > 0, got -1.0000000000000002"});
+  // Numbered from 1 as in the file: the second constraint conflicts with the first.
+  expectError(replace(kBase, "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n",
+                      "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n  - {w: [-1, -1, -1], b: -3, tolerance: 3}\n"),
+              {"constraints 1 and 2 conflict"});
+  expectError(replace(kBase, "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n",
+                      "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n  - {w: [0, 0, 0], b: -3}\n"),
+              {"constraint 2: w is the zero vector"});
+}
+
+TEST(ScenarioLoaderMessages, NestingTooDeepSaysSoWithLineAndColumn) {
+  expectError(std::string(kBase) + "deep: " + std::string(500, '[') + std::string(500, ']') + "\n",
+              {"test.yaml:22:70: nesting too deep: more than 64 levels"});
+  // 64 levels are accepted by the bound (the key is then unknown).
+  expectError(std::string(kBase) + "deep: " + std::string(62, '[') + std::string(62, ']') + "\n",
+              {"test.yaml:22:1: deep: unknown key"});
+  // Brackets in comments, quotes and block scalars are text.
+  expectError(std::string(kBase) + "# " + std::string(500, '[') + "\ndeep: '" +
+                  std::string(500, '[') + "'\nmore: |\n  " + std::string(500, '{') + "\n",
+              {"deep: unknown key"});
+}
+
+TEST(ScenarioLoaderCompare, CheckValidatesTheCompareBlockAtItsLines) {
+  const std::string with_block = std::string(kBase) +
+                                 "compare:\n"
+                                 "  methods: [pd+none, mine+none]\n"
+                                 "  controllers:\n"
+                                 "    mine:\n"
+                                 "      type: pd\n"
+                                 "      kp: 100\n"
+                                 "      kd: -1\n";
+  const Scenario base = loadScenarioFromString(with_block, "test.yaml");
+  const ScenarioLoader load = [&](const std::vector<std::string>& all) {
+    return loadScenarioFromString(with_block, "test.yaml", all);
+  };
+  try {
+    validateComparison(base, load, {});
+    FAIL() << "a bad compare block passed";
+  } catch (const ConfigError& e) {
+    // The block's key in the file, not "--set controller" without a line.
+    EXPECT_NE(std::string(e.what()).find("method 'mine+none': test.yaml:28:11: "
+                                         "compare.controllers.mine.kd: expected > 0, got -1"),
+              std::string::npos)
+        << e.what();
+  }
+  // compare itself says the same.
+  try {
+    prepareComparison(base, load, {}, {"mine+none"});
+    FAIL() << "a bad compare block was prepared";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("test.yaml:28:11: compare.controllers.mine.kd"),
+              std::string::npos)
+        << e.what();
+  }
+  // A block that is not listed in methods is checked too; a good block passes.
+  const std::string unlisted = replace(with_block, "  methods: [pd+none, mine+none]\n", "");
+  EXPECT_THROW(validateComparison(loadScenarioFromString(unlisted, "test.yaml"),
+                                  [&](const std::vector<std::string>& all) {
+                                    return loadScenarioFromString(unlisted, "test.yaml", all);
+                                  },
+                                  {}),
+               ConfigError);
+  const std::string good = replace(with_block, "kd: -1", "kd: 20");
+  EXPECT_NO_THROW(validateComparison(loadScenarioFromString(good, "test.yaml"),
+                                     [&](const std::vector<std::string>& all) {
+                                       return loadScenarioFromString(good, "test.yaml", all);
+                                     },
+                                     {}));
+  // An unknown method fails at load, at its entry.
+  expectError(std::string(kBase) + "compare: {methods: [pd+none, nosuch]}\n",
+              {"test.yaml:22:30: compare.methods[2]: method 'nosuch': unknown controller 'nosuch'"});
+}
 
 TEST(ScenarioLoaderMujoco, TheMujocoPaperArmRunsThePaperScenarioToRounding) {
   // scenarios/paper-mujoco.yaml with the simulator's RK4 on the dynamics of
