@@ -498,7 +498,7 @@ TEST(ScenarioLoaderMessages, SetErrorsPointAtTheSetAndNumbersAreExact) {
               {"duration: expected a number > 0, got -1.0000000000000002"});
   // Numbered from 1 as in the file: the second constraint conflicts with the first.
   expectError(replace(kBase, "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n",
-                      "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n  - {w: [-1, -1, -1], b: -3, tolerance: 3}\n"),
+                      "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n  - {w: [-1, -1, -1], b: -3, tolerance: 6.5}\n"),
               {"constraints 1 and 2 conflict"});
   expectError(replace(kBase, "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n",
                       "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n  - {w: [0, 0, 0], b: -3}\n"),
