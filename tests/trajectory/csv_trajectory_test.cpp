@@ -1,15 +1,20 @@
 #include "safetwist/trajectory/csv_trajectory.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <future>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
 #include <string>
 
 #include "safetwist/common/error.hpp"
+#include "safetwist/common/input_file.hpp"
 
 namespace safetwist::trajectory {
 namespace {
@@ -190,6 +195,78 @@ TEST_F(CsvTrajectoryTest, BadHeaderNames) {
 
 TEST_F(CsvTrajectoryTest, RejectsBadDof) {
   expectError(write("dof.csv", "t,q1\n0,0\n1,0\n"), 0, {"dof", "at least 1"});
+}
+
+}  // namespace
+}  // namespace safetwist::trajectory
+
+namespace safetwist::trajectory {
+namespace {
+
+// A character device never ends (/dev/zero read 4 GB before failing): refused unopened.
+TEST_F(CsvTrajectoryTest, ADeviceIsRefusedBeforeReading) {
+  expectError("/dev/zero", 1, {"/dev/zero", "expected a CSV trajectory file, found a character device"});
+}
+
+// A FIFO would block the reader in open() and read(): refused unopened, at once.
+TEST_F(CsvTrajectoryTest, AFifoIsRefusedWithoutWaiting) {
+  const fs::path fifo = fs::path(write("placeholder", "")).parent_path() / "table.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // A writer end held open: a reader that opens the FIFO gets this CSV and then waits for
+  // more; the async wait below turns that into a failure instead of a hang.
+  const int writer = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK);
+  ASSERT_GE(writer, 0);
+  const std::string csv = "t,q1\n0,0\n1,1\n";
+  ASSERT_EQ(::write(writer, csv.data(), csv.size()), static_cast<ssize_t>(csv.size()));
+  auto result = std::async(std::launch::async, [&]() -> std::string {
+    try {
+      loadCsvTrajectory(fifo.string(), 1);
+      return "accepted";
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+  });
+  const bool in_time = result.wait_for(std::chrono::seconds(10)) == std::future_status::ready;
+  ::close(writer);
+  const std::string message = result.get();
+  EXPECT_TRUE(in_time) << "the reader waited on the FIFO";
+  EXPECT_NE(message.find(fifo.string() + ": expected a CSV trajectory file, found a FIFO"),
+            std::string::npos)
+      << message;
+}
+
+// The size bound is checked on the file before it is parsed, and says the limit.
+TEST_F(CsvTrajectoryTest, TheReaderBoundsTheBytesItReads) {
+  const std::string path = write("big.csv", "t,q1\n0,0\n1,1\n" + std::string(100, '#') + "\n");
+  EXPECT_EQ(readBoundedFile(path, "CSV trajectory file", 1000).size(), 114u);
+  try {
+    readBoundedFile(path, "CSV trajectory file", 64);
+    FAIL() << "read past the limit";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": CSV trajectory file is 114 bytes, larger than "
+                                                "the limit of 64 bytes"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(kMaxCsvTrajectoryBytes, std::uintmax_t{256} << 20);
+}
+
+// Finite entries whose interpolation is not finite (values near the largest double, knots
+// 1e-300 s apart) passed `check` and gave NaN references at the first tick: refused at load.
+TEST_F(CsvTrajectoryTest, AnInterpolationThatIsNotFiniteIsRefusedAtLoad) {
+  expectError(write("huge.csv", "t,q1\n0,1e308\n1,-1e308\n"), 1,
+              {"huge.csv", "natural_cubic_spline", "non-finite coefficients"});
+  expectError(write("close.csv", "t,q1\n0,0\n1e-300,1\n2e-300,0\n"), 1,
+              {"close.csv", "non-finite"});
+  expectError(write("fast.csv", "t,q1,v1\n0,0,1e300\n1e-10,0,0\n"), 1,
+              {"fast.csv", "cubic_hermite"});
+  // The same shapes at ordinary scales load, and are finite at t = 0 and at the knots.
+  const TabulatedTrajectory ok = loadCsvTrajectory(write("ok.csv", "t,q1\n0,1\n1,-1\n2,0\n"), 1);
+  Vector q(1), v(1), a(1);
+  for (double t : {0.0, 1.0, 2.0}) {
+    ok.sample(t, q, v, a);
+    EXPECT_TRUE(q.allFinite() && v.allFinite() && a.allFinite()) << t;
+  }
 }
 
 }  // namespace
