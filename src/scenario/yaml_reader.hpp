@@ -61,6 +61,10 @@ constexpr int kMaxNesting = 64;
 /// The most nodes a document may have, aliases counted each time they are used (an alias of
 /// an alias of ... would otherwise expand exponentially in the emitter).
 constexpr long kMaxNodes = 1000000;
+/// The most values (list entries and lines) a text may hold when it reaches the YAML parser,
+/// which spends ~600 bytes and ~5 us on each: 1e5 values parse in ~0.5 s within ~60 MB. A
+/// scenario's lists have one entry per joint; the shipped files hold fewer than 300.
+constexpr long kMaxValues = 100000;
 
 /// The length of the valid UTF-8 sequence at text[i] (shortest form, no surrogate, at
 /// most U+10FFFF), or 0.
@@ -272,12 +276,15 @@ struct Context {
   }
 };
 
-/// Refuses a text whose lists and maps nest deeper than kMaxNesting, before the YAML parser
-/// (which recurses once per level) reads it: "<where>:LINE:COLUMN: nesting too deep".
+/// Refuses a text whose lists and maps nest deeper than kMaxNesting, or that holds more than
+/// kMaxValues values, before the YAML parser (which recurses once per level and allocates per
+/// value) reads it: "<where>:LINE:COLUMN: nesting too deep".
 /// A conservative scan: flow brackets outside quotes and comments, compact "- " entries and
 /// block indentation levels; block scalars are skipped. `where` names the text in the
 /// message (a file, or "FILE: --set KEY=VALUE" without line numbers when `lines` is false).
 inline void checkNesting(std::string_view text, const std::string& where, bool lines = true) {
+  long values = 0;                   // ',' in flow collections and non-blank lines: the
+                                     // values the parser would build, roughly
   std::vector<std::size_t> indents;  // the block levels open, by indentation
   int flow = 0;                      // [ and { open
   char quote = 0;                    // inside '...' or "..."
@@ -307,7 +314,15 @@ inline void checkNesting(std::string_view text, const std::string& where, bool l
     };
     const auto check = [&](std::size_t column) {
       if (static_cast<long>(indents.size()) + compact + flow > kMaxNesting) fail(column);
+      if (values > kMaxValues) {
+        throw ScenarioError(
+            where +
+            (lines ? ":" + std::to_string(line) + ":" + std::to_string(column + 1) : std::string()) +
+            ": more than " + std::to_string(kMaxValues) +
+            " values (a scenario's lists have one entry per joint)");
+      }
     };
+    ++values;
     if (quote == 0 && flow == 0) {
       while (!indents.empty() && indents.back() >= indent) indents.pop_back();
       indents.push_back(indent);
@@ -338,6 +353,9 @@ inline void checkNesting(std::string_view text, const std::string& where, bool l
           check(i);
         } else if (c == ']' || c == '}') {
           --flow;
+        } else if (c == ',') {
+          ++values;
+          check(i);
         } else if ((c == '"' || c == '\'') && node_start) {
           quote = c;
           continue;

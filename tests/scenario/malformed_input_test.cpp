@@ -298,6 +298,11 @@ const std::vector<MalformedCase>& catalogue() {
        }() + "]", {"robot.masses", "expected at most 64 values, got 5000"}},
       {"bounds", kPaper, "", "# " + std::string(std::size_t{1} << 20, 'x') + "\n",
        {"larger than the limit of 1 MiB"}},
+      {"bounds", kPaper, "amplitude: [1.5, 0.6, 0.9]", "amplitude: [" + [] {
+         std::string s = "0";  // 300 kB: within the byte bound, refused before it is parsed
+         for (int i = 1; i < 150000; ++i) s += ",0";
+         return s;
+       }() + "]", {"case.yaml:24:", "more than 100000 values"}},
       // --set overrides (the file is the shipped one)
       {"override", kPaper, "", "", {"case.yaml: --set controller.rho=abc: controller.rho: expected a number, got 'abc'"},
        {"controller.rho=abc"}},

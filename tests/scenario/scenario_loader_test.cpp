@@ -471,15 +471,16 @@ TEST(ScenarioLoaderResources, DevicesAndOversizedFilesAreRefusedWithTheLimit) {
 }
 
 TEST(ScenarioLoaderResources, AHugeVectorIsRefusedBeforeItIsBuilt) {
-  // 5e6 entries cost the parser 18 s and 2.3 GB: the 1 MiB bound stops the file first, and a
-  // list within it that is not one entry per joint is refused by its length.
+  // 5e6 entries cost the parser 18 s and 2.3 GB: the 1 MiB and 1e5-value bounds stop the
+  // text first, and a list within them that is not one entry per joint is refused by its
+  // length.
   std::string long_list = "[0";
-  for (int i = 1; i < 200000; ++i) long_list += ",0";
+  for (int i = 1; i < 90000; ++i) long_list += ",0";
   long_list += "]";
   ASSERT_LT(long_list.size() + std::string(kBase).size(), std::size_t{1} << 20);
   const auto start = std::chrono::steady_clock::now();
   expectError(replace(kBase, "amplitude: [1.5, 0.6, 0.9]", "amplitude: " + long_list),
-              {"test.yaml:10:14: trajectory.amplitude: expected 3 values", "got 200000"});
+              {"test.yaml:10:14: trajectory.amplitude: expected 3 values", "got 90000"});
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(seconds, 5.0);
