@@ -38,7 +38,7 @@ namespace {
 constexpr double kMaxTicks = 2e7;
 constexpr long kMaxSubsteps = 10000;
 /// A scenario file is a page of settings (the shipped ones are below 4 KiB): 1 MiB bounds
-/// what the YAML parser reads (it keeps ~100 bytes per value) before anything is checked.
+/// what is read before anything is checked (the values in it: yaml_reader.hpp kMaxValues).
 constexpr std::uintmax_t kMaxScenarioBytes = std::uintmax_t{1} << 20;
 /// The most joints a planar_arm may have (its length is that of `masses`).
 constexpr std::size_t kMaxJoints = 64;
@@ -521,7 +521,8 @@ void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
       const std::string& name = m.Scalar();
       const auto& listed = s.comparison.methods;
       if (const auto first = std::find(listed.begin(), listed.end(), name); first != listed.end()) {
-        ctx.fail(m, key, "method '" + name + "' is listed twice (first as compare.methods[" +
+        ctx.fail(m, key, "method '" + detail::printable(name) +
+                             "' is listed twice (first as compare.methods[" +
                              std::to_string(first - listed.begin() + 1) + "])");
       }
       if (const std::string problem = methodProblem(s.comparison, name); !problem.empty()) {
