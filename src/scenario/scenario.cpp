@@ -542,13 +542,13 @@ void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
 YAML::Node parseOverrideValue(const std::string& assignment, std::size_t eq,
                               const std::string& file) {
   const std::string text = assignment.substr(eq + 1);
-  const std::string where = file + ": --set " + assignment;
+  const std::string where = file + ": --set " + detail::printable(assignment);
   detail::checkNesting(text, where, false);
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(file + ": --set '" + assignment + "': the value is not valid YAML: " +
+    throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': the value is not valid YAML: " +
                         e.msg);
   }
   if (documents.size() > 1) {
@@ -561,7 +561,7 @@ detail::Override applyOverride(YAML::Node& root, const std::string& assignment,
                                const std::string& file) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ScenarioError(file + ": --set '" + assignment +
+    throw ScenarioError(file + ": --set '" + detail::printable(assignment) +
                         "': expected KEY=VALUE (hint: --set safety.method=none)");
   }
   const std::string dotted = assignment.substr(0, eq);
@@ -570,19 +570,19 @@ detail::Override applyOverride(YAML::Node& root, const std::string& assignment,
   std::stringstream in(dotted);
   for (std::string part; std::getline(in, part, '.');) {
     if (part.empty()) {
-      throw ScenarioError(file + ": --set '" + assignment + "': empty key in '" + dotted + "'");
+      throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': empty key in '" + dotted + "'");
     }
     parts.push_back(part);
   }
   if (dotted.back() == '.') {
-    throw ScenarioError(file + ": --set '" + assignment + "': empty key in '" + dotted + "'");
+    throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': empty key in '" + dotted + "'");
   }
   // yaml-cpp nodes are handles: walk down with reset() so assignment edits the document.
   YAML::Node cursor;
   cursor.reset(root);
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     if (!cursor.IsMap()) {
-      throw ScenarioError(file + ": --set '" + assignment + "': cannot set a key inside " +
+      throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': cannot set a key inside " +
                           describe(cursor));
     }
     YAML::Node next = cursor[parts[i]];
@@ -591,7 +591,7 @@ detail::Override applyOverride(YAML::Node& root, const std::string& assignment,
     cursor.reset(next);
   }
   if (!cursor.IsMap()) {
-    throw ScenarioError(file + ": --set '" + assignment + "': cannot set a key inside " +
+    throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': cannot set a key inside " +
                         describe(cursor));
   }
   cursor[parts.back()] = value;

@@ -265,7 +265,7 @@ struct Context {
         mark(o->block);
         out << ": " << o->block_key;
       } else {
-        out << ": --set " << o->assignment;
+        out << ": --set " << printable(o->assignment);
       }
     } else {
       mark(at);

@@ -315,6 +315,7 @@ const std::vector<MalformedCase>& catalogue() {
       {"override", kPaper, "", "", {"--set initial_state.allow_outside=yes", "true or false"},
        {"initial_state.allow_outside=yes"}},
       {"override", kPaper, "", "", {"--set name=..", "'.' and '..'"}, {"name=.."}},
+      {"override", kPaper, "", "", {"--set name=a\\x7fb: name", "control character"}, {"name=a\x7f" "b"}},
       {"override", kPaper, "", "", {"--set controller", "more than one YAML document"},
        {"controller.rho=5\n---\n6"}},
       {"override", kPaper, "", "", {"--set controller.rho", "nesting too deep"},
