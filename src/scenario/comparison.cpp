@@ -175,7 +175,7 @@ const std::vector<std::string>& safetyPresets() { return kSafetyPresets; }
 
 std::string methodProblem(const ComparisonSettings& settings, const std::string& name) {
   // The name is a directory of compare's output (methods/NAME/) and a cell of its tables.
-  if (const std::string problem = detail::nameProblem(name); !problem.empty()) return problem;
+  if (std::string problem = detail::nameProblem(name); !problem.empty()) return problem;
   if (name.find(',') != std::string::npos) return "',' separates methods in --methods";
   const auto plus = name.find('+');
   const std::string controller = name.substr(0, plus);

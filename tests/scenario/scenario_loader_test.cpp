@@ -412,7 +412,7 @@ std::string loadMessage(Fifo& fifo, const std::function<Scenario()>& load) {
   });
   const bool in_time = result.wait_for(std::chrono::seconds(10)) == std::future_status::ready;
   fifo.closeWriter();
-  const std::string message = result.get();
+  std::string message = result.get();
   EXPECT_TRUE(in_time) << "the loader waited on the FIFO: " << message;
   return message;
 }
