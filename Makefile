@@ -117,7 +117,7 @@ FUZZ_PACKAGES := clang libclang-rt-14-dev
 FUZZ_BUILD_DIR ?= build-fuzz
 FUZZ_WORK_DIR ?= $(FUZZ_BUILD_DIR)/work
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := scenario_loader projection
+FUZZ_TARGETS := scenario_loader projection csv_trajectory set_override merge_readers model_loader
 FUZZ_FLAGS ?=
 # Absolute paths: the loader's fuzzer changes to scenarios/ (relative robot and CSV files).
 FUZZ_WORK_ABS = $(abspath $(FUZZ_WORK_DIR))
