@@ -10,12 +10,16 @@
 //                    [--high B] [--steps K] [--set KEY=VALUE]...
 //   safetwist check SCENARIO.yaml [--set KEY=VALUE]...
 //
-// Every command that writes takes --force to replace an existing DIR (output_directory.hpp).
+// Every command that writes takes --force to replace an existing DIR, which it does only if
+// DIR is empty or an earlier safetwist output (its .safetwist-manifest lists everything in
+// it), in one atomic exchange; the working directory, $HOME, / and any directory holding a
+// file the command reads are never an output (output_directory.hpp, docs/scenario.md).
 //
 // Exit status: 0 success; 1 the run failed (non-finite state, a write failed, figures could
-// not be drawn): the partial output is then in DIR.failed with the reason in FAILED.txt
-// (figures: DIR is complete but for them); 2 bad input (a scenario or argument error), in
-// which case nothing is written.
+// not be drawn): the partial output is then in DIR.failed with the reason in FAILED.txt, or
+// in DIR.failed-PID if DIR.failed is not an earlier safetwist output (figures: DIR is
+// complete but for them); 2 bad input (a scenario or argument error), in which case nothing
+// is written.
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -66,6 +70,29 @@ const CLI::Validator kSeedValidator(
       return "";
     },
     "UINT");
+
+/// --runs and --jobs: digits only, from 1 to `max` (CLI11 alone says "Could not convert" for
+/// "1e26" and lets 2^63 through to a sweep that allocates until it is killed).
+CLI::Validator countValidator(long max, const std::string& why) {
+  return CLI::Validator(
+      [max, why](std::string& text) -> std::string {
+        std::string expected =
+            "expected a whole number from 1 to " + std::to_string(max) + why + ", got '" + text + "'";
+        if (text.empty() || text.size() > 18 ||
+            text.find_first_not_of("0123456789") != std::string::npos) {
+          return expected;
+        }
+        const long value = std::stol(text);
+        return value >= 1 && value <= max ? "" : expected;
+      },
+      "1.." + std::to_string(max));
+}
+const CLI::Validator kRunsValidator =
+    countValidator(safetwist::scenario::kMaxSweepRuns, " (more: shards, or several seeds)");
+CLI::Validator jobsValidator() {
+  const int max = safetwist::scenario::maxSweepJobs();
+  return countValidator(max, " (4 x the " + std::to_string(max / 4) + " hardware threads)");
+}
 
 /// The directory holding the Python package `safetwist` whose safetwist.plot draws the
 /// figures: $SAFETWIST_SCRIPTS_DIR, else the source tree's python/, else the installed copy.
@@ -120,12 +147,20 @@ void writeFile(const fs::path& path, const std::string& text) {
 }
 
 /// Checks --out (and --force) before anything runs; prints the usage error and returns false
-/// if DIR may not be written.
-bool validOutput(const std::string& out_dir, bool force) {
-  const std::string problem = OutputDirectory::check(out_dir, force);
+/// if DIR may not be written. `inputs`: what the command reads, which DIR may not hold.
+bool validOutput(const std::string& out_dir, bool force,
+                 const std::vector<std::string>& inputs = {}) {
+  const std::string problem = OutputDirectory::check(out_dir, force, inputs);
   if (problem.empty()) return true;
   std::cerr << "safetwist: error: " << problem << "\n";
   return false;
+}
+
+/// The files a scenario read (itself, its models and CSV files): never inside an output.
+std::vector<std::string> inputsOf(const safetwist::scenario::Scenario& scenario) {
+  std::vector<std::string> inputs = scenario.input_files;
+  inputs.push_back(scenario.source_path);
+  return inputs;
 }
 
 /// Draws the figures of the output directory `dir` into `figures` with
@@ -159,6 +194,10 @@ int failOutput(OutputDirectory& output, const std::string& reason) {
               << OutputDirectory::kReasonFile << "); " << output.path().string()
               << " was not written\n";
   }
+  if (!kept.empty() && kept != output.failedPath()) {
+    std::cerr << "safetwist: " << output.failedPath().string()
+              << " is not an earlier safetwist output; it was left as it was\n";
+  }
   return kExitRunFailed;
 }
 
@@ -174,8 +213,8 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
+  if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputsOf(scenario));
 
   // 2. Run.
   const Status status = simulator->run();
@@ -275,16 +314,27 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
                      const safetwist::scenario::SweepOptions& options, bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
   std::vector<sc::ComparisonSweepRow> rows;
+  // Every method's bounds and identity (its resolved scenario and input files) before any run.
+  std::vector<sc::SweepIdentity> ids;
+  try {
+    for (const auto& [method, scenario] : prepared) {
+      sc::checkSweepOptions(options, scenario);
+      ids.push_back(sc::sweepIdentity(scenario, options));
+    }
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   int exit_code = 0;
   try {
     const fs::path& temporary = output.begin();
-    for (const auto& [method, scenario] : prepared) {
+    for (std::size_t k = 0; k < prepared.size(); ++k) {
+      const auto& [method, scenario] = prepared[k];
       sc::ComparisonSweepRow row{method.name, scenario.controller_type,
                                  sc::toString(scenario.safety), sc::runSweep(scenario, options)};
       const fs::path dir = temporary / "methods" / method.name;
       fs::create_directories(dir);
-      writeSweep(dir, {scenario.name, options.runs, options.seed, 1, 1}, sc::runsCsv(row.runs),
-                 false);
+      writeSweep(dir, ids[k], sc::runsCsv(row.runs), false);
       if (!quiet) std::cerr << "  " << method.name << ": " << options.runs << " runs\n";
       rows.push_back(std::move(row));
     }
@@ -294,8 +344,7 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
     }
     output.commit();
   } catch (const safetwist::ConfigError& e) {  // a drawn model was invalid: bad input
-    std::error_code ignored;
-    fs::remove_all(output.temporary(), ignored);
+    output.discard();
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
@@ -328,12 +377,18 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
-  if (sweep.runs < 1 || sweep.jobs < 1) {
-    std::cerr << "safetwist: error: --runs and --jobs: expected whole numbers >= 1\n";
+  try {
+    sc::checkSweepOptions(sweep);
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  std::vector<std::string> inputs = inputsOf(base);
+  for (const auto& [method, scenario] : prepared) {
+    for (const std::string& file : inputsOf(scenario)) inputs.push_back(file);
+  }
+  if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputs);
   if (sweep.runs > 1) return compareOverSweep(prepared, base, output, sweep, figures, quiet);
 
   // 2. Run each method, writing its outputs into the temporary directory as it finishes.
@@ -379,12 +434,27 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
   return exit_code;
 }
 
-/// Reads a whole file (for merge); throws ConfigError naming it.
-std::string readFile(const fs::path& path) {
+/// Reads a whole regular file of at most `limit` bytes (for merge); throws ConfigError naming
+/// it (a FIFO or a device would hang or never end).
+std::string readFile(const fs::path& path, std::uintmax_t limit) {
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (error || !fs::exists(status)) {
+    throw safetwist::ConfigError(path.string() + ": cannot read (no such file: not a sweep output?)");
+  }
+  if (!fs::is_regular_file(status)) {
+    throw safetwist::ConfigError(path.string() + ": expected a regular file (a sweep's output)");
+  }
+  const std::uintmax_t size = fs::file_size(path, error);
+  if (error || size > limit) {
+    throw safetwist::ConfigError(path.string() + ": larger than the " + std::to_string(limit) +
+                                 " bytes a sweep's file may have");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw safetwist::ConfigError(path.string() + ": cannot read (not a sweep output?)");
   std::stringstream text;
   text << in.rdbuf();
+  if (in.bad()) throw safetwist::ConfigError(path.string() + ": cannot read (a read failed)");
   return text.str();
 }
 
@@ -432,15 +502,24 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
     std::cerr << "safetwist: error: --shard: expected K/M (e.g. 3/8), got '" << shard << "'\n";
     return kExitBadInput;
   }
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
-  sc::Scenario scenario;
   try {
-    scenario = sc::loadScenario(scenario_path, overrides);
+    sc::checkSweepOptions(options);
   } catch (const safetwist::ConfigError& e) {
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  sc::Scenario scenario;
+  sc::SweepIdentity id;
+  try {
+    scenario = sc::loadScenario(scenario_path, overrides);
+    sc::checkSweepOptions(options, scenario);  // runs x ticks, before any run
+    id = sc::sweepIdentity(scenario, options);
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputsOf(scenario));
   if (!quiet && isatty(STDERR_FILENO)) {
     options.progress = [](long done, long total) {
       const int width = 40;
@@ -456,7 +535,6 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  const sc::SweepIdentity id{scenario.name, runs, seed, options.shard_index, options.shard_count};
   int exit_code = 0;
   try {
     exit_code = writeSweep(output.begin(), id, sc::runsCsv(results), figures);
@@ -475,21 +553,27 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
   return exit_code;
 }
 
+/// The largest sweep.txt and runs.csv merge reads: a sweep.txt is a few lines per input
+/// file; a runs.csv of kMaxSweepRuns runs is some hundred bytes per run.
+constexpr std::uintmax_t kMaxIdentityBytes = std::uintmax_t{1} << 20;
+constexpr std::uintmax_t kMaxRunsCsvBytes = std::uintmax_t{1} << 30;
+
 int commandMerge(const std::vector<std::string>& inputs, const std::string& out_dir,
                  bool force, bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
+  if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputs);
   sc::SweepIdentity merged;
   sc::RunsTable table;
   try {
     std::vector<sc::SweepIdentity> ids;
     std::vector<sc::RunsTable> tables;
     for (const std::string& dir : inputs) {
-      ids.push_back(sc::parseIdentity(readFile(fs::path(dir) / "sweep.txt"), dir + "/sweep.txt"));
-      tables.push_back(sc::parseRunsCsv(readFile(fs::path(dir) / "runs.csv"), dir + "/runs.csv"));
+      const fs::path identity = fs::path(dir) / "sweep.txt", runs = fs::path(dir) / "runs.csv";
+      ids.push_back(sc::parseIdentity(readFile(identity, kMaxIdentityBytes), identity.string()));
+      tables.push_back(sc::parseRunsCsv(readFile(runs, kMaxRunsCsvBytes), runs.string()));
     }
-    table = sc::mergeShards(ids, tables, merged);
+    table = sc::mergeShards(ids, tables, merged, inputs);
   } catch (const safetwist::ConfigError& e) {
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
@@ -512,17 +596,24 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir, 
                   const std::vector<std::string>& overrides,
                   const safetwist::scenario::MarginOptions& options, bool quiet) {
   namespace sc = safetwist::scenario;
-  if (!validOutput(out_dir, force)) return kExitBadInput;
-  OutputDirectory output(out_dir, force);
+  try {
+    sc::checkSweepOptions(options.sweep);
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   sc::Scenario scenario;
   sc::MarginResult result;
   try {
     scenario = sc::loadScenario(scenario_path, overrides);
+    sc::checkSweepOptions(options.sweep, scenario);
+    if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
     result = sc::findMargin(scenario, options);
   } catch (const safetwist::ConfigError& e) {
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  OutputDirectory output(out_dir, force, inputsOf(scenario));
   try {
     const fs::path& temporary = output.begin();
     writeFile(temporary / "margin.csv", sc::marginCsv(result));
@@ -612,10 +703,11 @@ int main(int argc, char** argv) {
   long compare_runs = 1;
   compare->add_option("--runs,-n", compare_runs,
                       "Compare over N runs of a sweep (the scenario's uncertainty block), the "
-                      "same runs for every method");
+                      "same runs for every method")
+      ->check(kRunsValidator);
   compare->add_option("--seed", seed, "Seed of the sweep (with --runs)")
       ->check(kSeedValidator);
-  compare->add_option("--jobs,-j", jobs, "Threads (with --runs)");
+  compare->add_option("--jobs,-j", jobs, "Threads (with --runs)")->check(jobsValidator());
   compare->add_flag("--no-figures", no_figures, "Do not draw the figures");
   compare->add_flag("--quiet,-q", quiet, "No progress on stderr, no table on stdout");
 
@@ -625,12 +717,15 @@ int main(int argc, char** argv) {
       "sweep", "Run N episodes with random draws from the scenario's uncertainty block and "
                "write runs.csv, summary.json, sweep.txt and figures/ to --out");
   sweep->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
-  sweep->add_option("--runs,-n", runs, "Number of runs N of the whole sweep")->required();
+  sweep->add_option("--runs,-n", runs, "Number of runs N of the whole sweep")
+      ->required()
+      ->check(kRunsValidator);
   sweep->add_option("--out,-o", out_dir, "Output directory")->required();
   sweep->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
   sweep->add_option("--seed", seed, "Seed S of the sweep (run i uses a seed derived from S and i)")
       ->check(kSeedValidator);
-  sweep->add_option("--jobs,-j", jobs, "Threads (the runs do not depend on it)");
+  sweep->add_option("--jobs,-j", jobs, "Threads (the runs do not depend on it)")
+      ->check(jobsValidator());
   sweep->add_option("--shard", shard, "K/M: run only shard K of M (runs i with i mod M = K-1)");
   sweep->add_option("--set", overrides, "Override a scenario key: KEY=VALUE (repeatable)");
   sweep->add_flag("--no-figures", no_figures, "Do not draw the figures");
@@ -651,12 +746,14 @@ int main(int argc, char** argv) {
                 "all N runs of a sweep keep the hard constraints; writes margin.csv, "
                 "summary.json and steps/");
   margin->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
-  margin->add_option("--runs,-n", margin_options.sweep.runs, "Runs per tested delta")->required();
+  margin->add_option("--runs,-n", margin_options.sweep.runs, "Runs per tested delta")
+      ->required()
+      ->check(kRunsValidator);
   margin->add_option("--out,-o", out_dir, "Output directory")->required();
   margin->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
   margin->add_option("--seed", margin_options.sweep.seed, "Seed of the sweeps")
       ->check(kSeedValidator);
-  margin->add_option("--jobs,-j", margin_options.sweep.jobs, "Threads");
+  margin->add_option("--jobs,-j", margin_options.sweep.jobs, "Threads")->check(jobsValidator());
   margin->add_option("--low", margin_options.low, "Lower end of the bracket of delta (default 0)");
   margin->add_option("--high", margin_options.high, "Upper end of the bracket (default 0.2)");
   margin->add_option("--steps", margin_options.steps, "Bisection steps (default 8)");
