@@ -113,25 +113,33 @@ TabulatedTrajectory::TabulatedTrajectory(Vector times, Matrix positions,
     buildNaturalCubicSpline(positions);
   }
   // Finite tables can still give a non-finite interpolation (knots 1e-300 s apart: the
-  // acceleration overflows; values near the largest double: the coefficients do). Refuse it
-  // now rather than at the first tick: the coefficients, and q, v, a at t = 0 and at every
-  // knot, must be finite.
+  // acceleration overflows; values near the largest double: the coefficients do), at a knot
+  // or only between two. Refuse it now rather than at some tick: on interval k, with
+  // s in [0, 1] and p(s) = sum_i c_i s^i, |p| <= sum |c_i|, |p'| <= sum i |c_i| and
+  // |p''| <= sum i (i - 1) |c_i|, and Horner's partial sums in sample() obey the same bounds;
+  // so if these bounds, times the interval's 1/h and 1/h^2 and a factor 2 for rounding, are
+  // finite, q, v and a are finite at every t. Outside the table the end samples are held.
   if (!coefficients_.allFinite()) {
     throw ConfigError(kWhere + "the " + toString(interpolation_) +
                       " through these samples has non-finite coefficients (hint: samples too "
                       "close in time, or values too large)");
   }
-  Vector q(dof_), v(dof_), a(dof_);
-  for (Eigen::Index k = -1; k < sample_count; ++k) {
-    const double t = k < 0 ? 0.0 : times_[k];
-    sample(t, q, v, a);
+  for (Eigen::Index k = 0; k + 1 < sample_count; ++k) {
     for (int j = 0; j < dof_; ++j) {
-      if (!std::isfinite(q[j]) || !std::isfinite(v[j]) || !std::isfinite(a[j])) {
-        throw ConfigError(kWhere + "the " + toString(interpolation_) + " is not finite at t = " +
-                          formatNumber(t) + " (joint " + std::to_string(j + 1) + ": q = " +
-                          formatNumber(q[j]) + ", v = " + formatNumber(v[j]) + ", a = " +
-                          formatNumber(a[j]) + "; hint: samples too close in time, or values "
-                          "too large)");
+      const double* c = coefficients_.col(j).data() + kCoefficientsPerInterval * k;
+      double value = 0.0, first = 0.0, second = 0.0;
+      for (int i = 0; i <= degree_; ++i) {
+        value += std::abs(c[i]);
+        first += i * std::abs(c[i]);
+        second += i * (i - 1) * std::abs(c[i]);
+      }
+      const double h = inverse_step_[k];
+      if (!std::isfinite(2.0 * value) || !std::isfinite(2.0 * first * h) ||
+          !std::isfinite(2.0 * second * h * h)) {
+        throw ConfigError(kWhere + "the " + toString(interpolation_) +
+                          " is not finite between t = " + formatNumber(times_[k]) + " and " +
+                          formatNumber(times_[k + 1]) + " (joint " + std::to_string(j + 1) +
+                          "; hint: samples too close in time, or values too large)");
       }
     }
   }

@@ -260,6 +260,10 @@ TEST_F(CsvTrajectoryTest, AnInterpolationThatIsNotFiniteIsRefusedAtLoad) {
               {"close.csv", "non-finite"});
   expectError(write("fast.csv", "t,q1,v1\n0,0,1e300\n1e-10,0,0\n"), 1,
               {"fast.csv", "cubic_hermite"});
+  // Finite at both knots (q'' = 0 there), infinite between: the quintic's q'' peaks at
+  // 5.77 / h^2 = 5.8e310 near s = 0.21. A check of t = 0 and the knots alone accepts it.
+  expectError(write("between.csv", "t,q1,v1,a1\n0,0,0,0\n1e-155,1,0,0\n"), 1,
+              {"between.csv", "quintic_hermite", "not finite between t = 0 and 1e-155"});
   // The same shapes at ordinary scales load, and are finite at t = 0 and at the knots.
   const TabulatedTrajectory ok = loadCsvTrajectory(write("ok.csv", "t,q1\n0,1\n1,-1\n2,0\n"), 1);
   Vector q(1), v(1), a(1);
