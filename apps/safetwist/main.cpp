@@ -198,7 +198,8 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
     log.writeCsv((temporary / "log.csv").string());
     writeFile(temporary / "summary.json",
               safetwist::scenario::summaryJson(scenario, metrics, status, stopped_at,
-                                               simulator->stopDescription()));
+                                               simulator->stopDescription(),
+                                               simulator->engineWarnings()));
     if (!stop_reason.empty()) return failOutput(output, stop_reason);
     if (figures) {
       fs::create_directories(temporary / "figures");
@@ -353,8 +354,9 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
       }
       const fs::path dir = temporary / "methods" / row.method;
       fs::create_directories(dir);
-      writeFile(dir / "summary.json", sc::summaryJson(scenario, row.metrics, status,
-                                                      row.stopped_at, simulator->stopDescription()));
+      writeFile(dir / "summary.json",
+                sc::summaryJson(scenario, row.metrics, status, row.stopped_at,
+                                simulator->stopDescription(), simulator->engineWarnings()));
       writeTrace(dir / "trace.csv", log, simulator->constraints());
       if (logs) log.writeCsv((dir / "log.csv").string());
       if (!quiet) {

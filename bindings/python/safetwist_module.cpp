@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -64,6 +65,13 @@ py::dict logColumns(const sim::SimulationLog& log) {
   return columns;
 }
 
+/// A run that the physics engine ended with an internal error: safetwist.EngineError (a
+/// RuntimeError) in Python.
+class EngineError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// The run of a scenario as the CLI's `run` does it, in memory: the log's columns as numpy
 /// arrays (the values log.csv holds, bit for bit), summary.json's text and the status.
 py::dict runScenario(const scenario::Scenario& s) {
@@ -73,13 +81,19 @@ py::dict runScenario(const scenario::Scenario& s) {
     py::gil_scoped_release release;
     status = simulator->run();
   }
+  if (simulator->stopReason().status == Status::kEngineError) {
+    // MuJoCo failed inside the run (e.g. its stack overflowed on contacts): an error, not a
+    // result (the CLI's exit 1 and DIR.failed).
+    throw EngineError("the simulation " + simulator->stopDescription());
+  }
   const sim::SimulationLog& log = simulator->log();
   const sim::Metrics metrics =
       sim::computeMetrics(log, simulator->constraints(), simulator->controlPeriod());
   py::dict result;
   result["log"] = logColumns(log);
-  result["summary_json"] =
-      scenario::summaryJson(s, metrics, status, simulator->stoppedAt(), simulator->stopDescription());
+  result["summary_json"] = scenario::summaryJson(s, metrics, status, simulator->stoppedAt(),
+                                                 simulator->stopDescription(),
+                                                 simulator->engineWarnings());
   result["status"] = statusName(status);
   result["stop_reason"] = status == Status::kOk ? std::string() : simulator->stopDescription();
   return result;
@@ -101,8 +115,9 @@ py::dict compareScenario(const scenario::ScenarioLoader& load,
     }
     const scenario::ComparisonRow& row = rows.back();
     py::dict entry;
-    entry["summary_json"] = scenario::summaryJson(s, row.metrics, row.status, row.stopped_at,
-                                                  simulator->stopDescription());
+    entry["summary_json"] =
+        scenario::summaryJson(s, row.metrics, row.status, row.stopped_at,
+                              simulator->stopDescription(), simulator->engineWarnings());
     entry["status"] = statusName(row.status);
     if (logs) entry["log"] = logColumns(simulator->log());
     per_method[py::str(method.name)] = entry;
@@ -140,6 +155,8 @@ PYBIND11_MODULE(_safetwist, m) {
 
   // ConfigError (and ScenarioError, derived from it) -> safetwist.ConfigError(message).
   py::register_exception<safetwist::ConfigError>(m, "ConfigError", PyExc_ValueError);
+  // A MuJoCo error inside run() (Status::kEngineError) -> safetwist.EngineError(message).
+  py::register_exception<EngineError>(m, "EngineError", PyExc_RuntimeError);
 
   // ---- models ---------------------------------------------------------------------------
   py::class_<model::DynamicsModel>(m, "DynamicsModel",
@@ -190,7 +207,9 @@ PYBIND11_MODULE(_safetwist, m) {
             return py::make_tuple(a, statusName(status));
           },
           py::arg("q"), py::arg("v"), py::arg("tau"),
-          "(a (n,), status): a = M(q)^-1 (tau - bias(q, v)); status 'ok' or 'singular_matrix'.");
+          "(a (n,), status): a = M(q)^-1 (tau - bias(q, v)); status 'ok', 'singular_matrix' "
+          "(a = 0), or, when a is not finite, 'non_finite_input' (q, v or tau was not finite) "
+          "or 'non_finite_output'.");
 
   py::class_<model::Planar3rLumped, model::DynamicsModel>(
       m, "Planar3rLumped", "The paper's planar 3R arm in lumped parameters th1..th6 (n = 3).")
@@ -265,8 +284,11 @@ PYBIND11_MODULE(_safetwist, m) {
           },
           py::arg("q"), py::arg("q_dot"), py::arg("qr"), py::arg("qr_dot"), py::arg("qr_ddot"),
           py::arg("dt"),
-          "One control tick: (tau (n,), status). Inputs (n,) each, dt > 0 [s]. On a non-finite "
-          "input or output tau = 0 and the status says which.")
+          "One control tick: (tau (n,), status). Inputs (n,) each, 0 < dt <= 1 [s]. On a "
+          "non-finite input ('non_finite_input'), a dt that is not finite, <= 0 or > 1 s "
+          "('invalid_period'), a non-finite torque ('non_finite_output') or a state update "
+          "that would not be finite ('non_finite_state'), tau = 0 and the controller keeps its "
+          "state.")
       .def("reset", &control::TrackingController::reset,
            "Back to the initial state (integrators, adapted gains, event counter).")
       .def_property_readonly("dof", &control::TrackingController::dof)

@@ -13,6 +13,7 @@ _EXPORTED = (
     "AdaptiveSuperTwistingGains",
     "ConfigError",
     "DynamicsModel",
+    "EngineError",
     "LinearConstraint",
     "MujocoModel",
     "Planar3rLumped",
@@ -68,7 +69,8 @@ def run(scenario):
 
     Returns a dict: ``log`` (column name of log.csv -> (ticks,) float64 array, the same
     values), ``summary`` (summary.json as a dict), ``summary_json`` (its text), ``status``
-    ('ok' or why the run stopped) and ``stop_reason``.
+    ('ok' or why the run stopped) and ``stop_reason``. Raises safetwist.EngineError (a
+    RuntimeError) if MuJoCo reported an internal error during the run (the CLI's exit 1).
     """
     result = _extension("run").run(scenario)
     result["summary"] = _json.loads(result["summary_json"])

@@ -7,6 +7,7 @@
 namespace safetwist::control {
 
 AdaptiveSuperTwistingGains AdaptiveSuperTwistingGains::paper(int dof) {
+  requireJointCount("AdaptiveSuperTwistingGains::paper", dof);
   AdaptiveSuperTwistingGains g;
   g.c = 50.0;
   g.alpha = Vector::Constant(dof, 2.0);
@@ -33,7 +34,7 @@ AdaptiveSuperTwisting::AdaptiveSuperTwisting(std::unique_ptr<model::DynamicsMode
                              "gamma_min");
   }
   setSurfaceSlope(Vector::Constant(n, gains_.c));
-  u_ = xi_ = Vector::Zero(n);
+  u_ = xi_ = next_xi_ = next_gamma_ = Vector::Zero(n);
   resetLaw();
 }
 
@@ -59,24 +60,35 @@ void AdaptiveSuperTwisting::computeAcceleration(ConstVectorRef qr_ddot, VectorRe
   }
 }
 
-void AdaptiveSuperTwisting::advance(double dt) noexcept {
-  // Advance xi and gamma by forward Euler with the derivatives at tick k (eq. 9 / 22).
+bool AdaptiveSuperTwisting::advance(double dt) noexcept {
+  // Advance xi and gamma by forward Euler with the derivatives at tick k (eq. 9 / 22), into
+  // the candidates first: the state changes only if every new xi_i, gamma_i and the next
+  // output's integral term gamma_i xi_i are finite.
   const Vector& sigma = slidingVariable();
   const Eigen::Index n = sigma.size();
   double sigma_norm_sq = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) sigma_norm_sq += sigma[i] * sigma[i];
-  gamma_used_ = gamma_;
   const bool outside_boundary_layer = std::sqrt(sigma_norm_sq) >= gains_.sigma0;
+  bool finite = true;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double s = sgn(sigma[i]);
+    double gamma = gamma_[i];
     if (gains_.adapt) {
       const double gamma_rate =
           outside_boundary_layer ? gains_.rho[i] * s * xi_[i] : -gains_.kappa * gamma_[i];
-      gamma_[i] += dt * gamma_rate;
-      if (gains_.gamma_min && gamma_[i] < *gains_.gamma_min) gamma_[i] = *gains_.gamma_min;
+      gamma += dt * gamma_rate;
+      if (gains_.gamma_min && gamma < *gains_.gamma_min) gamma = *gains_.gamma_min;
     }
-    xi_[i] += dt * s;
+    next_gamma_[i] = gamma;
+    next_xi_[i] = xi_[i] + dt * s;
+    finite = finite && std::isfinite(next_gamma_[i]) && std::isfinite(next_xi_[i]) &&
+             std::isfinite(next_gamma_[i] * next_xi_[i]);
   }
+  if (!finite) return false;
+  gamma_used_ = gamma_;
+  gamma_.swap(next_gamma_);
+  xi_.swap(next_xi_);
+  return true;
 }
 
 }  // namespace safetwist::control

@@ -18,6 +18,13 @@ void requireGain(const std::string& key, double value, GainBound bound) {
   }
 }
 
+void requireJointCount(const std::string& what, int dof) {
+  if (dof < 1 || dof > kMaxJoints) {
+    throw ConfigError(what + ": expected 1 to " + std::to_string(kMaxJoints) + " joints, got " +
+                      std::to_string(dof));
+  }
+}
+
 void requireJointGains(const std::string& key, const Vector& values, int n, GainBound bound) {
   checkSize(key + " (one per joint)", values.size(), n);
   for (int i = 0; i < n; ++i)

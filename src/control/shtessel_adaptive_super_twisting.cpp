@@ -7,6 +7,7 @@
 namespace safetwist::control {
 
 ShtesselAdaptiveSuperTwistingGains ShtesselAdaptiveSuperTwistingGains::suggested(int dof) {
+  requireJointCount("ShtesselAdaptiveSuperTwistingGains::suggested", dof);
   ShtesselAdaptiveSuperTwistingGains g;
   g.c = Vector::Constant(dof, 50.0);
   g.alpha0 = Vector::Constant(dof, 2.0);
@@ -28,7 +29,7 @@ ShtesselAdaptiveSuperTwisting::ShtesselAdaptiveSuperTwisting(
   requireJointGainsAtLeast("controller.alpha0", gains_.alpha0, gains_.alpha_m, "alpha_m");
   // NOLINTNEXTLINE(cppcoreguidelines-prefer-member-initializer): after the gains are checked
   alpha_rate_ = gains_.omega1 * std::sqrt(gains_.gamma1 / 2.0);
-  u_ = v_ = alpha_ = beta_used_ = Vector::Zero(n);
+  u_ = v_ = alpha_ = beta_used_ = next_v_ = next_alpha_ = next_beta_ = Vector::Zero(n);
   resetLaw();
 }
 
@@ -50,16 +51,26 @@ void ShtesselAdaptiveSuperTwisting::computeAcceleration(ConstVectorRef qr_ddot,
   }
 }
 
-void ShtesselAdaptiveSuperTwisting::advance(double dt) noexcept {
+bool ShtesselAdaptiveSuperTwisting::advance(double dt) noexcept {
+  // Into the candidates first: the state changes only if every new v_i, alpha_i and the
+  // next advance's beta_i = 2 epsilon alpha_i are finite.
   const Vector& sigma = slidingVariable();
+  bool finite = true;
   for (Eigen::Index i = 0; i < sigma.size(); ++i) {
     const double beta = 2.0 * gains_.epsilon * alpha_[i];
-    beta_used_[i] = beta;
-    v_[i] -= dt * beta * sgn(sigma[i]);
+    next_beta_[i] = beta;
+    next_v_[i] = v_[i] - dt * beta * sgn(sigma[i]);
     const double alpha_rate =
         alpha_[i] > gains_.alpha_m ? alpha_rate_ * sgn(std::abs(sigma[i]) - gains_.mu) : gains_.eta;
-    alpha_[i] += dt * alpha_rate;
+    next_alpha_[i] = alpha_[i] + dt * alpha_rate;
+    finite = finite && std::isfinite(next_v_[i]) && std::isfinite(next_alpha_[i]) &&
+             std::isfinite(2.0 * gains_.epsilon * next_alpha_[i]);
   }
+  if (!finite) return false;
+  beta_used_.swap(next_beta_);
+  v_.swap(next_v_);
+  alpha_.swap(next_alpha_);
+  return true;
 }
 
 }  // namespace safetwist::control

@@ -55,10 +55,15 @@ Status ComputedTorqueController::step(const TrackingInput& in, double dt, Vector
     return Status::kSizeMismatch;
   }
   if (!allFinite(in.q) || !allFinite(in.q_dot) || !allFinite(in.qr) || !allFinite(in.qr_dot) ||
-      !allFinite(in.qr_ddot) || !std::isfinite(dt) || !(dt > 0.0)) {
+      !allFinite(in.qr_ddot)) {
     tau.setZero();
     ++non_finite_events_;
     return Status::kNonFiniteInput;
+  }
+  if (!(dt > 0.0 && dt <= kMaxControlPeriod)) {  // false for NaN too
+    tau.setZero();
+    ++non_finite_events_;
+    return Status::kInvalidPeriod;
   }
   for (int i = 0; i < n; ++i) {
     e_[i] = in.q[i] - in.qr[i];
@@ -72,7 +77,11 @@ Status ComputedTorqueController::step(const TrackingInput& in, double dt, Vector
     ++non_finite_events_;
     return Status::kNonFiniteOutput;
   }
-  advance(dt);
+  if (!advance(dt)) {
+    tau.setZero();
+    ++non_finite_events_;
+    return Status::kNonFiniteState;
+  }
   return Status::kOk;
 }
 

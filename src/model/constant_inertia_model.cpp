@@ -81,7 +81,7 @@ Status ConstantInertiaModel::forwardDynamics(ConstVectorRef q, ConstVectorRef v,
   bias_model_->bias(q, v, a);
   a = tau - a;
   mass_factor_.solveInPlace(a);
-  return Status::kOk;
+  return accelerationStatus(q, v, tau, a);
 }
 
 std::unique_ptr<DynamicsModel> ConstantInertiaModel::clone() const {

@@ -28,7 +28,14 @@ Status DynamicsModel::forwardDynamics(ConstVectorRef q, ConstVectorRef v, ConstV
   }
   a = tau - bias_workspace_;
   mass_factor_.solveInPlace(a);
-  return Status::kOk;
+  return accelerationStatus(q, v, tau, a);
+}
+
+Status DynamicsModel::accelerationStatus(ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau,
+                                         ConstVectorRef a) noexcept {
+  if (a.allFinite()) return Status::kOk;
+  return q.allFinite() && v.allFinite() && tau.allFinite() ? Status::kNonFiniteOutput
+                                                           : Status::kNonFiniteInput;
 }
 
 std::vector<std::string> DynamicsModel::parameterNames() const { return {}; }

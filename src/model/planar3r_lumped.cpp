@@ -189,7 +189,7 @@ Status Planar3rLumped::forwardDynamics(ConstVectorRef q, ConstVectorRef v, Const
   a[0] = x1;
   a[1] = x2;
   a[2] = x3;
-  return Status::kOk;
+  return accelerationStatus(q, v, tau, a);
 }
 
 void Planar3rLumped::coriolisMatrix(ConstVectorRef q, ConstVectorRef v,

@@ -1,16 +1,32 @@
 #pragma once
 // Loading shared by MujocoModel and MujocoPlant (internal to src/mujoco).
 
+#include <cstdint>
 #include <string>
 
 #include "safetwist/mujoco/mujoco_model.hpp"
 
 namespace safetwist::mujoco::detail {
 
-/// Loads and compiles an MJCF / URDF file and checks that every joint is a hinge or a
-/// slide and nq == nv == joints. Throws ConfigError naming the file.
+/// The limits of checkModelFile() (documented in mujoco_model.hpp).
+inline constexpr std::uintmax_t kMaxModelFileBytes = std::uintmax_t{16} << 20;  // 16 MiB
+inline constexpr double kMaxUserValues = 1000;       // nuser_body, nuser_jnt, ... each
+inline constexpr double kMaxConstraintRows = 2000;   // njmax
+inline constexpr double kMaxContacts = 10000;        // nconmax
+inline constexpr double kMaxStack = 16777216;        // nstack (2^24 numbers, 128 MiB)
+inline constexpr double kMaxUserData = 1000000;      // nuserdata
+inline constexpr double kMaxKeyframes = 1000;        // nkey
+inline constexpr int kMaxIncludeDepth = 8;           // nested <include file=...>
+
+/// Before MuJoCo reads the file: it (and every file it includes) must be a regular file of
+/// at most kMaxModelFileBytes, and the size attributes above at most their limits. Throws
+/// ConfigError naming the file (file:line:column for an attribute).
+void checkModelFile(const std::string& file);
+
+/// checkModelFile(), then loads and compiles an MJCF / URDF file and checks that every joint
+/// is a hinge or a slide and nq == nv == joints. Throws ConfigError naming the file.
 MjModelPtr loadHingeSlideModel(const std::string& file);
-/// mj_makeData, or ConfigError naming the file.
+/// mj_makeData (guarded: an allocation failure is a ConfigError naming the file).
 MjDataPtr makeData(const mjModel& m, const std::string& file);
 
 }  // namespace safetwist::mujoco::detail

@@ -1,12 +1,15 @@
 #include "safetwist/mujoco/mujoco_model.hpp"
 
-#include "loading.hpp"
-
 #include <algorithm>
+#include <cstdio>
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <utility>
+
+#include "engine_guard.hpp"
+#include "loading.hpp"
 
 #include "safetwist/common/error.hpp"
 
@@ -39,6 +42,8 @@ std::string jointName(const mjModel& m, int j) {
 namespace detail {
 
 MjModelPtr loadHingeSlideModel(const std::string& file) {
+  installEngineHandlers();  // before MuJoCo can report anything
+  checkModelFile(file);
   std::array<char, 1024> error{};
   MjModelPtr model(mj_loadXML(file.c_str(), nullptr, error.data(), static_cast<int>(error.size())));
   if (!model) {
@@ -67,7 +72,13 @@ MjModelPtr loadHingeSlideModel(const std::string& file) {
 }
 
 MjDataPtr makeData(const mjModel& m, const std::string& file) {
-  MjDataPtr data(mj_makeData(&m));
+  mjData* made = nullptr;
+  char message[kEngineMessageSize];
+  const mjModel* model = &m;
+  if (!guarded(message, [model, &made] { made = mj_makeData(model); })) {
+    throw ConfigError(file + ": cannot allocate MuJoCo data: MuJoCo: " + message);
+  }
+  MjDataPtr data(made);
   if (!data) throw ConfigError(file + ": cannot allocate MuJoCo data (mj_makeData failed)");
   return data;
 }
@@ -101,10 +112,14 @@ MujocoModel::MujocoModel(std::string file, MjModelPtr checked_model)
       dense_mass_(Matrix::Zero(dof(), dof())) {}
 
 MujocoModel::MujocoModel(const MujocoModel& other)
-    : DynamicsModel(other),
-      file_(other.file_),
-      model_(mj_copyModel(nullptr, other.model_.get())),
-      dense_mass_(Matrix::Zero(dof(), dof())) {
+    : DynamicsModel(other), file_(other.file_), dense_mass_(Matrix::Zero(dof(), dof())) {
+  mjModel* copied = nullptr;
+  const mjModel* source = other.model_.get();
+  char message[detail::kEngineMessageSize];
+  if (!detail::guarded(message, [source, &copied] { copied = mj_copyModel(nullptr, source); })) {
+    throw ConfigError(file_ + ": cannot copy the MuJoCo model: MuJoCo: " + message);
+  }
+  model_.reset(copied);
   if (!model_) throw ConfigError(file_ + ": cannot copy the MuJoCo model (mj_copyModel failed)");
   data_ = makeData(*model_, file_);
 }
@@ -122,68 +137,104 @@ void MujocoModel::setState(ConstVectorRef q, ConstVectorRef v) noexcept {
   }
 }
 
-void MujocoModel::prepareRecursiveNewtonEuler() noexcept {
-  // What mj_rne reads (poses, com-based inertias and velocities) and the passive forces,
-  // without the mass matrix: valid without tendons (tendon damping needs the tendon
-  // velocities of mj_fwdPosition / mj_fwdVelocity).
-  const mjModel* m = model_.get();
-  mjData* d = data_.get();
+namespace {
+
+// What mj_rne reads (poses, com-based inertias and velocities) and the passive forces,
+// without the mass matrix: valid without tendons (tendon damping needs the tendon
+// velocities of mj_fwdPosition / mj_fwdVelocity).
+void prepareRecursiveNewtonEuler(const mjModel* m, mjData* d) noexcept {
   mj_kinematics(m, d);
   mj_comPos(m, d);
   mj_comVel(m, d);
   mj_passive(m, d);
 }
 
-void MujocoModel::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
-                                  VectorRef tau) noexcept {
-  const mjModel* m = model_.get();
-  mjData* d = data_.get();
-  const int n = dof();
-  setState(q, v);
-  for (int i = 0; i < n; ++i) d->qacc[i] = a[i];
+// The MuJoCo part of each computation, run through detail::guarded(): plain pointers only
+// (no object with a destructor may sit in a frame that MuJoCo's error handler leaves).
+void inverseDynamicsInMujoco(const mjModel* m, mjData* d, double* tau) noexcept {
+  const int n = m->nv;
   if (m->ntendon == 0) {
     // One recursive Newton-Euler pass, M a + C v + G (mj_rne with flg_acc = 1), without the
     // composite-rigid-body M, its factorisation and the rest of mj_fwdPosition. mj_rne
     // leaves out the armature, which mj_crb puts on the diagonal of M: added here.
-    prepareRecursiveNewtonEuler();
-    mj_rne(m, d, 1, tau.data());
-    for (int i = 0; i < n; ++i) {
-      tau[i] += m->dof_armature[i] * a[i] - d->qfrc_passive[i];
-    }
+    prepareRecursiveNewtonEuler(m, d);
+    mj_rne(m, d, 1, tau);
+    for (int i = 0; i < n; ++i) tau[i] += m->dof_armature[i] * d->qacc[i] - d->qfrc_passive[i];
     return;
   }
   mj_fwdPosition(m, d);  // qM (armature included), tendons, ...
   mj_fwdVelocity(m, d);  // qfrc_passive, qfrc_bias = mj_rne(flg_acc = 0)
   // M a from qM (mj_mulM), not mj_rne(flg_acc = 1), which leaves out the armature.
-  mj_mulM(m, d, tau.data(), d->qacc);
+  mj_mulM(m, d, tau, d->qacc);
   for (int i = 0; i < n; ++i) tau[i] += d->qfrc_bias[i] - d->qfrc_passive[i];
 }
 
-void MujocoModel::massMatrix(ConstVectorRef q, MatrixRef mass) noexcept {
-  const mjModel* m = model_.get();
-  mjData* d = data_.get();
-  const int n = dof();
-  for (int i = 0; i < n; ++i) d->qpos[i] = q[i];
+void massMatrixInMujoco(const mjModel* m, mjData* d, double* dense) noexcept {
   mj_kinematics(m, d);
   mj_comPos(m, d);
   mj_crb(m, d);  // qM, with dof_armature on the diagonal
-  // mj_fullM writes n x n contiguously (row-major; qM is symmetric, so the same matrix);
-  // copy through the workspace in case mass is a strided block.
-  mj_fullM(m, dense_mass_.data(), d->qM);
-  mass = dense_mass_;
+  // mj_fullM writes n x n contiguously (row-major; qM is symmetric, so the same matrix).
+  mj_fullM(m, dense, d->qM);
 }
 
-void MujocoModel::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexcept {
-  const mjModel* m = model_.get();
-  mjData* d = data_.get();
-  const int n = dof();
-  setState(q, v);
+void biasInMujoco(const mjModel* m, mjData* d) noexcept {
   if (m->ntendon == 0) {  // as in inverseDynamics: no M needed
-    prepareRecursiveNewtonEuler();
+    prepareRecursiveNewtonEuler(m, d);
     mj_rne(m, d, 0, d->qfrc_bias);
   } else {
     mj_fwdPosition(m, d);
     mj_fwdVelocity(m, d);
+  }
+}
+
+}  // namespace
+
+bool MujocoModel::engineCall(void (*call)(const mjModel*, mjData*, double*),
+                             double* out) noexcept {
+  static_assert(sizeof(engine_error_) >= detail::kEngineMessageSize);
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  char message[detail::kEngineMessageSize];
+  if (detail::guarded(message, [call, m, d, out] { call(m, d, out); })) return true;
+  // MuJoCo left its stack mark where the error struck; every computation here starts from
+  // an empty stack.
+  d->pstack = 0;
+  std::snprintf(engine_error_, sizeof engine_error_, "MuJoCo: %s", message);
+  ++engine_errors_;
+  return false;
+}
+
+void MujocoModel::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
+                                  VectorRef tau) noexcept {
+  mjData* d = data_.get();
+  const int n = dof();
+  setState(q, v);
+  for (int i = 0; i < n; ++i) d->qacc[i] = a[i];
+  if (!engineCall(inverseDynamicsInMujoco, tau.data())) {
+    tau.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+void MujocoModel::massMatrix(ConstVectorRef q, MatrixRef mass) noexcept {
+  mjData* d = data_.get();
+  const int n = dof();
+  for (int i = 0; i < n; ++i) d->qpos[i] = q[i];
+  // Through the workspace, in case mass is a strided block.
+  if (!engineCall(massMatrixInMujoco, dense_mass_.data())) {
+    mass.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
+  mass = dense_mass_;
+}
+
+void MujocoModel::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexcept {
+  mjData* d = data_.get();
+  const int n = dof();
+  setState(q, v);
+  if (!engineCall([](const mjModel* m, mjData* data, double*) { biasInMujoco(m, data); },
+                  nullptr)) {
+    bias.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
   }
   for (int i = 0; i < n; ++i) bias[i] = d->qfrc_bias[i] - d->qfrc_passive[i];
 }

@@ -7,7 +7,8 @@
 namespace safetwist::scenario {
 
 std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
-                        double stopped_at, const std::string& stop_reason) {
+                        double stopped_at, const std::string& stop_reason,
+                        long mujoco_warnings) {
   sim::JsonWriter j;
   j.beginObject();
   j.key("scenario").value(s.name);
@@ -26,6 +27,8 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   j.key("control_rate").value(s.settings.control_rate);
   j.key("integrator").value(s.settings.integrator == sim::Integrator::kRk4 ? "rk4" : "euler");
   j.key("substeps").value(s.settings.substeps);
+  // MuJoCo's warnings over the run (contact or constraint buffer full, ...): MuJoCo plant only.
+  if (mujoco_warnings >= 0) j.key("mujoco_warnings").value(mujoco_warnings);
   j.key("gains").beginObject();
   for (const ControllerParameter& p : s.controller_parameters) {
     j.key(p.key);

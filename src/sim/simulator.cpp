@@ -86,6 +86,10 @@ const char* statusMeaning(Status s) noexcept {
     case Status::kSizeMismatch: return "a vector had the wrong number of entries";
     case Status::kInfeasible: return "its constraints had no feasible point";
     case Status::kIterationLimit: return "its solver stopped at its iteration limit";
+    case Status::kInvalidPeriod: return "its period dt was not finite and > 0, or too long";
+    case Status::kNonFiniteState:
+      return "its state update would not have been finite (it kept its state)";
+    case Status::kEngineError: return "the physics engine reported an error";
     case Status::kOk: return "ok";
   }
   return "unknown status";
@@ -126,6 +130,7 @@ std::string describe(const StopReason& r) {
     case LoopPart::kNone:
       break;
   }
+  if (r.message && r.message[0] != '\0') text += std::string(" (") + r.message + ")";
   if (r.quantity) {
     text += std::string(" (") + r.quantity + " joint " + std::to_string(r.joint + 1) + " = " +
             valueText(r.value) + ")";
@@ -295,7 +300,11 @@ void Simulator::actuate() noexcept {
 Status Simulator::derivative(double t, ConstVectorRef q, ConstVectorRef q_dot,
                              VectorRef q_ddot) noexcept {
   formTotalTorque(t);
-  return plant_->forwardDynamics(q, q_dot, total_torque_, q_ddot);
+  const Status status = plant_->forwardDynamics(q, q_dot, total_torque_, q_ddot);
+  // A non-finite acceleration (which forwardDynamics reports) is judged as before, by the
+  // state after the step (advancePlant), where the stop reason finds the entry.
+  if (status == Status::kNonFiniteInput || status == Status::kNonFiniteOutput) return Status::kOk;
+  return status;
 }
 
 void Simulator::formTotalTorque(double t) noexcept {
@@ -480,6 +489,7 @@ Status Simulator::step() noexcept {
     const Status plant_status = advancePlant(t);
     if (plant_status != Status::kOk) {
       stop(LoopPart::kPlant, plant_status, k_ - 1, t);
+      if (plant_status == Status::kEngineError && stepper_) stop_.message = stepper_->engineError();
       if (!locateNonFinite("q", q_)) locateNonFinite("q'", q_dot_);
       return stop_.status;
     }

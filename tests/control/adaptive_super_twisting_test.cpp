@@ -9,6 +9,7 @@
 #include "support/diagonal_model.hpp"
 
 #include "safetwist/common/error.hpp"
+#include "safetwist/control/gain_checks.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "support/allocation_counter.hpp"
 
@@ -182,8 +183,72 @@ TEST(AdaptiveSuperTwisting, NonFiniteInputGivesZeroTorqueAndStatus) {
   auto controller = oneJoint(scalarGains(50, 2, 50, 0.01, 0.0, 0.0));
   OneJointState s;
   Vector tau(1);
-  EXPECT_EQ(controller.step(s.input(), nan, tau), Status::kNonFiniteInput);
-  EXPECT_EQ(controller.step(s.input(), -1e-3, tau), Status::kNonFiniteInput);
+  EXPECT_EQ(controller.step(s.input(), nan, tau), Status::kInvalidPeriod);
+  EXPECT_EQ(controller.step(s.input(), -1e-3, tau), Status::kInvalidPeriod);
+}
+
+TEST(AdaptiveSuperTwisting, AHugePeriodNoLongerPoisonsTheGain) {
+  // dt = 1e308 used to return ok, leave xi = 1e308 and then gamma near 5e306, after which
+  // every clean tick gave tau = 0 with non_finite_output until reset().
+  auto controller = oneJoint(scalarGains(50, 2, 50, 0.01, 0.0, 0.0));
+  auto twin = oneJoint(scalarGains(50, 2, 50, 0.01, 0.0, 0.0));
+  OneJointState s;
+  Vector tau(1), tau_twin(1);
+  ASSERT_EQ(controller.step(s.input(), 1e-3, tau), Status::kOk);
+  ASSERT_EQ(twin.step(s.input(), 1e-3, tau_twin), Status::kOk);
+  const Vector xi = controller.signIntegral(), gamma = controller.gamma();
+  EXPECT_EQ(controller.step(s.input(), 1e308, tau), Status::kInvalidPeriod);
+  EXPECT_EQ(controller.step(s.input(), 1e308, tau), Status::kInvalidPeriod);
+  EXPECT_EQ(controller.signIntegral(), xi);
+  EXPECT_EQ(controller.gamma(), gamma);
+  for (int k = 0; k < 5; ++k) {
+    ASSERT_EQ(controller.step(s.input(), 1e-3, tau), Status::kOk);
+    ASSERT_EQ(twin.step(s.input(), 1e-3, tau_twin), Status::kOk);
+    EXPECT_EQ(tau, tau_twin);
+    EXPECT_NE(tau[0], 0.0);
+  }
+}
+
+TEST(AdaptiveSuperTwisting, AStateUpdateThatWouldOverflowKeepsTheState) {
+  // rho = 1e308 is a finite gain, but the second update gives gamma = 1e308 with xi = 2:
+  // the next output's integral term gamma xi would be inf. The tick reports
+  // non_finite_state with tau = 0 and keeps xi and gamma, so a tick that shrinks xi again
+  // (sigma < 0) can go on.
+  auto controller = oneJoint(scalarGains(50, 2, 1e308, 0.01, 0.0, 0.0));
+  OneJointState s;  // sigma = 0.2 + 50 * 0.1 > 0
+  Vector tau(1);
+  ASSERT_EQ(controller.step(s.input(), 1.0, tau), Status::kOk);  // xi = 1, gamma = 0
+  EXPECT_EQ(controller.signIntegral()[0], 1.0);
+  EXPECT_EQ(controller.gamma()[0], 0.0);
+  tau.setConstant(7.0);
+  EXPECT_EQ(controller.step(s.input(), 1.0, tau), Status::kNonFiniteState);
+  EXPECT_EQ(tau[0], 0.0);
+  EXPECT_EQ(controller.signIntegral()[0], 1.0);
+  EXPECT_EQ(controller.gamma()[0], 0.0);
+  EXPECT_EQ(controller.nonFiniteEvents(), 1);
+  EXPECT_EQ(toString(Status::kNonFiniteState), "non_finite_state");
+  OneJointState below = s;
+  below.q[0] = -0.1;
+  below.v[0] = -0.2;  // sigma < 0: xi = 0, gamma = -1e308, gamma xi = 0
+  EXPECT_EQ(controller.step(below.input(), 1.0, tau), Status::kOk);
+  EXPECT_TRUE(std::isfinite(tau[0]));
+  EXPECT_EQ(controller.signIntegral()[0], 0.0);
+  EXPECT_EQ(controller.gamma()[0], -1e308);
+}
+
+TEST(AdaptiveSuperTwistingGains, PaperRejectsAJointCountOutsideOneToMaxJoints) {
+  for (int dof : {-1, 0, kMaxJoints + 1}) {
+    try {
+      AdaptiveSuperTwistingGains::paper(dof);
+      ADD_FAILURE() << dof;
+    } catch (const ConfigError& error) {
+      EXPECT_EQ(std::string(error.what()), "AdaptiveSuperTwistingGains::paper: expected 1 to " +
+                                               std::to_string(kMaxJoints) + " joints, got " +
+                                               std::to_string(dof));
+    }
+  }
+  EXPECT_EQ(AdaptiveSuperTwistingGains::paper(1).alpha.size(), 1);
+  EXPECT_EQ(AdaptiveSuperTwistingGains::paper(kMaxJoints).rho.size(), kMaxJoints);
 }
 
 TEST(AdaptiveSuperTwisting, NonFiniteModelOutputIsReplacedByZeroTorque) {

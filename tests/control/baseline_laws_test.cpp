@@ -108,6 +108,30 @@ TEST(ShtesselAdaptiveSuperTwisting, FirstTwoTicksMatchHandComputedValues) {
   EXPECT_NEAR(law.adaptiveGain()[0], 3.16, 1e-15);
 }
 
+TEST(ShtesselAdaptiveSuperTwisting, AStateUpdateThatWouldOverflowKeepsTheState) {
+  // epsilon = 1e308 is a finite gain, but beta = 2 epsilon alpha = 6e308 overflows: the first
+  // update would make v infinite. The tick reports non_finite_state with tau = 0 and keeps
+  // v, alpha and the logged beta.
+  auto g = shtesselGains();
+  g.epsilon = 1e308;
+  ShtesselAdaptiveSuperTwisting law(pendulum(), g);
+  const Tick k;
+  Vector tau = Vector::Constant(1, 7.0);
+  const Vector beta = law.gainUsed();
+  EXPECT_EQ(law.step(k.input(), 0.01, tau), Status::kNonFiniteState);
+  EXPECT_EQ(tau[0], 0.0);
+  EXPECT_EQ(law.integralTerm()[0], 0.0);
+  EXPECT_EQ(law.adaptiveGain()[0], 3.0);
+  EXPECT_EQ(law.gainUsed(), beta);
+  EXPECT_EQ(law.nonFiniteEvents(), 1);
+}
+
+TEST(ShtesselAdaptiveSuperTwistingGains, SuggestedRejectsAJointCountOutsideOneToMaxJoints) {
+  EXPECT_THROW(ShtesselAdaptiveSuperTwistingGains::suggested(-1), ConfigError);
+  EXPECT_THROW(ShtesselAdaptiveSuperTwistingGains::suggested(0), ConfigError);
+  EXPECT_EQ(ShtesselAdaptiveSuperTwistingGains::suggested(2).c.size(), 2);
+}
+
 TEST(ShtesselAdaptiveSuperTwisting, IntegralTermFollowsTheSignOfSigma) {
   // sigma < 0 (mirror of the tick above): v' = -beta sgn(sigma) = +beta.
   ShtesselAdaptiveSuperTwisting law(pendulum(), shtesselGains());

@@ -178,19 +178,35 @@ TEST_P(TrackingControllerContract, NonFiniteInputGivesZeroTorqueAndLeavesTheStat
   }
 }
 
-TEST_P(TrackingControllerContract, NonFiniteOrNonPositivePeriodIsRejected) {
-  for (double dt : {std::nan(""), std::numeric_limits<double>::infinity(), 0.0, -1e-3}) {
+TEST_P(TrackingControllerContract, InvalidPeriodIsRejectedAndTheNextCleanTickIsUnaffected) {
+  // Not finite, <= 0, or above kMaxControlPeriod: dt = 1e308 used to return ok and leave the
+  // adaptive gain at about 5e306, after which every clean tick overflowed to tau = 0.
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double dt : {std::nan(""), inf, -inf, 0.0, -0.0, -1e-3, 1e308,
+                    std::nextafter(kMaxControlPeriod, 2.0)}) {
     auto controller = GetParam().make();
     auto twin = GetParam().make();
     const Inputs inputs(3);
     run(*controller, inputs, 0, 1);
     run(*twin, inputs, 0, 1);
     Vector tau = Vector::Constant(3, 7.0);
-    EXPECT_EQ(controller->step(inputs[1], dt, tau), Status::kNonFiniteInput) << dt;
+    EXPECT_EQ(controller->step(inputs[1], dt, tau), Status::kInvalidPeriod) << dt;
     EXPECT_EQ(tau, Vector::Zero(3));
     EXPECT_EQ(controller->nonFiniteEvents(), 1);
-    EXPECT_EQ(run(*controller, inputs, 1, 3), run(*twin, inputs, 1, 3));
+    EXPECT_EQ(run(*controller, inputs, 1, 3), run(*twin, inputs, 1, 3)) << dt;
   }
+  EXPECT_EQ(toString(Status::kInvalidPeriod), "invalid_period");
+}
+
+TEST_P(TrackingControllerContract, ThePeriodLimitItselfIsAccepted) {
+  auto controller = GetParam().make();
+  const Inputs inputs(3);
+  Vector tau(3);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(controller->step(inputs[k], kMaxControlPeriod, tau), Status::kOk);
+    EXPECT_TRUE(tau.allFinite());
+  }
+  EXPECT_EQ(controller->nonFiniteEvents(), 0);
 }
 
 TEST_P(TrackingControllerContract, NonFiniteTorqueIsReplacedByZeroAndDiscardsTheTick) {

@@ -15,6 +15,9 @@ enum class Status {
   kInfeasible,          ///< a constraint set has no feasible point
   kIterationLimit,      ///< an iterative solver stopped before converging
   kSizeMismatch,        ///< a vector had the wrong number of entries
+  kInvalidPeriod,       ///< the step's period dt was not finite, <= 0 or above the maximum
+  kNonFiniteState,      ///< the state update would not be finite; the old state was kept
+  kEngineError,         ///< the physics engine (MuJoCo) reported an internal error
 };
 
 /// A short lowercase name for logs and messages ("ok", "non_finite_input", ...).
@@ -27,6 +30,9 @@ constexpr std::string_view toString(Status s) noexcept {
     case Status::kInfeasible: return "infeasible";
     case Status::kIterationLimit: return "iteration_limit";
     case Status::kSizeMismatch: return "size_mismatch";
+    case Status::kInvalidPeriod: return "invalid_period";
+    case Status::kNonFiniteState: return "non_finite_state";
+    case Status::kEngineError: return "engine_error";
   }
   return "unknown";
 }

@@ -26,8 +26,11 @@
 /// - `adapt = false`: fixed-gain super-twisting, gamma_i stays gamma0_i.
 ///
 /// Real-time status: step() is noexcept, allocation-free, and never outputs NaN or Inf (the
-/// contract of ComputedTorqueController: on non-finite input or output tau = 0 and xi and
-/// gamma keep their values). reset() and the accessors are real-time safe.
+/// contract of ComputedTorqueController: on non-finite input or output, an invalid period
+/// or a state update that would not be finite, tau = 0 and xi and gamma keep their values).
+/// The state update is refused (kNonFiniteState) when a new xi_i, gamma_i or the product
+/// gamma_i xi_i (the next output's integral term) would not be finite. reset() and the
+/// accessors are real-time safe.
 
 #include <memory>
 #include <optional>
@@ -50,7 +53,7 @@ struct AdaptiveSuperTwistingGains {
   bool adapt = true;          ///< false: fixed-gain super-twisting (gamma_i = gamma0_i)
 
   /// The paper's Section 5 gains for n joints: c = 50, alpha = 2, rho = 50, kappa = 0.01,
-  /// sigma0 = 0.2, gamma0 = 0.
+  /// sigma0 = 0.2, gamma0 = 0. Throws ConfigError unless 1 <= dof <= kMaxJoints.
   static AdaptiveSuperTwistingGains paper(int dof);
 };
 
@@ -80,11 +83,12 @@ class AdaptiveSuperTwisting final : public ComputedTorqueController {
 
  private:
   void computeAcceleration(ConstVectorRef qr_ddot, VectorRef a) noexcept override;
-  void advance(double dt) noexcept override;
+  bool advance(double dt) noexcept override;
   void resetLaw() noexcept override;
 
   AdaptiveSuperTwistingGains gains_;
   Vector u_, xi_, gamma_, gamma_used_;
+  Vector next_xi_, next_gamma_;  // advance()'s candidates (n each, preallocated)
 };
 
 }  // namespace safetwist::control

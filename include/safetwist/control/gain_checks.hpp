@@ -20,6 +20,13 @@ enum class GainBound {
 /// value finite and within bound; key is the full key, e.g. "controller.kappa".
 void requireGain(const std::string& key, double value, GainBound bound);
 
+/// The most joints a gain set may be made for (by paper(), suggested()): more is a typo,
+/// not a robot, and would allocate without bound.
+inline constexpr int kMaxJoints = 1000;
+
+/// 1 <= dof <= kMaxJoints, else ConfigError "<what>: expected 1 to 1000 joints, got <dof>".
+void requireJointCount(const std::string& what, int dof);
+
 /// values has n entries ("<key> (one per joint): expected n values, got m"), each finite and
 /// within bound ("<key>[i]: ...").
 void requireJointGains(const std::string& key, const Vector& values, int n, GainBound bound);

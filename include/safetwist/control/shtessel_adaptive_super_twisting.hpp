@@ -35,7 +35,9 @@
 /// every joint (the paper's law is single-input).
 ///
 /// Real-time status: step() is noexcept, allocation-free and never outputs NaN or Inf (the
-/// ComputedTorqueController contract). reset() and the accessors are real-time safe.
+/// ComputedTorqueController contract). The state update is refused (kNonFiniteState, state
+/// unchanged) when a new v_i, alpha_i or the next beta_i = 2 epsilon alpha_i would not be
+/// finite. reset() and the accessors are real-time safe.
 
 #include <memory>
 
@@ -57,7 +59,8 @@ struct ShtesselAdaptiveSuperTwistingGains {
   double eta = 1.0;      ///< rate of alpha_i at or below alpha_m, eta > 0
 
   /// Suggested gains for the paper's scenario (not tuned by the paper, which has no such
-  /// baseline): c = 50 and alpha0 = 2 as the paper's law, and the defaults above.
+  /// baseline): c = 50 and alpha0 = 2 as the paper's law, and the defaults above. Throws
+  /// ConfigError unless 1 <= dof <= kMaxJoints.
   static ShtesselAdaptiveSuperTwistingGains suggested(int dof);
 };
 
@@ -84,12 +87,13 @@ class ShtesselAdaptiveSuperTwisting final : public ComputedTorqueController {
 
  private:
   void computeAcceleration(ConstVectorRef qr_ddot, VectorRef a) noexcept override;
-  void advance(double dt) noexcept override;
+  bool advance(double dt) noexcept override;
   void resetLaw() noexcept override;
 
   ShtesselAdaptiveSuperTwistingGains gains_;
   double alpha_rate_;  // omega1 sqrt(gamma1 / 2)
   Vector u_, v_, alpha_, beta_used_;
+  Vector next_v_, next_alpha_, next_beta_;  // advance()'s candidates (n each, preallocated)
 };
 
 }  // namespace safetwist::control

@@ -15,8 +15,12 @@
 /// Real-time status: step() is noexcept, allocation-free and never outputs NaN or Inf: on a
 /// non-finite input or output it writes tau = 0 (the defined safe torque: the controller
 /// models need not have gravity), leaves the law's state unchanged, counts the event and
-/// returns kNonFiniteInput / kNonFiniteOutput. reset() and the accessors are real-time safe;
-/// construction and clone() allocate.
+/// returns kNonFiniteInput / kNonFiniteOutput. Likewise (tau = 0, state unchanged, counted)
+/// for a period dt that is not finite, <= 0 or above kMaxControlPeriod (kInvalidPeriod),
+/// and for a tick whose state update would not be finite (kNonFiniteState). So a bad tick
+/// never leaves the law in a state that a later, clean tick cannot use: the next clean tick
+/// gives what it would have given without the bad one. reset() and the accessors are
+/// real-time safe; construction and clone() allocate.
 
 #include <memory>
 
@@ -25,6 +29,12 @@
 #include "safetwist/model/dynamics_model.hpp"
 
 namespace safetwist::control {
+
+/// The longest control period step() accepts [s]. A longer one is refused (kInvalidPeriod):
+/// it is not a control loop, and one such tick would move the law's integrators by orders of
+/// magnitude (dt = 1e308 turns the adaptive gain into 5e306, after which every output
+/// overflows).
+inline constexpr double kMaxControlPeriod = 1.0;
 
 /// The inputs of one control tick: measured state and reference, each n.
 struct TrackingInput {
@@ -46,8 +56,9 @@ class TrackingController {
   /// Back to the initial state (integrators, adapted gains, event counter):
   /// ros2_control's on_activate.
   virtual void reset() noexcept = 0;
-  /// One control tick of period dt > 0 [s]: writes tau (n) [N m]. See the file comment for
-  /// the non-finite contract; kSizeMismatch if a vector does not have n entries.
+  /// One control tick of period 0 < dt <= kMaxControlPeriod [s]: writes tau (n) [N m]. See
+  /// the file comment for the non-finite contract; kSizeMismatch if a vector does not have
+  /// n entries.
   virtual Status step(const TrackingInput& in, double dt, VectorRef tau) noexcept = 0;
 
   /// After the last step (each n): e = q - q_r [rad] and sigma = e' + c e [rad/s].
@@ -57,7 +68,8 @@ class TrackingController {
   /// as the `gamma` columns: the paper's gamma; the fixed gamma of super_twisting; Shtessel's
   /// beta = 2 epsilon alpha; the k of first-order sliding mode; zero for PD.
   virtual const Vector& gainUsed() const noexcept = 0;
-  /// Steps that returned kNonFiniteInput or kNonFiniteOutput since the last reset().
+  /// Steps that returned kNonFiniteInput, kInvalidPeriod, kNonFiniteOutput or
+  /// kNonFiniteState since the last reset().
   virtual long nonFiniteEvents() const noexcept = 0;
   /// The controller's model (M^, C^, G^, F^).
   virtual const model::DynamicsModel& model() const noexcept = 0;
@@ -72,10 +84,12 @@ class TrackingController {
 /// advance() and resetLaw().
 ///
 /// Step order (tick k): sizes (kSizeMismatch, tau untouched) -> finiteness of q, q', q_r,
-/// q_r', q_r'' and dt > 0 (kNonFiniteInput) -> e, e', sigma -> computeAcceleration() ->
-/// tau = RNEA^(q, q', a) -> finiteness of tau (kNonFiniteOutput) -> advance(dt) -> kOk.
-/// On either non-finite status tau = 0, the event is counted, advance() is not called, and
-/// e, e', sigma and a keep their last values (input) or show this tick's (output).
+/// q_r', q_r'' (kNonFiniteInput) -> 0 < dt <= kMaxControlPeriod (kInvalidPeriod) -> e, e',
+/// sigma -> computeAcceleration() -> tau = RNEA^(q, q', a) -> finiteness of tau
+/// (kNonFiniteOutput) -> advance(dt), which refuses a non-finite new state
+/// (kNonFiniteState) -> kOk. On any of these statuses tau = 0, the event is counted, the
+/// law's state is unchanged, and e, e', sigma and a keep their last values (input, period)
+/// or show this tick's (output, state).
 class ComputedTorqueController : public TrackingController {
  public:
   ComputedTorqueController& operator=(const ComputedTorqueController&) = delete;
@@ -120,8 +134,10 @@ class ComputedTorqueController : public TrackingController {
   /// sums, e.g. the paper's q_r'' - c e' + u.)
   virtual void computeAcceleration(ConstVectorRef qr_ddot, VectorRef a) noexcept = 0;
   /// Advances the law's state over one period dt (forward Euler with the derivatives of
-  /// this tick, method.md section 4), after tau was found finite. Default: no state.
-  virtual void advance(double /*dt*/) noexcept {}
+  /// this tick), after tau was found finite. Returns false, and leaves the state as it was,
+  /// if the new state would not be finite or would make the law's next output overflow
+  /// (each law says which products it checks). Default: no state (true).
+  virtual bool advance(double /*dt*/) noexcept { return true; }
   /// Resets the law's own state (integrators, adapted gains). Default: no state.
   virtual void resetLaw() noexcept {}
 

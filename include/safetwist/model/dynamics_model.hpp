@@ -47,7 +47,10 @@ class DynamicsModel {
   virtual void bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexcept = 0;
 
   /// a = M(q)^-1 (tau - bias(q, v)). Returns kSingularMatrix (and a = 0) when M is not
-  /// positive definite. Real-time safe (uses the model's preallocated workspace).
+  /// positive definite; otherwise, if a is not finite, kNonFiniteInput when q, v or tau has
+  /// a non-finite entry and kNonFiniteOutput when they are all finite (a overflowed), with a
+  /// as computed (the simulator then sees the non-finite state after its step). Real-time
+  /// safe (uses the model's preallocated workspace).
   virtual Status forwardDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau,
                                  VectorRef a) noexcept;
 
@@ -89,6 +92,11 @@ class DynamicsModel {
   void checkParameterValue(const std::string& parameter, double value, ParameterBound bound) const;
 
   DynamicsModel(const DynamicsModel& other);
+
+  /// The status forwardDynamics() returns for a computed a (the rule above, without the
+  /// singular case): kOk if a is finite, else kNonFiniteInput or kNonFiniteOutput.
+  static Status accelerationStatus(ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau,
+                                   ConstVectorRef a) noexcept;
 
  private:
   int dof_;

@@ -35,10 +35,22 @@
 /// documentation: mj_makeData allocates mjData with a preallocated stack, and the
 /// simulation functions use that stack instead of the heap; tests/mujoco checks with the
 /// allocation counter (which interposes malloc) that the four calls allocate nothing.
-/// They are noexcept; an internal MuJoCo error (mju_error, e.g. a stack overflow on a
-/// huge model) calls MuJoCo's error handler, which by default prints and exits. One
-/// instance must not be used from two threads at once: clone() one per thread (each clone
-/// owns its own mjModel and mjData).
+/// They are noexcept; an internal MuJoCo error inside them (mju_error, e.g. a stack overflow
+/// on a model with a tiny `<size nstack>`) gets out of MuJoCo through safetwist's error
+/// handler (src/mujoco/engine_guard.hpp): the call's outputs are then NaN (which the
+/// controller reports as kNonFiniteOutput), engineErrors() counts it and engineError() holds
+/// MuJoCo's message. Nothing is printed and no MUJOCO_LOG.TXT is written. One instance must
+/// not be used from two threads at once: clone() one per thread (each clone owns its own
+/// mjModel and mjData).
+///
+/// Limits, checked before MuJoCo reads the file (and each file it includes), so that a file
+/// cannot make the load allocate gigabytes (ConfigError "<file>:<line>:<column>: ..." naming
+/// the attribute and its limit): a regular file (not a directory, FIFO or device) of at
+/// most 16 MiB; nuser_body, nuser_jnt, nuser_geom, nuser_site, nuser_cam, nuser_tendon,
+/// nuser_actuator, nuser_sensor <= 1000; njmax <= 2000 (MuJoCo allocates njmax^2 entries);
+/// nconmax <= 10000; nstack <= 2^24 = 16777216 numbers (128 MiB); nuserdata <= 10^6;
+/// nkey <= 1000; includes nested at most 8 deep. The shipped models use MuJoCo's defaults
+/// (njmax 500, nconmax 100, nstack about 1.3 million).
 
 #include <mujoco/mujoco.h>
 
@@ -62,7 +74,10 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 class MujocoModel final : public model::DynamicsModel {
  public:
   /// Loads and compiles an MJCF or URDF file (mj_loadXML). Throws ConfigError:
-  ///   "<file>: cannot load: <MuJoCo's message>" (missing file, XML or compile error);
+  ///   "<file>: cannot load: <MuJoCo's message>" (XML or compile error);
+  ///   "<file>: cannot load: ..." (missing, not a regular file, larger than 16 MiB);
+  ///   "<file>:<line>:<column>: nuser_jnt=\"1e8\": expected at most 1000 ..." (the limits
+  ///   in the file comment);
   ///   "<file>: joint '<name>' is a ball joint; only hinge and slide joints are supported"
   ///   (likewise "free"; an unnamed joint reads as "joint 2");
   ///   "<file>: expected at least one joint, got 0";
@@ -94,20 +109,26 @@ class MujocoModel final : public model::DynamicsModel {
   /// The owned, compiled model (read-only; constraints disabled, see the file comment).
   const mjModel& mjModelRef() const noexcept { return *model_; }
 
+  /// Calls in which MuJoCo reported an error (outputs NaN), and the last one's message
+  /// ("MuJoCo: Stack overflow"; "" if none).
+  long engineErrors() const noexcept { return engine_errors_; }
+  const char* engineError() const noexcept { return engine_error_; }
+
  private:
   MujocoModel(std::string file, MjModelPtr checked_model);
   MujocoModel(const MujocoModel& other);
 
   // Writes q (and v) into qpos (and qvel).
   void setState(ConstVectorRef q, ConstVectorRef v) noexcept;
-  // Without tendons: kinematics, com positions and velocities, passive forces, i.e. all
-  // that mj_rne and the bias need (not M).
-  void prepareRecursiveNewtonEuler() noexcept;
+  // call(model, data, out) through MuJoCo's error guard; false (message kept) on an error.
+  bool engineCall(void (*call)(const mjModel*, mjData*, double*), double* out) noexcept;
 
   std::string file_;
   MjModelPtr model_;
   MjDataPtr data_;
   Matrix dense_mass_;  // n x n, mj_fullM's row-major output (symmetric)
+  long engine_errors_ = 0;
+  char engine_error_[600] = {};  // "MuJoCo: " and MuJoCo's message
 };
 
 }  // namespace safetwist::mujoco

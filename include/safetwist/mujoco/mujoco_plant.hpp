@@ -7,6 +7,16 @@
 /// friction loss, joint limits and contacts when the file has them. The torque is applied
 /// through qfrc_applied (the file's actuators get ctrl = 0), held over the step.
 ///
+/// Errors and warnings of the engine. An error MuJoCo reports inside mj_step (mju_error, e.g.
+/// "Stack overflow" when the contacts need more than the file's `<size nstack>`) ends the
+/// step with kEngineError and MuJoCo's message in engineError(); the plant then refuses every
+/// later step (kEngineError), since MuJoCo left its mjData mid-step (src/mujoco/engine_guard.hpp
+/// says how the error gets out of MuJoCo). MuJoCo's warnings (contact or constraint buffer
+/// full, singular inertia, ...) are counted in engineWarnings(); a bad number in the state or
+/// its acceleration (MuJoCo's BADQPOS / BADQVEL / BADQACC warnings, after which MuJoCo
+/// resets the state to the model's initial one) ends the step with kNonFiniteOutput. Nothing
+/// is printed and no MUJOCO_LOG.TXT is written.
+///
 /// Real-time status: the constructor allocates (mj_loadXML, mj_makeData); step() is
 /// noexcept and allocation-free (MuJoCo works in the stack preallocated by mj_makeData).
 
@@ -19,18 +29,29 @@ namespace safetwist::mujoco {
 
 class MujocoPlant final : public model::PlantStepper {
  public:
-  /// Loads the file; the same checks and messages as MujocoModel (hinge and slide joints
-  /// only). Throws ConfigError.
+  /// Loads the file; the same checks, limits and messages as MujocoModel (hinge and slide
+  /// joints only). Throws ConfigError.
   explicit MujocoPlant(const std::string& file);
   int dof() const noexcept override { return model_->nv; }
   /// qpos = q, qvel = q', qfrc_applied = tau, mj_step with opt.timestep = h, then q, q'
-  /// from qpos, qvel. Real-time safe.
+  /// from qpos, qvel. kEngineError after a MuJoCo error (in this step or an earlier one);
+  /// kNonFiniteOutput for a non-finite state or a bad number MuJoCo found (see above).
+  /// Real-time safe.
   Status step(double h, ConstVectorRef tau, VectorRef q, VectorRef q_dot) noexcept override;
+  /// MuJoCo's warnings since construction: the sum over warning types of the times MuJoCo
+  /// raised each (mjData::warning[type].number, accumulated across MuJoCo's resets).
+  long engineWarnings() const noexcept override { return warnings_; }
+  /// "MuJoCo: <MuJoCo's message>" after kEngineError ("MuJoCo: Stack overflow"), else "".
+  const char* engineError() const noexcept override { return error_; }
   const mjModel& mjModelRef() const noexcept { return *model_; }
 
  private:
   MjModelPtr model_;
   MjDataPtr data_;
+  bool failed_ = false;
+  long warnings_ = 0;
+  int warnings_seen_[mjNWARNING] = {};  // mjData::warning[].number after the last step
+  char error_[600] = {};  // "MuJoCo: " and MuJoCo's message
 };
 
 }  // namespace safetwist::mujoco

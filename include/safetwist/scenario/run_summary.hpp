@@ -15,8 +15,12 @@ namespace safetwist::scenario {
 /// summary.json. `status` is the simulator's final status; `stopped_at` the time [s] of
 /// the last logged tick; `stop_reason` (Simulator::stopDescription()) is written as
 /// "stop_reason" after "status" when it is not empty (a run that stopped early).
+/// `mujoco_warnings` (Simulator::engineWarnings()) is written as "mujoco_warnings" after
+/// "substeps" when it is >= 0, i.e. for a plant stepped by MuJoCo only; the other runs'
+/// summary.json is as before (no key).
 std::string summaryJson(const Scenario& scenario, const sim::Metrics& metrics, Status status,
-                        double stopped_at, const std::string& stop_reason = {});
+                        double stopped_at, const std::string& stop_reason = {},
+                        long mujoco_warnings = -1);
 
 /// A few lines for stdout.
 std::string summaryText(const Scenario& scenario, const sim::Metrics& metrics, Status status);

@@ -31,7 +31,8 @@
 /// trajectory or the measurement giving a non-finite value (checked by the simulator), a
 /// safety stage or the controller returning an error status (anything but kOk and the
 /// warnings kIterationLimit, kInfeasible), or the plant's step failing (its forward
-/// dynamics' status, or a non-finite state after the step). stopReason() then says which
+/// dynamics' status, a non-finite state after the step, or kEngineError from a plant
+/// stepper whose engine reported an error: its message is in the stop reason). stopReason() then says which
 /// part, its status, the tick and the time, and where it could tell the first non-finite
 /// entry (which vector, which joint, its value); describe() turns that into a sentence
 /// after the run. The log holds every tick that completed, all of it finite: on a stop at
@@ -136,6 +137,9 @@ struct StopReason {
   const char* quantity = nullptr;
   int joint = -1;
   double value = 0.0;
+  /// For a plant stop with kEngineError: the engine's own message (owned by the plant
+  /// stepper, e.g. "MuJoCo: Stack overflow"), else null.
+  const char* message = nullptr;
 };
 
 /// One sentence for a message, e.g. "stopped at t = 12.345 s (tick 12345): the controller
@@ -218,6 +222,9 @@ class Simulator {
   /// ConfigError if the stepper's dof differs. Not real-time.
   void setPlantStepper(std::unique_ptr<model::PlantStepper> stepper);
   bool hasPlantStepper() const noexcept { return stepper_ != nullptr; }
+  /// The plant stepper's engineWarnings() (MuJoCo's warnings so far), or -1 without a
+  /// stepper or when it reports none.
+  long engineWarnings() const noexcept { return stepper_ ? stepper_->engineWarnings() : -1; }
 
   int dof() const noexcept { return n_; }
   long tickCount() const noexcept { return ticks_; }  ///< ticks 0..ticks-1, t_k = k / rate

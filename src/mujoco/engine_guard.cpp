@@ -1,0 +1,78 @@
+#include "engine_guard.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <csetjmp>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+
+namespace safetwist::mujoco::detail {
+namespace {
+
+// Where this thread's innermost guardedCall() waits for an error. Trivially destructible,
+// as a longjmp requires.
+struct ErrorTarget {
+  std::jmp_buf jump;
+  char* message;
+  ErrorTarget* outer;
+};
+
+thread_local ErrorTarget* t_target = nullptr;
+
+void copyMessage(char* to, const char* from) noexcept {
+  std::strncpy(to, from ? from : "(no message)", kEngineMessageSize - 1);
+  to[kEngineMessageSize - 1] = '\0';
+}
+
+// mju_user_error: never returns (see the header).
+void onEngineError(const char* message) {
+  ErrorTarget* target = t_target;
+  if (target == nullptr) {
+    std::fprintf(stderr, "safetwist: MuJoCo error outside a guarded call: %s\n",
+                 message ? message : "(no message)");
+    std::abort();
+  }
+  copyMessage(target->message, message);
+  std::longjmp(target->jump, 1);
+}
+
+// mju_user_warning: counted by MuJoCo in mjData::warning; nothing to print or log.
+void onEngineWarning(const char* /*message*/) {}
+
+std::once_flag g_handlers_installed;
+
+// setjmp and the call in a frame of their own, with nothing but trivially destructible
+// locals; `target` lives in the caller, so nothing here changes between setjmp and longjmp.
+bool callWithTarget(ErrorTarget& target, void (*call)(void*), void* context) noexcept {
+  if (setjmp(target.jump) != 0) return false;
+  call(context);
+  return true;
+}
+
+}  // namespace
+
+void installEngineHandlers() noexcept {
+  // std::call_once may throw std::system_error only where the platform's once primitive
+  // fails; the handlers are two pointer stores, so a failure there is fatal anyway.
+  std::call_once(g_handlers_installed, [] {
+    mju_user_error = onEngineError;
+    mju_user_warning = onEngineWarning;
+  });
+}
+
+bool guardedCall(void (*call)(void* context), void* context,
+                 char (&message)[kEngineMessageSize]) noexcept {
+  installEngineHandlers();
+  ErrorTarget target{};
+  target.message = message;
+  target.outer = t_target;
+  t_target = &target;
+  const bool returned = callWithTarget(target, call, context);
+  t_target = target.outer;
+  if (returned) message[0] = '\0';
+  return returned;
+}
+
+}  // namespace safetwist::mujoco::detail

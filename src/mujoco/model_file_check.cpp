@@ -1,0 +1,178 @@
+// The checks of a model file before MuJoCo reads it (loading.hpp): a regular file of bounded
+// size, and the MJCF sizes that make MuJoCo allocate bounded.
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include "loading.hpp"
+#include "safetwist/common/error.hpp"
+
+namespace safetwist::mujoco::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SizeLimit {
+  std::string_view attribute;
+  double limit;
+  const char* why;
+};
+
+// MuJoCo allocates from these at load (mjModel) or in mj_makeData (mjData), whatever the
+// model needs: nuser_* values per element of that kind, njmax rows (and njmax^2 entries of
+// efc_AR), nconmax contacts, nstack numbers, nuserdata numbers, nkey keyframes.
+constexpr SizeLimit kSizeLimits[] = {
+    {"nuser_body", kMaxUserValues, "user values per body"},
+    {"nuser_jnt", kMaxUserValues, "user values per joint"},
+    {"nuser_geom", kMaxUserValues, "user values per geom"},
+    {"nuser_site", kMaxUserValues, "user values per site"},
+    {"nuser_cam", kMaxUserValues, "user values per camera"},
+    {"nuser_tendon", kMaxUserValues, "user values per tendon"},
+    {"nuser_actuator", kMaxUserValues, "user values per actuator"},
+    {"nuser_sensor", kMaxUserValues, "user values per sensor"},
+    {"njmax", kMaxConstraintRows, "constraint rows; MuJoCo allocates njmax^2 entries"},
+    {"nconmax", kMaxContacts, "contacts"},
+    {"nstack", kMaxStack, "numbers on MuJoCo's stack"},
+    {"nuserdata", kMaxUserData, "user data numbers"},
+    {"nkey", kMaxKeyframes, "keyframes"},
+};
+
+std::string limitText(double v) {
+  std::ostringstream out;
+  out.precision(15);
+  out << v;
+  return out.str();
+}
+
+// "file:line:column" of text[offset].
+std::string position(const std::string& file, const std::string& text, std::size_t offset) {
+  long line = 1, column = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return file + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+bool isNameChar(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+         c == '_' || c == ':' || c == '-' || c == '.';
+}
+
+// The value of the attribute whose name starts at text[at] (name, optional blanks, '=',
+// optional blanks, a quoted value), or false. value_at: the offset of the value.
+bool attributeValue(const std::string& text, std::size_t at, std::size_t name_size,
+                    std::string& value, std::size_t& value_at) {
+  if (at > 0 && isNameChar(text[at - 1])) return false;
+  std::size_t i = at + name_size;
+  if (i < text.size() && isNameChar(text[i])) return false;
+  while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  if (i >= text.size() || text[i] != '=') return false;
+  ++i;
+  while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  if (i >= text.size() || (text[i] != '"' && text[i] != '\'')) return false;
+  const char quote = text[i++];
+  const std::size_t end = text.find(quote, i);
+  if (end == std::string::npos) return false;
+  value = text.substr(i, end - i);
+  value_at = i;
+  return true;
+}
+
+// Reads a regular file of at most kMaxModelFileBytes, or throws ConfigError naming it.
+std::string readBounded(const std::string& file) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (ec || !fs::exists(status)) {
+    throw ConfigError(file + ": cannot load: the file does not exist or cannot be read");
+  }
+  if (!fs::is_regular_file(status)) {
+    throw ConfigError(file + ": cannot load: not a regular file (expected an MJCF or URDF " +
+                      "file, not a directory, FIFO or device)");
+  }
+  const auto bytes = fs::file_size(file, ec);
+  if (ec) throw ConfigError(file + ": cannot load: cannot read the file size");
+  if (bytes > kMaxModelFileBytes) {
+    throw ConfigError(file + ": cannot load: the file has " + std::to_string(bytes) +
+                      " bytes; expected at most " + std::to_string(kMaxModelFileBytes) +
+                      " (16 MiB) for a model file");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(file + ": cannot load: cannot open the file");
+  std::string text;
+  text.reserve(static_cast<std::size_t>(bytes));
+  // At most one byte more than the limit, in case the file grew after the size was read.
+  std::istreambuf_iterator<char> it(in), end;
+  for (; it != end && text.size() <= kMaxModelFileBytes; ++it) text.push_back(*it);
+  if (text.size() > kMaxModelFileBytes) {
+    throw ConfigError(file + ": cannot load: the file grew beyond " +
+                      std::to_string(kMaxModelFileBytes) + " bytes while it was read");
+  }
+  return text;
+}
+
+void checkOne(const std::string& file, const fs::path& model_dir, int depth,
+              std::set<std::string>& seen) {
+  const std::string text = readBounded(file);
+  for (const SizeLimit& limit : kSizeLimits) {
+    for (std::size_t at = text.find(limit.attribute); at != std::string::npos;
+         at = text.find(limit.attribute, at + 1)) {
+      std::string value;
+      std::size_t value_at = 0;
+      if (!attributeValue(text, at, limit.attribute.size(), value, value_at)) continue;
+      errno = 0;
+      char* end = nullptr;
+      const double v = std::strtod(value.c_str(), &end);
+      if (end == value.c_str()) continue;  // not a number: MuJoCo's own message
+      if (!(v <= limit.limit)) {            // also catches inf, nan and ERANGE's HUGE_VAL
+        throw ConfigError(position(file, text, value_at) + ": " + std::string(limit.attribute) +
+                          "=\"" + value + "\": expected at most " + limitText(limit.limit) +
+                          " (" + limit.why + "); safetwist bounds MuJoCo's sizes so that " +
+                          "loading cannot allocate gigabytes");
+      }
+    }
+  }
+  // <include file="..."/>: MuJoCo resolves it against the main model's directory.
+  for (std::size_t at = text.find("<include"); at != std::string::npos;
+       at = text.find("<include", at + 1)) {
+    const std::size_t close = text.find('>', at);
+    if (close == std::string::npos) break;
+    const std::size_t name = text.find("file", at);
+    if (name == std::string::npos || name > close) continue;
+    std::string value;
+    std::size_t value_at = 0;
+    if (!attributeValue(text, name, 4, value, value_at)) continue;
+    if (depth >= kMaxIncludeDepth) {
+      throw ConfigError(position(file, text, at) + ": includes nested deeper than " +
+                        std::to_string(kMaxIncludeDepth) + " levels");
+    }
+    fs::path included(value);
+    if (included.is_relative()) included = model_dir / included;
+    const std::string key = included.lexically_normal().string();
+    if (!seen.insert(key).second) continue;  // MuJoCo reports a repeated include itself
+    checkOne(included.string(), model_dir, depth + 1, seen);
+  }
+}
+
+}  // namespace
+
+void checkModelFile(const std::string& file) {
+  std::set<std::string> seen{fs::path(file).lexically_normal().string()};
+  checkOne(file, fs::path(file).parent_path(), 0, seen);
+}
+
+}  // namespace safetwist::mujoco::detail

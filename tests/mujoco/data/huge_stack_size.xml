@@ -1,0 +1,3 @@
+<mujoco>
+  <size nstack="1000000000"/>
+</mujoco>
