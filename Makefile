@@ -87,6 +87,36 @@ sanitize: deps
 	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS)
 	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS)
 
+# `make tsan`: the threaded code under ThreadSanitizer (gcc -fsanitize=thread, -O1 -g,
+# assertions on) in TSAN_BUILD_DIR, only the targets it needs: the sweep's worker threads
+# (tests/scenario/sweep_test.cpp, jobs = 2, and the CLI's `sweep --jobs 2`), MuJoCo's
+# per-thread error handler (tests/mujoco/engine_errors_test.cpp) and run/compare/sweep
+# from several Python threads at once (tests/python/test_threads.py: the extension built
+# with TSan, loaded into Debian's python3 with libtsan preloaded, which TSan needs to start
+# before anything else). Any report fails the target (halt_on_error; exit code 66).
+# sanitizers/tsan.supp lists suppressions with their reasons (none today).
+TSAN_PACKAGES := libtsan2
+TSAN_BUILD_DIR ?= build-tsan
+TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
+TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:exitcode=66:second_deadlock_stack=1:suppressions=$(CURDIR)/sanitizers/tsan.supp
+TSAN_TESTS := ^(Sweep|MujocoEngineGuard[.]|cli[.]sweep_shards)
+
+.PHONY: tsan tsan-deps
+
+tsan-deps:
+	@$(MAKE) --no-print-directory deps DEBIAN_PACKAGES="$(DEBIAN_PACKAGES) $(TSAN_PACKAGES)"
+
+tsan: tsan-deps
+	cmake -S . -B $(TSAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug \
+	  -DCMAKE_CXX_FLAGS="$(TSAN_FLAGS)" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF
+	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) --target test_scenario test_mujoco safetwist_cli _safetwist
+	$(TSAN_ENV) ctest --test-dir $(TSAN_BUILD_DIR) --output-on-failure -j $(JOBS) -R '$(TSAN_TESTS)'
+	$(TSAN_ENV) LD_PRELOAD=$$(gcc -print-file-name=libtsan.so) SAFETWIST_TSAN=1 \
+	  PYTHONPATH=$(TSAN_BUILD_DIR)/python PYTHONDONTWRITEBYTECODE=1 \
+	  /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python/test_threads.py
+	@echo "make tsan: no ThreadSanitizer report"
+
 # `make tidy`: clang-tidy 14 with .clang-tidy over every .cpp file of the project (those in
 # the compile database of TIDY_BUILD_DIR, which is configured, not built), JOBS at a time.
 # Any finding is an error (WarningsAsErrors), so the target fails. The compile commands are

@@ -38,9 +38,19 @@ install(FILES ${package_sources} DESTINATION ${SAFETWIST_PYTHON_INSTALL_DIR}/saf
 
 if(SAFETWIST_BUILD_TESTS AND TARGET safetwist_cli)
   add_test(NAME python.pytest
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   --ignore=${PROJECT_SOURCE_DIR}/tests/python/test_threads.py
+                   ${PROJECT_SOURCE_DIR}/tests/python
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${SAFETWIST_PYTHON_DIR};SAFETWIST_CLI=$<TARGET_FILE:safetwist_cli>;PYTHONDONTWRITEBYTECODE=1")
+  # The threads and GIL test on its own: `make tsan` runs it (and only it) under
+  # ThreadSanitizer; it measures wall time, so ctest gives it the machine (RUN_SERIAL).
+  add_test(NAME python.threads
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/tests/python/test_threads.py
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.threads PROPERTIES RUN_SERIAL ON LABELS "python;threads"
     ENVIRONMENT "PYTHONPATH=${SAFETWIST_PYTHON_DIR};SAFETWIST_CLI=$<TARGET_FILE:safetwist_cli>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 
