@@ -98,7 +98,8 @@ sanitize: deps
 TSAN_PACKAGES := libtsan2
 TSAN_BUILD_DIR ?= build-tsan
 TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
-TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:exitcode=66:second_deadlock_stack=1:suppressions=$(CURDIR)/sanitizers/tsan.supp
+TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:exitcode=66:second_deadlock_stack=1:$\
+suppressions=$(CURDIR)/sanitizers/tsan.supp
 TSAN_TESTS := ^(Sweep|MujocoEngineGuard[.]|cli[.]sweep_shards)
 
 .PHONY: tsan tsan-deps
@@ -110,7 +111,8 @@ tsan: tsan-deps
 	cmake -S . -B $(TSAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug \
 	  -DCMAKE_CXX_FLAGS="$(TSAN_FLAGS)" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
 	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF
-	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) --target test_scenario test_mujoco safetwist_cli _safetwist
+	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) \
+	  --target test_scenario test_mujoco safetwist_cli _safetwist
 	$(TSAN_ENV) ctest --test-dir $(TSAN_BUILD_DIR) --output-on-failure -j $(JOBS) -R '$(TSAN_TESTS)'
 	$(TSAN_ENV) LD_PRELOAD=$$(gcc -print-file-name=libtsan.so) SAFETWIST_TSAN=1 \
 	  PYTHONPATH=$(TSAN_BUILD_DIR)/python PYTHONDONTWRITEBYTECODE=1 \

@@ -24,7 +24,9 @@ run() {
   out=$(cat "$work/stdout")
   err=$(cat "$work/stderr")
 }
-no_mujoco_log() { [ ! -e "$work/MUJOCO_LOG.TXT" ] || fail "MUJOCO_LOG.TXT written: $(cat "$work/MUJOCO_LOG.TXT")"; }
+no_mujoco_log() {
+  [ ! -e "$work/MUJOCO_LOG.TXT" ] || fail "MUJOCO_LOG.TXT written: $(cat "$work/MUJOCO_LOG.TXT")"
+}
 
 case $case_name in
   engine_error_is_a_failed_run)
@@ -51,14 +53,17 @@ case $case_name in
     ! grep -q "WARNING" <<<"$out$err" || fail "MuJoCo printed its warning: $out $err"
     no_mujoco_log
     sed -e 's/^duration: 70.0.*/duration: 0.2/' \
-        -e "s|file: ../models/|file: $src/models/|" "$src/scenarios/paper-mujoco.yaml" >"$work/pm.yaml"
+        -e "s|file: ../models/|file: $src/models/|" \
+        "$src/scenarios/paper-mujoco.yaml" >"$work/pm.yaml"
     run run "$work/pm.yaml" --out "$work/m" --no-figures
     [ $rc -eq 0 ] || fail "paper-mujoco: exit $rc; $err"
-    grep -q '"mujoco_warnings": 0,' "$work/m/summary.json" || fail "paper-mujoco: no mujoco_warnings 0"
+    grep -q '"mujoco_warnings": 0,' "$work/m/summary.json" ||
+      fail "paper-mujoco: no mujoco_warnings 0"
     sed -e 's/^duration: 70.0.*/duration: 0.2/' "$src/scenarios/paper.yaml" >"$work/p.yaml"
     run run "$work/p.yaml" --out "$work/p" --no-figures
     [ $rc -eq 0 ] || fail "paper: exit $rc; $err"
-    ! grep -q mujoco_warnings "$work/p/summary.json" || fail "paper: mujoco_warnings in summary.json"
+    ! grep -q mujoco_warnings "$work/p/summary.json" ||
+      fail "paper: mujoco_warnings in summary.json"
     ;;
   model_limits_exit_2)
     # Sizes that would allocate gigabytes, and paths that are not regular files: exit 2 at
@@ -75,8 +80,9 @@ case $case_name in
     run run "$data/contact_full.yaml" --set "robot.file=$work/fifo.xml" --out "$work/x" --no-figures
     [ $rc -eq 2 ] || fail "FIFO: exit $rc, expected 2 (124: it hung); $err"
     grep -q "fifo.xml: cannot load: not a regular file" <<<"$err" || fail "FIFO: message: $err"
-    printf '<mujoco><worldbody><body><joint type="hinge"/><geom size="-1"/></body></worldbody></mujoco>\n' \
-      >"$work/rejected.xml"
+    # a geom of negative size: MuJoCo's compiler refuses it
+    printf '%s\n' '<mujoco><worldbody><body><joint type="hinge"/><geom size="-1"/>' \
+      '</body></worldbody></mujoco>' >"$work/rejected.xml"
     run run "$data/contact_full.yaml" --set "robot.file=$work/rejected.xml" --out "$work/x" --no-figures
     [ $rc -eq 2 ] || fail "rejected model: exit $rc, expected 2; $err"
     grep -q "rejected.xml: cannot load: " <<<"$err" || fail "rejected model: message: $err"

@@ -3,14 +3,16 @@
 #include <atomic>
 #include <cstdlib>
 
-// Under AddressSanitizer (`make sanitize`) the sanitizer owns malloc and friends: interposing
-// them here would hand it glibc blocks it did not allocate. There the counter uses ASan's
-// allocation hooks instead, which see every allocation (malloc, calloc, realloc,
-// aligned_alloc, posix_memalign, operator new), so the no-allocation tests still run.
-#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer (`make sanitize`) and ThreadSanitizer (`make tsan`) the sanitizer
+// owns malloc and friends: interposing them here would hand it glibc blocks it did not
+// allocate (under TSan the interposed malloc, itself instrumented, even runs before TSan has
+// started, and crashes). There the counter uses the sanitizer's allocation hooks instead,
+// which see every allocation (malloc, calloc, realloc, aligned_alloc, posix_memalign,
+// operator new), so the no-allocation tests still run.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define SAFETWIST_TEST_ASAN 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
 #define SAFETWIST_TEST_ASAN 1
 #endif
 #endif
@@ -19,7 +21,8 @@
 #if __has_include(<sanitizer/allocator_interface.h>)
 #include <sanitizer/allocator_interface.h>
 #else
-// GCC ships no allocator_interface.h; its libasan exports the same function as clang's.
+// GCC ships no allocator_interface.h; its libasan and libtsan export the same function as
+// clang's.
 extern "C" int __sanitizer_install_malloc_and_free_hooks(
     void (*malloc_hook)(const volatile void*, std::size_t),
     void (*free_hook)(const volatile void*));

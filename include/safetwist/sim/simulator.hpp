@@ -27,17 +27,17 @@
 /// that is on. Deterministic in the seed, allocation-free, and independent of everything
 /// else in the run (each other, the disturbance, the model draws).
 ///
-/// Stopping (issue 7). The episode stops at the first part of the loop that fails: the
-/// trajectory or the measurement giving a non-finite value (checked by the simulator), a
-/// safety stage or the controller returning an error status (anything but kOk and the
-/// warnings kIterationLimit, kInfeasible), or the plant's step failing (its forward
-/// dynamics' status, a non-finite state after the step, or kEngineError from a plant
-/// stepper whose engine reported an error: its message is in the stop reason). stopReason() then says which
-/// part, its status, the tick and the time, and where it could tell the first non-finite
-/// entry (which vector, which joint, its value); describe() turns that into a sentence
-/// after the run. The log holds every tick that completed, all of it finite: on a stop at
-/// tick k, rows 0..k-1, and for a plant stop also row k (logged before the plant's step
-/// from t_k failed). After a stop step() does nothing and returns the same status.
+/// Stopping (issue 7). The episode stops at the first part of the loop that fails: the trajectory
+/// or the measurement giving a non-finite value (checked by the simulator), a safety stage or the
+/// controller returning an error status (anything but kOk and the warnings kIterationLimit,
+/// kInfeasible), or the plant's step failing (its forward dynamics' status, a non-finite state
+/// after the step, or kEngineError from a plant stepper whose engine reported an error: its message
+/// is in the stop reason). stopReason() then says which part, its status, the tick and the time,
+/// and where it could tell the first non-finite entry (which vector, which joint, its value);
+/// describe() turns that into a sentence after the run. The log holds every tick that completed,
+/// all of it finite: on a stop at tick k, rows 0..k-1, and for a plant stop also row k (logged
+/// before the plant's step from t_k failed). After a stop step() does nothing and returns the same
+/// status.
 ///
 /// Real-time status: step() is noexcept and allocation-free (the log is preallocated for
 /// the whole run at construction; the stop reason is a plain struct).

@@ -1,4 +1,6 @@
-<!-- The arm of stack_overflow_contacts.xml with MuJoCo's default stack but room for 5 contacts only (nconmax = 5): each step in contact with the wall raises MuJoCo's warning 'Pre-allocated contact buffer is full' (mjWARN_CONTACTFULL) instead of an error. -->
+<!-- The arm of stack_overflow_contacts.xml with MuJoCo's default stack but room for 5 contacts
+     only (nconmax = 5): each step in contact with the wall raises MuJoCo's warning 'Pre-allocated
+     contact buffer is full' (mjWARN_CONTACTFULL) instead of an error. -->
 <mujoco model="contact_full">
   <compiler angle="radian" inertiafromgeom="false"/>
   <option gravity="0 0 0" timestep="0.001"/>

@@ -1,4 +1,7 @@
-<!-- A planar 3R arm (hinges about z) whose first link carries 30 small spheres along x, and a wall. MuJoCo's stack is made tiny (nstack = 300 numbers): enough for the free arm (MuJoCo uses 48), not for the constraint solver once the spheres touch the wall (about 900): mj_step then reports 'Stack overflow' through mju_error. -->
+<!-- A planar 3R arm (hinges about z) whose first link carries 30 small spheres along x, and a
+     wall. MuJoCo's stack is made tiny (nstack = 300 numbers): enough for the free arm (MuJoCo uses
+     48), not for the constraint solver once the spheres touch the wall (about 900): mj_step then
+     reports 'Stack overflow' through mju_error. -->
 <mujoco model="stack_overflow_contacts">
   <compiler angle="radian" inertiafromgeom="false"/>
   <option gravity="0 0 0" timestep="0.001"/>
