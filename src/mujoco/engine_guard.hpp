@@ -48,13 +48,13 @@ inline constexpr std::size_t kEngineMessageSize = 512;
 bool guardedCall(void (*call)(void* context), void* context,
                  char (&message)[kEngineMessageSize]) noexcept;
 
-/// guardedCall() for a lambda without captures of non-trivially destructible objects, e.g.
-/// guarded(message, [&] { mj_step(m, d); }).
+/// guardedCall() for a lambda whose captures are pointers or references (taken by value:
+/// trivially copyable and destructible), e.g. guarded(message, [m, d] { mj_step(m, d); }).
 template <class F>
-bool guarded(char (&message)[kEngineMessageSize], F&& f) noexcept {
-  using Callable = std::remove_reference_t<F>;
-  return guardedCall([](void* context) { (*static_cast<Callable*>(context))(); },
-                     const_cast<void*>(static_cast<const void*>(&f)), message);
+bool guarded(char (&message)[kEngineMessageSize], F f) noexcept {
+  static_assert(std::is_trivially_destructible_v<F>, "a longjmp may leave the lambda's frame");
+  return guardedCall([](void* context) { (*static_cast<F*>(context))(); },
+                     static_cast<void*>(&f), message);
 }
 
 }  // namespace safetwist::mujoco::detail

@@ -2,7 +2,6 @@
 // size, and the MJCF sizes that make MuJoCo allocate bounded.
 
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +12,8 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "loading.hpp"
 #include "safetwist/common/error.hpp"
@@ -125,8 +126,10 @@ std::string readBounded(const std::string& file) {
   return text;
 }
 
+// Checks one file's size attributes; appends the files it includes (not seen before) to
+// `pending` with depth + 1.
 void checkOne(const std::string& file, const fs::path& model_dir, int depth,
-              std::set<std::string>& seen) {
+              std::set<std::string>& seen, std::vector<std::pair<std::string, int>>& pending) {
   const std::string text = readBounded(file);
   for (const SizeLimit& limit : kSizeLimits) {
     for (std::size_t at = text.find(limit.attribute); at != std::string::npos;
@@ -134,7 +137,6 @@ void checkOne(const std::string& file, const fs::path& model_dir, int depth,
       std::string value;
       std::size_t value_at = 0;
       if (!attributeValue(text, at, limit.attribute.size(), value, value_at)) continue;
-      errno = 0;
       char* end = nullptr;
       const double v = std::strtod(value.c_str(), &end);
       if (end == value.c_str()) continue;  // not a number: MuJoCo's own message
@@ -162,17 +164,24 @@ void checkOne(const std::string& file, const fs::path& model_dir, int depth,
     }
     fs::path included(value);
     if (included.is_relative()) included = model_dir / included;
-    const std::string key = included.lexically_normal().string();
-    if (!seen.insert(key).second) continue;  // MuJoCo reports a repeated include itself
-    checkOne(included.string(), model_dir, depth + 1, seen);
+    if (!seen.insert(included.lexically_normal().string()).second) continue;
+    pending.emplace_back(included.string(), depth + 1);
   }
 }
 
 }  // namespace
 
 void checkModelFile(const std::string& file) {
+  // A work list rather than recursion: the depth is bounded, and a file included twice is
+  // read once (MuJoCo reports the repeated include itself).
+  const fs::path model_dir = fs::path(file).parent_path();
   std::set<std::string> seen{fs::path(file).lexically_normal().string()};
-  checkOne(file, fs::path(file).parent_path(), 0, seen);
+  std::vector<std::pair<std::string, int>> pending{{file, 0}};
+  while (!pending.empty()) {
+    const auto [next, depth] = pending.back();
+    pending.pop_back();
+    checkOne(next, model_dir, depth, seen, pending);
+  }
 }
 
 }  // namespace safetwist::mujoco::detail

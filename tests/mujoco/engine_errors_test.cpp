@@ -172,6 +172,7 @@ TEST(MujocoEngineGuard, EachThreadGetsItsOwnErrors) {
   constexpr int kThreads = 8, kRounds = 2000;
   std::atomic<int> wrong{0};
   std::vector<std::thread> threads;
+  threads.reserve(kThreads);
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([t, &wrong] {
       char message[detail::kEngineMessageSize];
