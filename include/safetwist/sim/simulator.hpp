@@ -27,16 +27,17 @@
 /// that is on. Deterministic in the seed, allocation-free, and independent of everything
 /// else in the run (each other, the disturbance, the model draws).
 ///
-/// Stopping (issue 7). The episode stops at the first part of the loop that fails: the
-/// trajectory or the measurement giving a non-finite value (checked by the simulator), a
-/// safety stage or the controller returning an error status (anything but kOk and the
-/// warnings kIterationLimit, kInfeasible), or the plant's step failing (its forward
-/// dynamics' status, or a non-finite state after the step). stopReason() then says which
-/// part, its status, the tick and the time, and where it could tell the first non-finite
-/// entry (which vector, which joint, its value); describe() turns that into a sentence
-/// after the run. The log holds every tick that completed, all of it finite: on a stop at
-/// tick k, rows 0..k-1, and for a plant stop also row k (logged before the plant's step
-/// from t_k failed). After a stop step() does nothing and returns the same status.
+/// Stopping (issue 7). The episode stops at the first part of the loop that fails: the trajectory
+/// or the measurement giving a non-finite value (checked by the simulator), a safety stage or the
+/// controller returning an error status (anything but kOk and the warnings kIterationLimit,
+/// kInfeasible), or the plant's step failing (its forward dynamics' status, a non-finite state
+/// after the step, or kEngineError from a plant stepper whose engine reported an error: its message
+/// is in the stop reason). stopReason() then says which part, its status, the tick and the time,
+/// and where it could tell the first non-finite entry (which vector, which joint, its value);
+/// describe() turns that into a sentence after the run. The log holds every tick that completed,
+/// all of it finite: on a stop at tick k, rows 0..k-1, and for a plant stop also row k (logged
+/// before the plant's step from t_k failed). After a stop step() does nothing and returns the same
+/// status.
 ///
 /// Real-time status: step() is noexcept and allocation-free (the log is preallocated for
 /// the whole run at construction; the stop reason is a plain struct).
@@ -145,6 +146,9 @@ struct StopReason {
   const char* quantity = nullptr;
   int joint = -1;
   double value = 0.0;
+  /// For a plant stop with kEngineError: the engine's own message (owned by the plant
+  /// stepper, e.g. "MuJoCo: Stack overflow"), else null.
+  const char* message = nullptr;
 };
 
 /// One sentence for a message, e.g. "stopped at t = 12.345 s (tick 12345): the controller
@@ -234,6 +238,9 @@ class Simulator {
   /// ConfigError if the stepper's dof differs. Not real-time.
   void setPlantStepper(std::unique_ptr<model::PlantStepper> stepper);
   bool hasPlantStepper() const noexcept { return stepper_ != nullptr; }
+  /// The plant stepper's engineWarnings() (MuJoCo's warnings so far), or -1 without a
+  /// stepper or when it reports none.
+  long engineWarnings() const noexcept { return stepper_ ? stepper_->engineWarnings() : -1; }
 
   int dof() const noexcept { return n_; }
   long tickCount() const noexcept { return ticks_; }  ///< ticks 0..ticks-1, t_k = k / rate
