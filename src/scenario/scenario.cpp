@@ -625,6 +625,15 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
 
   s.settings.duration = top.positive("duration");
   s.settings.control_rate = top.positive("control_rate");
+  // The controllers refuse a period above kMaxControlPeriod (invalid_period): refuse it here,
+  // at load, rather than stopping the run at tick 0.
+  if (1.0 / s.settings.control_rate > control::kMaxControlPeriod) {
+    ctx.fail(root["control_rate"], "control_rate",
+             "expected at least " + formatNumber(1.0 / control::kMaxControlPeriod) +
+                 " Hz (the controllers' longest period is " +
+                 formatNumber(control::kMaxControlPeriod) + " s), got " +
+                 formatNumber(s.settings.control_rate));
+  }
   // The log keeps one row per tick in memory: bound the tick count before anything is
   // allocated (a typo such as control_rate: 1e9 must be an error, not an out-of-memory kill).
   const double ticks = std::floor(s.settings.duration * s.settings.control_rate) + 1.0;

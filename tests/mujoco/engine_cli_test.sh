@@ -79,7 +79,7 @@ case $case_name in
     mkfifo "$work/fifo.xml"
     run run "$data/contact_full.yaml" --set "robot.file=$work/fifo.xml" --out "$work/x" --no-figures
     [ $rc -eq 2 ] || fail "FIFO: exit $rc, expected 2 (124: it hung); $err"
-    grep -q "fifo.xml: cannot load: not a regular file" <<<"$err" || fail "FIFO: message: $err"
+    grep -q "fifo.xml is a FIFO, expected a regular file" <<<"$err" || fail "FIFO: message: $err"
     # a geom of negative size: MuJoCo's compiler refuses it
     printf '%s\n' '<mujoco><worldbody><body><joint type="hinge"/><geom size="-1"/>' \
       '</body></worldbody></mujoco>' >"$work/rejected.xml"

@@ -130,6 +130,8 @@ const std::vector<MalformedCase>& catalogue() {
       {"range", kPaper, "duration: 70.0", "duration: 0", {"duration", "> 0"}},
       {"range", kPaper, "duration: 70.0", "duration: -5", {"duration", "> 0"}},
       {"range", kPaper, "control_rate: 1000.0", "control_rate: 0", {"control_rate", "> 0"}},
+      {"range", kPaper, "control_rate: 1000.0", "control_rate: 0.5",
+       {"case.yaml:7:15", "control_rate", "at least 1 Hz", "got 0.5"}},
       {"range", kPaper, "substeps: 1}", "substeps: 0}", {"integrator.substeps", "[1, 10000]"}},
       {"range", kPaper, "substeps: 1}", "substeps: 1.5}", {"integrator.substeps", "whole number"}},
       {"range", kPaper, "  c: 50", "  c: 0", {"controller.c", "> 0"}},
