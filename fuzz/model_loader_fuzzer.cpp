@@ -9,7 +9,7 @@
 //
 // Properties (a violation aborts, see fuzz_check.hpp):
 //   - a file that cannot be a robot ends in a ConfigError whose message starts with the
-//     file's path; no other exception, no crash, no exit from inside MuJoCo, no wait on
+//     file's path (or that of the included file at fault); no other exception, no crash, no exit from inside MuJoCo, no wait on
 //     standard input, no sanitizer finding in the project's code, no hang;
 //   - a model that loads has at least one joint and, where its mass matrix at q = 0 is
 //     finite, a symmetric one;
@@ -72,7 +72,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     model = std::make_unique<safetwist::mujoco::MujocoModel>(file.string());
   } catch (const safetwist::ConfigError& e) {
-    SAFETWIST_FUZZ_CHECK(std::string(e.what()).rfind(file.string(), 0) == 0,
+    // It names the file, or the included file of the same directory that is at fault.
+    SAFETWIST_FUZZ_CHECK(std::string(e.what()).rfind(directory().string() + "/", 0) == 0,
                          "message does not start with the file: %s", e.what());
     return 0;
   } catch (const std::exception& e) {
