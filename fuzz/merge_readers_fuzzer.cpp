@@ -10,10 +10,11 @@
 //     ("shardK/sweep.txt: ...", "shardK/runs.csv: ..."); mergeShards's own errors start
 //     with "merge:"; no other exception, no crash, no sanitizer finding;
 //   - a table that parses writes back (RunsTable::text) to text that parses to the same
-//     table, and its summary is written without an exception and holds no bare nan or inf
-//     (JSON has neither);
+//     table, and its summary is written without an exception, is valid UTF-8 and holds no
+//     bare word but true, false and null (a nan or inf written as a number would be one);
 //   - a merge that succeeds has exactly `runs` rows, numbered 0, 1, ..., runs - 1 in order.
 
+#include <cctype>
 #include <cstdint>
 #include <exception>
 #include <optional>
@@ -69,6 +70,54 @@ auto expectOnlyConfigError(const std::string& where, Read read)
   return std::nullopt;
 }
 
+/// True if `text` is valid UTF-8 (shortest forms, no surrogates, at most U+10FFFF).
+bool validUtf8(const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t length = c < 0x80 ? 1 : c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3
+                                     : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    if (length == 0 || i + length > text.size()) return false;
+    std::uint32_t code = length == 1 ? c : c & (0x7F >> length);
+    for (std::size_t k = 1; k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      if ((next & 0xC0) != 0x80) return false;
+      code = (code << 6) | (next & 0x3F);
+    }
+    if ((length == 3 && code < 0x800) || (length == 4 && code < 0x10000) ||
+        (code >= 0xD800 && code <= 0xDFFF) || code > 0x10FFFF) {
+      return false;
+    }
+    i += length;
+  }
+  return true;
+}
+
+/// The bare words of a JSON text (outside its strings): JSON allows true, false and null
+/// only, so a nan or inf written as a number shows here. Returns the first other word.
+std::string unexpectedBareWord(const std::string& json) {
+  bool in_string = false;
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (std::isalpha(static_cast<unsigned char>(c)) != 0 &&
+               (i == 0 || std::isalnum(static_cast<unsigned char>(json[i - 1])) == 0)) {
+      std::size_t end = i;
+      while (end < json.size() && std::isalpha(static_cast<unsigned char>(json[end])) != 0) ++end;
+      const std::string word = json.substr(i, end - i);
+      // e and E are exponents of numbers (1e-05): they follow a digit, so are not reached.
+      if (word != "true" && word != "false" && word != "null") return word;
+      i = end - 1;
+    }
+  }
+  return "";
+}
+
 void checkSummary(const sc::SweepIdentity& id, const sc::RunsTable& table) {
   std::string json;
   try {
@@ -77,9 +126,9 @@ void checkSummary(const sc::SweepIdentity& id, const sc::RunsTable& table) {
     SAFETWIST_FUZZ_CHECK(false, "sweepSummaryJson threw %s on a table that parsed: %s",
                          typeid(e).name(), e.what());
   }
-  for (const char* bare : {": nan", ": inf", ": -inf", ":nan", ":inf", ":-inf"}) {
-    SAFETWIST_FUZZ_CHECK(json.find(bare) == std::string::npos, "summary has '%s'", bare);
-  }
+  SAFETWIST_FUZZ_CHECK(validUtf8(json), "the summary is not valid UTF-8");
+  const std::string word = unexpectedBareWord(json);
+  SAFETWIST_FUZZ_CHECK(word.empty(), "the summary has the bare word '%s'", word.c_str());
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "safetwist/sim/csv_number.hpp"
 #include "safetwist/sim/json_writer.hpp"
 #include "safetwist/sim/sha256.hpp"
+#include "text_checks.hpp"
 
 namespace safetwist::scenario {
 namespace {
@@ -346,7 +347,13 @@ RunsTable parseRunsCsv(const std::string& text, const std::string& where) {
     if (name.empty() || !drawn.insert(name).second || name == "run" || name == "seed") {
       throw ConfigError(at(1, header[status_column].offset) +
                         "expected a drawn column (mismatch.NAME, disturbance_scale, ...) or "
-                        "'status', got '" + name + "'" + (name.empty() ? "" : " again"));
+                        "'status', got '" + detail::printable(name) + "'" +
+                        (name.empty() ? "" : " again"));
+    }
+    // The names become summary.json's keys: printable UTF-8 only.
+    if (const std::string problem = detail::nameProblem(name); !problem.empty()) {
+      throw ConfigError(at(1, header[status_column].offset) + "expected a drawn column name, got '" +
+                        detail::printable(name) + "' (" + problem + ")");
     }
   }
   expect_name(status_column, "status");
@@ -482,6 +489,11 @@ SweepIdentity parseIdentity(const std::string& text, const std::string& where) {
     }
     if (key == "scenario") {
       if (value.empty()) throw ConfigError(value_at + "expected the scenario's name, got nothing");
+      // The name goes into summary.json and messages, as the loader's rule for names says.
+      if (const std::string problem = detail::nameProblem(value); !problem.empty()) {
+        throw ConfigError(value_at + "expected the scenario's name, got '" +
+                          detail::printable(value) + "' (" + problem + ")");
+      }
       id.scenario = value;
     } else if (key == "runs") {
       const auto runs = wholeNumber(value, static_cast<std::uint64_t>(kMaxSweepRuns));

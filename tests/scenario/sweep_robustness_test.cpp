@@ -193,6 +193,12 @@ TEST(MergeInput, MalformedRunsCsvNamesFileLineColumnAndWhatWasExpected) {
   const std::string cut = good.substr(0, good.size() - 5);
   check(cut, "4:" + std::to_string(cut.size() - cut.rfind('\n')),
         "expected a line end at the end of the file");
+  // A drawn column's name becomes a key of summary.json: printable UTF-8 only (found by the
+  // merge fuzzer: a name with bytes that are not UTF-8 made summary.json invalid).
+  check(edited(good, "disturbance_scale,", "disturbance\xff_scale,"), "1:10",
+        "expected a drawn column name, got 'disturbance\\xff_scale' (byte 12 (0xff) is not UTF-8)");
+  check(edited(good, "disturbance_scale,", "disturbance\x01_scale,"), "1:10",
+        "byte 12 is a control character");
 }
 
 TEST(MergeInput, SummaryOfATableWithoutItsColumnsIsAnErrorNotACrash) {
@@ -228,6 +234,10 @@ TEST(MergeInput, MalformedSweepTxtNamesFileLineColumnAndWhatWasExpected) {
   check(edited(good, "runs=3\n", "runs=3\ncolour=red\n"), ":3:1: ", "unknown key 'colour'");
   check(edited(good, "runs=3\n", "runs=3\njunk\n"), ":3:1: ", "expected KEY=VALUE");
   check(edited(good, "runs=3\n", "runs=3\r\n"), ":2:7: ", "carriage return");
+  // The name reaches summary.json and messages: the loader's rule for names.
+  check(edited(good, "scenario=paper", "scenario=pa\xffper"), ":1:10: ",
+        "expected the scenario's name, got 'pa\\xffper' (byte 3 (0xff) is not UTF-8)");
+  check(edited(good, "scenario=paper", "scenario=.."), ":1:10: ", "'.' and '..' name directories");
   // A sweep.txt without the digests (an older safetwist) is refused, not merged blindly.
   check("scenario=paper\nruns=3\nseed=9\nshard=1/2\n", ": ", "'scenario_sha256' is missing");
 }
