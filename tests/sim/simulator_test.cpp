@@ -267,11 +267,11 @@ std::vector<double> metricsRow(const SimulationLog& log, double t, const Vector&
   std::vector<double> v(log.columns().size(), 0.0);
   v[0] = t;
   for (int j = 0; j < log.dof(); ++j) {
-    v[static_cast<std::size_t>(log.q() + j)] = q[j];
-    v[static_cast<std::size_t>(log.qd() + j)] = qd[j];
+    v[static_cast<std::size_t>(log.q()) + static_cast<std::size_t>(j)] = q[j];
+    v[static_cast<std::size_t>(log.qd()) + static_cast<std::size_t>(j)] = qd[j];
   }
   for (int i = 0; i < log.constraintCount(); ++i) {
-    v[static_cast<std::size_t>(log.phi() + i)] = phi[i];
+    v[static_cast<std::size_t>(log.phi()) + static_cast<std::size_t>(i)] = phi[i];
   }
   return v;
 }
