@@ -6,6 +6,8 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <string>
+#include <string_view>
 #include <tuple>
 #include <utility>
 
@@ -538,23 +540,60 @@ void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
 
 // ---- --set overrides -------------------------------------------------------------------
 
+/// The 1-based line at which `text` starts a second YAML document, or 0 if it holds one.
+/// A document marker is "---" or "..." at the start of a line, alone or followed by a blank
+/// (YAML forbids them inside scalars); "---" starts the first document only if nothing but
+/// comments, directives and blank lines comes before it. yaml-cpp's LoadAll would tell the
+/// same, but on some inputs (a lone ",") it loops making empty documents until memory runs
+/// out (found by the --set fuzzer), so the text is scanned instead and only the first
+/// document is parsed (YAML::Load).
+std::size_t secondDocumentLine(std::string_view text) {
+  const auto marker = [](std::string_view line, std::string_view mark) {
+    return line.substr(0, 3) == mark &&
+           (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+  };
+  bool content = false, started = false, ended = false;
+  std::size_t number = 0;
+  for (std::size_t at = 0; at <= text.size(); ++number) {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(at, end - at);
+    at = end + 1;
+    if (marker(line, "---")) {
+      if (content || started || ended) return number + 1;
+      started = true;
+      content = line.find_first_not_of(" \t\r", 3) != std::string_view::npos &&
+                line[line.find_first_not_of(" \t\r", 3)] != '#';
+      continue;
+    }
+    if (marker(line, "...")) {
+      ended = true;
+      continue;
+    }
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string_view::npos || line[first] == '#') continue;
+    if (!started && !content && line[0] == '%') continue;  // a directive (%YAML, %TAG)
+    if (ended) return number + 1;
+    content = true;
+  }
+  return 0;
+}
+
 /// Parses one --set value: one YAML document, nested within kMaxNesting.
 YAML::Node parseOverrideValue(const std::string& assignment, std::size_t eq,
                               const std::string& file) {
   const std::string text = assignment.substr(eq + 1);
   const std::string where = file + ": --set " + detail::printable(assignment);
   detail::checkNesting(text, where, false);
-  std::vector<YAML::Node> documents;
+  if (secondDocumentLine(text) != 0) {
+    throw ScenarioError(where + ": the value holds more than one YAML document ('---')");
+  }
   try {
-    documents = YAML::LoadAll(text);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': the value is not valid YAML: " +
                         e.msg);
   }
-  if (documents.size() > 1) {
-    throw ScenarioError(where + ": the value holds more than one YAML document ('---')");
-  }
-  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 detail::Override applyOverride(YAML::Node& root, const std::string& assignment,
@@ -787,9 +826,13 @@ Scenario loadFromNode(YAML::Node root, const Context& ctx, const std::string& st
 /// Parses a scenario's text: nesting bounded before the parser recurses, one document.
 YAML::Node parseScenarioText(const std::string& text, const std::string& where) {
   detail::checkNesting(text, where);
-  std::vector<YAML::Node> documents;
+  if (const std::size_t line = secondDocumentLine(text); line != 0) {
+    throw ScenarioError(where + ":" + std::to_string(line) + ":1: a second YAML document (after "
+                        "'---'); a scenario file holds one (hint: remove the '---' line and "
+                        "what follows it)");
+  }
   try {
-    documents = YAML::LoadAll(text);
+    return YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {  // not reached after checkNesting; kept as a guard
     throw ScenarioError(where + ":" + std::to_string(e.mark.line + 1) + ":" +
                         std::to_string(e.mark.column + 1) + ": nesting too deep for the YAML "
@@ -800,16 +843,6 @@ YAML::Node parseScenarioText(const std::string& text, const std::string& where) 
   } catch (const YAML::Exception& e) {
     throw ScenarioError(where + ": cannot read: " + e.what());
   }
-  if (documents.size() > 1) {
-    const YAML::Mark mark = documents[1].Mark();
-    throw ScenarioError(where +
-                        (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) + ":" +
-                                              std::to_string(mark.column + 1)
-                                        : std::string()) +
-                        ": a second YAML document (after '---'); a scenario file holds one "
-                        "(hint: remove the '---' line and what follows it)");
-  }
-  return documents.empty() ? YAML::Node() : documents.front();
 }
 
 }  // namespace

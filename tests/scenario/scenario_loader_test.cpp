@@ -360,6 +360,22 @@ TEST(ScenarioLoader, TheResolvedTextIsTheDocumentAfterEverySet) {
             set.resolved_text);
 }
 
+TEST(ScenarioLoader, DocumentsAreCountedWithoutYamlCppsLoadAll) {
+  // yaml-cpp's LoadAll makes empty documents from a lone "," until memory runs out (the
+  // --set fuzzer found `--set robot=,`, which took 21 GB); the loader scans for markers.
+  expectError(",\n", {"test.yaml", "no content"});
+  expectError(kBase, {"test.yaml: --set robot=,: robot: required key is missing"},
+              {"robot=,"});
+  expectError(std::string(kBase) + "---\nname: b\n", {"test.yaml:22:1: a second YAML document"});
+  expectError(std::string(kBase) + "...\nname: b\n", {"test.yaml:23:1: a second YAML document"});
+  expectError(kBase, {"--set controller.rho=1\\x0a---\\x0a2", "more than one YAML document"},
+              {"controller.rho=1\n---\n2"});
+  // One document, with its optional markers and directives, loads.
+  EXPECT_NO_THROW(loadScenarioFromString(std::string("%YAML 1.2\n---\n") + kBase + "...\n",
+                                         "test.yaml"));
+  EXPECT_NO_THROW(loadScenarioFromString(std::string("# c\n--- # start\n") + kBase, "test.yaml"));
+}
+
 TEST(ScenarioLoader, ShippedScenariosLoad) {
   for (const char* name : {"paper.yaml", "paper-nominal.yaml"}) {
     const Scenario s = loadScenario(std::string(SAFETWIST_SOURCE_DIR) + "/scenarios/" + name);
