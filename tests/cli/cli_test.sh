@@ -1,24 +1,6 @@
 #!/usr/bin/env bash
 # cli_test.sh CASE SAFETWIST_BINARY SOURCE_DIR: one end-to-end case of the CLI.
-set -u
-case_name=$1
-bin=$2
-src=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-
-# Runs the binary; sets rc, out (stdout) and err (stderr).
-run() {
-  "$bin" "$@" >"$work/stdout" 2>"$work/stderr"
-  rc=$?
-  out=$(cat "$work/stdout")
-  err=$(cat "$work/stderr")
-}
-
-short_scenario() {  # the paper scenario cut to 2 s, for speed
-  sed -e 's/^duration: 70.0 .*/duration: 2.0/' "$src/scenarios/paper.yaml" >"$work/short.yaml"
-}
+source "$(dirname "$0")/common.sh" "$@"
 
 case $case_name in
   bad_input_exit_2_nothing_written)

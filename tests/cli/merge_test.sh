@@ -1,34 +1,7 @@
 #!/usr/bin/env bash
 # merge_test.sh CASE SAFETWIST_BINARY SOURCE_DIR: one end-to-end case of sweep, merge and
 # compare --runs under bad input and limits, as a user runs them.
-set -u
-case_name=$1
-bin=$2
-src=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-
-# Runs the binary; sets rc, out (stdout) and err (stderr).
-run() {
-  "$bin" "$@" >"$work/stdout" 2>"$work/stderr"
-  rc=$?
-  out=$(cat "$work/stdout")
-  err=$(cat "$work/stderr")
-}
-
-# Expects exit status 2, a message matching $2 on stderr, and no $3 (nor $3.failed).
-refused() {
-  local what=$1 pattern=$2 dir=$3
-  [ $rc -eq 2 ] || fail "$what: exit $rc, expected 2: $err"
-  grep -q -E -- "$pattern" <<<"$err" || fail "$what: message does not match '$pattern': $err"
-  grep -q -E "terminate|Segmentation|stod|stol|bad_alloc" <<<"$err" && fail "$what: $err"
-  [ ! -e "$dir" ] && [ ! -e "$dir.failed" ] || fail "$what: output written on bad input"
-}
-
-short_scenario() {  # the paper scenario cut to 2 s, for speed
-  sed -e 's/^duration: 70.0 .*/duration: 2.0/' "$src/scenarios/paper.yaml" >"$work/short.yaml"
-}
+source "$(dirname "$0")/common.sh" "$@"
 
 case $case_name in
   merge_malformed_shards_exit_2)

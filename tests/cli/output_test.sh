@@ -2,25 +2,7 @@
 # output_test.sh CASE SAFETWIST_BINARY SOURCE_DIR: one end-to-end case of the CLI's output
 # handling (apps/safetwist/output_directory.hpp): nothing safetwist did not write is ever
 # removed, and what it writes is complete or absent.
-set -u
-case_name=$1
-bin=$2
-src=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
-
-# Runs the binary; sets rc, out (stdout) and err (stderr).
-run() {
-  "$bin" "$@" >"$work/stdout" 2>"$work/stderr"
-  rc=$?
-  out=$(cat "$work/stdout")
-  err=$(cat "$work/stderr")
-}
-
-short_scenario() {  # the paper scenario cut to 0.5 s, for speed
-  sed -e 's/^duration: 70.0 .*/duration: 0.5/' "$src/scenarios/paper.yaml" >"$work/short.yaml"
-}
+source "$(dirname "$0")/common.sh" "$@"
 
 # Every file below DIR with its checksum, hidden ones included: to show DIR did not change.
 fingerprint() { (cd "$1" && find . -print0 | sort -z | xargs -0 -n1 sh -c \
@@ -44,7 +26,7 @@ extra_options() {
 
 case $case_name in
   force_refuses_foreign_entries)
-    short_scenario
+    short_scenario 0.5
     # The example of a directory that looks like an output but is the user's.
     mkdir "$work/u" "$work/u/sub"
     echo x >"$work/u/precious.txt"
@@ -75,7 +57,7 @@ case $case_name in
     [ "$(fingerprint "$work/o")" = "$before" ] || fail "the output with the user's file changed"
     ;;
   working_directory_is_never_an_output)
-    short_scenario
+    short_scenario 0.5
     # A directory that looks like an earlier output, and is where the user stands.
     mkdir "$work/here" && cd "$work/here" || fail "cd"
     echo '{}' >summary.json
@@ -149,7 +131,7 @@ case $case_name in
     [ $rc -eq 0 ] || fail "merge: exit $rc: $err"
     ;;
   home_is_never_an_output)
-    short_scenario
+    short_scenario 0.5
     export HOME="$work/home"
     mkdir "$HOME"
     echo '{}' >"$HOME/summary.json"
@@ -166,7 +148,7 @@ case $case_name in
     [ $rc -eq 2 ] || fail "--out /: exit $rc, expected 2"
     ;;
   users_failed_directory_is_kept)
-    short_scenario
+    short_scenario 0.5
     # DIR.failed of the user's own (their notes on an earlier failure): a failing run keeps it
     # and puts the partial output under another name, which it names.
     mkdir "$work/out.failed"
@@ -192,7 +174,7 @@ case $case_name in
       fail "leftovers: $(ls -A "$work")"
     ;;
   empty_directory_replaced_with_force)
-    short_scenario
+    short_scenario 0.5
     mkdir "$work/empty"
     run run "$work/short.yaml" --out "$work/empty" --no-figures
     [ $rc -eq 2 ] || fail "empty DIR without --force: exit $rc, expected 2"
@@ -202,7 +184,7 @@ case $case_name in
     only_in_work short.yaml empty
     ;;
   failed_write_leaves_earlier_output)
-    short_scenario
+    short_scenario 0.5
     run run "$work/short.yaml" --out "$work/out" --no-figures
     [ $rc -eq 0 ] || fail "first run: exit $rc: $err"
     before=$(fingerprint "$work/out")
@@ -219,7 +201,7 @@ case $case_name in
     only_in_work short.yaml out out.failed
     ;;
   names_too_long_refused)
-    short_scenario
+    short_scenario 0.5
     name_max=$(getconf NAME_MAX "$work")
     long=$(printf "%$((name_max + 1))s" | tr ' ' a)     # a name longer than the file system takes
     fits=$(printf "%$((name_max - 3))s" | tr ' ' b)     # fits, but not with ".failed"
@@ -236,7 +218,7 @@ case $case_name in
   manifest_in_every_output)
     # Each command's output carries the manifest, which lists every entry in it; --force
     # then replaces it, and python3 -m safetwist.plot still reads it.
-    short_scenario
+    short_scenario 0.5
     run run "$work/short.yaml" --out "$work/run"
     [ $rc -eq 0 ] || fail "run: exit $rc: $err"
     run compare "$work/short.yaml" --out "$work/compare" --methods pd,adaptive_super_twisting \
