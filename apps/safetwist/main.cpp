@@ -213,8 +213,9 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
-  OutputDirectory output(out_dir, force, inputsOf(scenario));
+  const std::vector<std::string> inputs = inputsOf(scenario);
+  if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputs);
 
   // 2. Run.
   const Status status = simulator->run();
@@ -520,8 +521,9 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
     std::cerr << "safetwist: error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
-  OutputDirectory output(out_dir, force, inputsOf(scenario));
+  const std::vector<std::string> inputs = inputsOf(scenario);
+  if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
+  OutputDirectory output(out_dir, force, inputs);
   if (!quiet && isatty(STDERR_FILENO)) {
     options.progress = [](long done, long total) {
       const int width = 40;
