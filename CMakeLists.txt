@@ -79,14 +79,18 @@ safetwist_area(safety DEPENDS safetwist_model)
 safetwist_area(trajectory DEPENDS safetwist_common)
 safetwist_area(sim DEPENDS safetwist_control safetwist_safety safetwist_trajectory)
 safetwist_area(mujoco DEPENDS safetwist_model mujoco::mujoco)
-safetwist_area(scenario DEPENDS safetwist_sim safetwist_mujoco Threads::Threads PRIVATE yaml-cpp)
+# The registries of every built-in law, stage, model and trajectory (registry/builtin.hpp).
+safetwist_area(registry DEPENDS safetwist_control safetwist_safety safetwist_trajectory
+               safetwist_mujoco)
+safetwist_area(scenario DEPENDS safetwist_sim safetwist_registry safetwist_mujoco Threads::Threads
+               PRIVATE yaml-cpp)
 
 add_library(safetwist INTERFACE)
 add_library(safetwist::safetwist ALIAS safetwist)
 set_target_properties(safetwist PROPERTIES EXPORT_NAME safetwist)
 target_link_libraries(safetwist INTERFACE safetwist_common safetwist_model safetwist_control
-                      safetwist_safety safetwist_trajectory safetwist_sim safetwist_scenario
-                      safetwist_mujoco)
+                      safetwist_safety safetwist_trajectory safetwist_sim safetwist_registry
+                      safetwist_scenario safetwist_mujoco)
 
 if(SAFETWIST_BUILD_APPS)
   add_subdirectory(apps/safetwist)
@@ -109,7 +113,8 @@ endif()
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS safetwist safetwist_common safetwist_model safetwist_control safetwist_safety
-                safetwist_trajectory safetwist_sim safetwist_scenario safetwist_mujoco
+                safetwist_trajectory safetwist_sim safetwist_registry safetwist_scenario
+                safetwist_mujoco
         EXPORT safetwistTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -54,7 +54,7 @@ BENCHMARK(BM_Anchor_InverseDynamics);
 
 void BM_ControllerStep(benchmark::State& state) {
   safetwist::control::AdaptiveSuperTwisting controller(
-      paperRobot(), safetwist::control::AdaptiveSuperTwistingGains::paper(3));
+      paperRobot(), safetwist::control::AdaptiveSuperTwistingGains::defaults(3));
   Vector tau(3);
   int k = 0;
   for (auto _ : state) {

@@ -258,6 +258,11 @@ BENCHMARK(BM_Anchor_MjForward_Panda);
 BENCHMARK(BM_Anchor_MjStep_Panda);
 BENCHMARK(BM_Anchor_InverseDynamics_Panda);
 
+/// The gains of a scenario whose controller is adaptive_super_twisting.
+control::AdaptiveSuperTwistingGains astGains(const scenario::Scenario& s) {
+  return control::AdaptiveSuperTwistingGains::schema().build(s.controller.parameters);
+}
+
 /// One tick: shape (q_d, q_d', q_d'') -> (q_r, q_r', q_r''), then the controller at the
 /// measured (q, q'). The controller is reset each time the 1024 inputs start over, so its
 /// adapted gains stay those of a bounded sequence (1 reset per 1024 ticks, in the timing).
@@ -292,18 +297,18 @@ safety::LinearConstraintSet paperConstraints() {
 void BM_ControllerStep_3R_FullModel(benchmark::State& state) {
   // Controller model = the plant's model, Planar3rLumped::paper(); gains of paper.yaml.
   controllerStep(state, std::make_unique<model::Planar3rLumped>(model::Planar3rLumped::paper()),
-                 paperScenario().gains, paperConstraints(), inputs3R());
+                 astGains(paperScenario()), paperConstraints(), inputs3R());
 }
 void BM_ControllerStep_3R_PaperModel(benchmark::State& state) {
   // paper.yaml's own controller model: ConstantInertiaModel diag(0.8, 0.5, 0.35) with the
   // robot's bias (as loaded from the file).
-  controllerStep(state, paperScenario().controller_model->clone(), paperScenario().gains,
+  controllerStep(state, paperScenario().controller_model->clone(), astGains(paperScenario()),
                  paperConstraints(), inputs3R());
 }
 void BM_ControllerStep_Panda(benchmark::State& state) {
   // MujocoModel of models/panda.xml; gains and 15 constraints of panda-limits.yaml.
   controllerStep(state, std::make_unique<mj::MujocoModel>(sourcePath("models/panda.xml")),
-                 pandaScenario().gains, pandaConstraints(), inputsPanda());
+                 astGains(pandaScenario()), pandaConstraints(), inputsPanda());
 }
 BENCHMARK(BM_ControllerStep_3R_FullModel);
 BENCHMARK(BM_ControllerStep_3R_PaperModel);

@@ -62,14 +62,15 @@ bool nonNegative(const Vector& v) { return (v.array() >= 0.0).all(); }
 
 void checkLoaded(const scenario::Scenario& s) {
   SAFETWIST_FUZZ_CHECK(
-      s.robot && s.controller_model && s.trajectory && s.controller && s.make_controller,
+      s.robot && s.controller_model && s.trajectory && s.controller.law,
       "a loaded scenario lacks a part");
   const int n = s.robot->dof();
+  const int law_dof = s.controller.build(s.controller_model->clone())->dof();
   SAFETWIST_FUZZ_CHECK(n >= 1, "robot with %d joints", n);
   SAFETWIST_FUZZ_CHECK(
-      s.controller_model->dof() == n && s.trajectory->dof() == n && s.controller->dof() == n,
+      s.controller_model->dof() == n && s.trajectory->dof() == n && law_dof == n,
       "dof mismatch: robot %d, controller model %d, trajectory %d, controller %d", n,
-      s.controller_model->dof(), s.trajectory->dof(), s.controller->dof());
+      s.controller_model->dof(), s.trajectory->dof(), law_dof);
 
   const safetwist::sim::SimulationSettings& st = s.settings;
   SAFETWIST_FUZZ_CHECK(std::isfinite(st.duration) && st.duration > 0.0, "duration %g", st.duration);
@@ -117,17 +118,13 @@ void checkLoaded(const scenario::Scenario& s) {
                            emptyOrSizedFinite(s.reference_acceleration_limit, n),
                        "velocity / acceleration limits");
 
-  for (const auto& p : s.controller_parameters) {
-    SAFETWIST_FUZZ_CHECK(allFinite(p.value) && p.value.size() == (p.per_joint ? n : 1),
-                         "controller parameter %s", p.key.c_str());
-  }
-  if (s.controller_type == "adaptive_super_twisting" || s.controller_type == "super_twisting") {
-    const auto& g = s.gains;
-    SAFETWIST_FUZZ_CHECK(std::isfinite(g.c) && sizedFinite(g.alpha, n) && sizedFinite(g.rho, n) &&
-                             std::isfinite(g.kappa) && std::isfinite(g.sigma0) &&
-                             sizedFinite(g.gamma0, n) &&
-                             (!g.gamma_min || std::isfinite(*g.gamma_min)),
-                         "super-twisting gains");
+  for (const auto& [key, v] : s.controller.parameters.entries()) {
+    const safetwist::ParameterSpec* spec = s.controller.law->schema.find(key);
+    SAFETWIST_FUZZ_CHECK(spec != nullptr, "controller parameter %s not in the schema", key.c_str());
+    SAFETWIST_FUZZ_CHECK(!v.present || !spec->isNumeric() ||
+                             (allFinite(v.numbers) &&
+                              (spec->shape != safetwist::ParameterShape::kPerJoint || v.numbers.size() == n)),
+                         "controller parameter %s", key.c_str());
   }
 
   const auto& d = s.disturbance_spec;

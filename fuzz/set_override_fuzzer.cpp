@@ -61,11 +61,11 @@ safety:
 )";
 
 void checkLoaded(const scenario::Scenario& s) {
-  SAFETWIST_FUZZ_CHECK(s.robot && s.controller_model && s.trajectory && s.controller,
+  SAFETWIST_FUZZ_CHECK(s.robot && s.controller_model && s.trajectory && s.controller.law,
                        "a loaded scenario lacks a part");
   const int n = s.robot->dof();
   SAFETWIST_FUZZ_CHECK(s.controller_model->dof() == n && s.trajectory->dof() == n &&
-                           s.controller->dof() == n,
+                           s.controller.build(s.controller_model->clone())->dof() == n,
                        "dof mismatch");
   const auto& st = s.settings;
   SAFETWIST_FUZZ_CHECK(std::isfinite(st.duration) && st.duration > 0.0, "duration %g",
@@ -83,9 +83,14 @@ void checkLoaded(const scenario::Scenario& s) {
     SAFETWIST_FUZZ_CHECK(c.w.dot(st.q0) + c.b <= 0.0 || !std::isfinite(c.w.dot(st.q0)),
                          "the initial state violates constraint %zu", i + 1);
   }
-  for (const auto& p : s.controller_parameters) {
-    SAFETWIST_FUZZ_CHECK(p.value.allFinite() && p.value.size() == (p.per_joint ? n : 1),
-                         "controller parameter %s", p.key.c_str());
+  for (const auto& [key, v] : s.controller.parameters.entries()) {
+    const safetwist::ParameterSpec* spec = s.controller.law->schema.find(key);
+    SAFETWIST_FUZZ_CHECK(spec != nullptr, "controller parameter %s not in the schema", key.c_str());
+    SAFETWIST_FUZZ_CHECK(!v.present || !spec->isNumeric() ||
+                             (v.numbers.allFinite() &&
+                              (spec->shape != safetwist::ParameterShape::kPerJoint ||
+                               v.numbers.size() == n)),
+                         "controller parameter %s", key.c_str());
   }
 }
 

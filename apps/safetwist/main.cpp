@@ -332,7 +332,7 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
     const fs::path& temporary = output.begin();
     for (std::size_t k = 0; k < prepared.size(); ++k) {
       const auto& [method, scenario] = prepared[k];
-      sc::ComparisonSweepRow row{method.name, scenario.controller_type,
+      sc::ComparisonSweepRow row{method.name, scenario.controller.type(),
                                  sc::toString(scenario.safety), sc::runSweep(scenario, options)};
       const fs::path dir = temporary / "methods" / method.name;
       fs::create_directories(dir);

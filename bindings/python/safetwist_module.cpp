@@ -257,7 +257,8 @@ PYBIND11_MODULE(_safetwist, m) {
   // ---- controller -----------------------------------------------------------------------
   py::class_<control::AdaptiveSuperTwistingGains>(m, "AdaptiveSuperTwistingGains")
       .def(py::init<>())
-      .def_static("paper", &control::AdaptiveSuperTwistingGains::paper, py::arg("dof"))
+      .def_static("defaults", &control::AdaptiveSuperTwistingGains::defaults, py::arg("dof"),
+                  "The paper's Section 5 gains for dof joints.")
       .def_readwrite("c", &control::AdaptiveSuperTwistingGains::c)
       .def_readwrite("alpha", &control::AdaptiveSuperTwistingGains::alpha)
       .def_readwrite("rho", &control::AdaptiveSuperTwistingGains::rho)
@@ -362,16 +363,14 @@ PYBIND11_MODULE(_safetwist, m) {
       .def_property_readonly("robot",
                              [](const scenario::Scenario& s) { return s.robot_description; })
       .def_property_readonly("controller_type",
-                             [](const scenario::Scenario& s) { return s.controller_type; })
+                             [](const scenario::Scenario& s) { return s.controller.type(); })
       .def_property_readonly("control_period",
                              [](const scenario::Scenario& s) {
                                return 1.0 / s.settings.control_rate;
                              })
-      .def_readonly("gains", &scenario::Scenario::gains,
-                    "The gains of the (adaptive_)super_twisting controller types.")
       .def(
           "controller",
-          [](const scenario::Scenario& s) { return s.controller->clone(); },
+          [](const scenario::Scenario& s) { return s.controller.build(s.controller_model->clone()); },
           "A fresh copy of the scenario's controller (any type), in its initial state.")
       .def(
           "controller_model",

@@ -6,34 +6,93 @@
 
 namespace safetwist::control {
 
-AdaptiveSuperTwistingGains AdaptiveSuperTwistingGains::paper(int dof) {
-  requireJointCount("AdaptiveSuperTwistingGains::paper", dof);
-  AdaptiveSuperTwistingGains g;
-  g.c = 50.0;
-  g.alpha = Vector::Constant(dof, 2.0);
-  g.rho = Vector::Constant(dof, 50.0);
-  g.kappa = 0.01;
-  g.sigma0 = 0.2;
-  g.gamma0 = Vector::Zero(dof);
-  return g;
+namespace {
+
+using Gains = AdaptiveSuperTwistingGains;
+using Shape = ParameterShape;
+using Presence = ParameterPresence;
+
+ParameterSpec surfaceSlopeSpec() {
+  return {.key = "c", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
+          .default_number = 50.0, .range = ParameterRange::positive(), .unit = "1/s",
+          .text = "sliding-surface slope: sigma = e' + c e (eq. 5)"};
+}
+
+ParameterSpec alphaSpec() {
+  return {.key = "alpha", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
+          .default_number = 2.0, .range = ParameterRange::positive(),
+          .text = "u_i = -alpha_i |sigma_i|^(1/2) sgn(sigma_i) - gamma_i xi_i (eq. 4)"};
+}
+
+}  // namespace
+
+const StructSchema<Gains>& AdaptiveSuperTwistingGains::schema() {
+  static const StructSchema<Gains> schema = [] {
+    StructSchema<Gains> s;
+    s.list(&Gains::c, surfaceSlopeSpec());
+    s.list(&Gains::alpha, alphaSpec());
+    s.list(&Gains::rho,
+           {.key = "rho", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
+            .default_number = 50.0, .range = ParameterRange::nonNegative(),
+            .text = "adaptation rate: gamma_i' = rho_i sgn(sigma_i) xi_i while "
+                    "||sigma|| >= sigma0 (eq. 22)"});
+    s.number(&Gains::kappa,
+             {.key = "kappa", .shape = Shape::kScalar, .presence = Presence::kDefault,
+              .default_number = 0.01, .range = ParameterRange::nonNegative(), .unit = "1/s",
+              .text = "gamma_i' = -kappa gamma_i while ||sigma|| < sigma0 (eq. 22)"});
+    s.number(&Gains::sigma0,
+             {.key = "sigma0", .shape = Shape::kScalar, .presence = Presence::kDefault,
+              .default_number = 0.2, .range = ParameterRange::nonNegative(), .unit = "rad/s",
+              .text = "boundary layer on ||sigma||_2; 0 gives the pure law (eq. 9)"});
+    s.list(&Gains::gamma0,
+           {.key = "gamma0", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
+            .default_number = 0.0, .range = ParameterRange::nonNegative(),
+            .text = "gamma(0); the paper does not give it"});
+    s.optionalNumber(&Gains::gamma_min,
+                     {.key = "gamma_min", .shape = Shape::kScalar,
+                      .presence = Presence::kOptional,
+                      .text = "keeps gamma_i >= gamma_min (parameter projection); not in the "
+                              "paper. Absent: the law as printed, which lets gamma become "
+                              "negative"});
+    return s;
+  }();
+  return schema;
+}
+
+const StructSchema<Gains>& AdaptiveSuperTwistingGains::fixedGainSchema() {
+  static const StructSchema<Gains> schema = [] {
+    StructSchema<Gains> s;
+    s.list(&Gains::c, surfaceSlopeSpec());
+    s.list(&Gains::alpha, alphaSpec());
+    s.list(&Gains::gamma0,
+           {.key = "gamma", .shape = Shape::kPerJoint, .presence = Presence::kRequired,
+            .range = ParameterRange::any(), .text = "the fixed integral gain gamma_i"});
+    return s;
+  }();
+  return schema;
+}
+
+AdaptiveSuperTwistingGains AdaptiveSuperTwistingGains::defaults(int dof) {
+  requireJointCount("AdaptiveSuperTwistingGains::defaults", dof);
+  return schema().build(schema().schema().defaults(dof));
 }
 
 AdaptiveSuperTwisting::AdaptiveSuperTwisting(std::unique_ptr<model::DynamicsModel> model,
                                              AdaptiveSuperTwistingGains gains)
-    : ComputedTorqueController(std::move(model)), gains_(std::move(gains)) {
+    : ComputedTorqueController(std::move(model)) {
   const int n = dof();
-  requireGain("controller.c", gains_.c, GainBound::kPositive);
-  requireJointGains("controller.alpha", gains_.alpha, n, GainBound::kPositive);
-  requireJointGains("controller.rho", gains_.rho, n, GainBound::kNonNegative);
-  requireGain("controller.kappa", gains_.kappa, GainBound::kNonNegative);
-  requireGain("controller.sigma0", gains_.sigma0, GainBound::kNonNegative);
-  requireJointGains("controller.gamma0", gains_.gamma0, n, GainBound::kNonNegative);
+  const StructSchema<Gains>& schema = gains.adapt ? Gains::schema() : Gains::fixedGainSchema();
+  gains_ = schema.normalized(gains, n, "controller");
+  if (!gains_.adapt) {  // the adaptation's settings are not used: no state to size
+    gains_.rho = Vector::Zero(n);
+    gains_.kappa = gains_.sigma0 = 0.0;
+    gains_.gamma_min.reset();
+  }
   if (gains_.gamma_min) {
-    requireGain("controller.gamma_min", *gains_.gamma_min, GainBound::kAny);
     requireJointGainsAtLeast("controller.gamma0", gains_.gamma0, *gains_.gamma_min,
                              "gamma_min");
   }
-  setSurfaceSlope(Vector::Constant(n, gains_.c));
+  setSurfaceSlope(gains_.c);
   u_ = xi_ = next_xi_ = next_gamma_ = Vector::Zero(n);
   resetLaw();
 }
@@ -52,11 +111,11 @@ void AdaptiveSuperTwisting::resetLaw() noexcept {
 void AdaptiveSuperTwisting::computeAcceleration(ConstVectorRef qr_ddot, VectorRef a) noexcept {
   const Vector& e_dot = trackingErrorRate();
   const Vector& sigma = slidingVariable();
-  const double c = gains_.c;
+  const Vector& c = gains_.c;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     const double s = sgn(sigma[i]);
     u_[i] = -gains_.alpha[i] * std::sqrt(std::abs(sigma[i])) * s - gamma_[i] * xi_[i];  // (4)
-    a[i] = qr_ddot[i] - c * e_dot[i] + u_[i];                                          // (29)
+    a[i] = qr_ddot[i] - c[i] * e_dot[i] + u_[i];                                       // (29)
   }
 }
 
@@ -89,6 +148,72 @@ bool AdaptiveSuperTwisting::advance(double dt) noexcept {
   gamma_.swap(next_gamma_);
   xi_.swap(next_xi_);
   return true;
+}
+
+}  // namespace safetwist::control
+
+namespace safetwist::control {
+
+TrackingLawEntry adaptiveSuperTwistingEntry() {
+  TrackingLawEntry e;
+  e.name = "adaptive_super_twisting";
+  e.summary = "the paper's controller: computed torque with the adaptive super-twisting term "
+              "(eq. 3-5, 22, 29)";
+  e.documentation =
+      "tau = RNEA^(q, q', q_r'' - c e' + u) with u_i = -alpha_i |sigma_i|^(1/2) sgn(sigma_i) - "
+      "gamma_i xi_i, xi_i' = sgn(sigma_i), and the gain gamma adapted by eq. (22). Every gain "
+      "defaults to the paper's Section 5 value, so `{type: adaptive_super_twisting}` is the "
+      "paper's law.";
+  e.schema = Gains::schema().schema();
+  e.make = [](std::unique_ptr<model::DynamicsModel> m, const ParameterValues& v)
+      -> std::unique_ptr<TrackingController> {
+    return std::make_unique<AdaptiveSuperTwisting>(std::move(m), Gains::schema().build(v));
+  };
+  const auto paper_block = [](const PresetContext& p, bool guarded) {
+    std::vector<std::pair<std::string, Vector>> gains = {{"c", p.surface_slope},
+                                                         {"alpha", p.alpha}};
+    if (guarded) gains.emplace_back("gamma_min", Vector::Zero(1));
+    return controllerBlock("adaptive_super_twisting", gains);
+  };
+  e.presets = {
+      {"adaptive_super_twisting",
+       "the paper's law as printed: the scenario's own gains without gamma_min when it uses "
+       "this law, else the paper's gains on the scenario's c and alpha",
+       [paper_block](const PresetContext& p) -> std::vector<std::string> {
+         if (p.base_type == "adaptive_super_twisting") return {"controller.gamma_min=~"};
+         return {paper_block(p, false)};
+       }},
+      {"adaptive_super_twisting_guarded", "the same with the guard gamma_min = 0",
+       [paper_block](const PresetContext& p) -> std::vector<std::string> {
+         if (p.base_type == "adaptive_super_twisting") return {"controller.gamma_min=0"};
+         return {paper_block(p, true)};
+       }},
+  };
+  return e;
+}
+
+TrackingLawEntry superTwistingEntry() {
+  TrackingLawEntry e;
+  e.name = "super_twisting";
+  e.summary = "fixed-gain super-twisting: the paper's structure without adaptation";
+  e.documentation =
+      "The same structure as adaptive_super_twisting with a fixed integral gain: u_i = "
+      "-alpha_i |sigma_i|^(1/2) sgn(sigma_i) - gamma_i xi_i.";
+  e.schema = Gains::fixedGainSchema().schema();
+  e.make = [](std::unique_ptr<model::DynamicsModel> m, const ParameterValues& v)
+      -> std::unique_ptr<TrackingController> {
+    Gains base;
+    base.adapt = false;
+    return std::make_unique<AdaptiveSuperTwisting>(std::move(m),
+                                                   Gains::fixedGainSchema().build(v, base));
+  };
+  e.presets = {{"super_twisting", "gamma = 10 on the scenario's c and alpha",
+                [](const PresetContext& p) -> std::vector<std::string> {
+                  return {controllerBlock("super_twisting", {{"c", p.surface_slope},
+                                                             {"alpha", p.alpha},
+                                                             {"gamma", Vector::Constant(1, 10.0)}})};
+                }}};
+  return e;
 }
 
 }  // namespace safetwist::control

@@ -6,26 +6,54 @@
 
 namespace safetwist::control {
 
-ShtesselAdaptiveSuperTwistingGains ShtesselAdaptiveSuperTwistingGains::suggested(int dof) {
-  requireJointCount("ShtesselAdaptiveSuperTwistingGains::suggested", dof);
-  ShtesselAdaptiveSuperTwistingGains g;
-  g.c = Vector::Constant(dof, 50.0);
-  g.alpha0 = Vector::Constant(dof, 2.0);
-  return g;
+namespace {
+
+using Gains = ShtesselAdaptiveSuperTwistingGains;
+
+ParameterSpec constant(std::string key, double fallback, std::string text, std::string unit = "") {
+  return {.key = std::move(key), .shape = ParameterShape::kScalar,
+          .presence = ParameterPresence::kDefault, .default_number = fallback,
+          .range = ParameterRange::positive(), .unit = std::move(unit), .text = std::move(text)};
+}
+
+}  // namespace
+
+const StructSchema<Gains>& ShtesselAdaptiveSuperTwistingGains::schema() {
+  static const StructSchema<Gains> schema = [] {
+    StructSchema<Gains> s;
+    s.list(&Gains::c, {.key = "c", .shape = ParameterShape::kPerJoint,
+                       .presence = ParameterPresence::kDefault, .default_number = 50.0,
+                       .range = ParameterRange::positive(), .unit = "1/s",
+                       .text = "sliding-surface slope"});
+    s.list(&Gains::alpha0, {.key = "alpha0", .shape = ParameterShape::kPerJoint,
+                            .presence = ParameterPresence::kDefault, .default_number = 2.0,
+                            .text = "alpha(0), >= alpha_m"});
+    s.number(&Gains::omega1, constant("omega1", 20.0, "the adaptation rate is omega1 sqrt(gamma1 / 2)"));
+    s.number(&Gains::gamma1, constant("gamma1", 2.0, "the adaptation rate is omega1 sqrt(gamma1 / 2)"));
+    s.number(&Gains::mu, constant("mu", 0.05,
+                                  "the band |sigma| < mu in which alpha decreases. It must be "
+                                  "larger than the accuracy the sampled loop can reach (about "
+                                  "the sigma excursion of one tick), or alpha grows without end",
+                                  "rad/s"));
+    s.number(&Gains::epsilon, constant("epsilon", 1.0, "beta = 2 epsilon alpha"));
+    s.number(&Gains::alpha_m, constant("alpha_m", 1.0, "the floor of alpha"));
+    s.number(&Gains::eta, constant("eta", 1.0, "the small rate at which alpha grows back from the floor"));
+    return s;
+  }();
+  return schema;
+}
+
+ShtesselAdaptiveSuperTwistingGains ShtesselAdaptiveSuperTwistingGains::defaults(int dof) {
+  requireJointCount("ShtesselAdaptiveSuperTwistingGains::defaults", dof);
+  return schema().build(schema().schema().defaults(dof));
 }
 
 ShtesselAdaptiveSuperTwisting::ShtesselAdaptiveSuperTwisting(
     std::unique_ptr<model::DynamicsModel> model, ShtesselAdaptiveSuperTwistingGains gains)
-    : ComputedTorqueController(std::move(model)), gains_(std::move(gains)) {
+    : ComputedTorqueController(std::move(model)),
+      gains_(Gains::schema().normalized(gains, dof(), "controller")) {
   const int n = dof();
   setSurfaceSlope(gains_.c);
-  requireJointGains("controller.alpha0", gains_.alpha0, n, GainBound::kAny);
-  requireGain("controller.omega1", gains_.omega1, GainBound::kPositive);
-  requireGain("controller.gamma1", gains_.gamma1, GainBound::kPositive);
-  requireGain("controller.mu", gains_.mu, GainBound::kPositive);
-  requireGain("controller.epsilon", gains_.epsilon, GainBound::kPositive);
-  requireGain("controller.alpha_m", gains_.alpha_m, GainBound::kPositive);
-  requireGain("controller.eta", gains_.eta, GainBound::kPositive);
   requireJointGainsAtLeast("controller.alpha0", gains_.alpha0, gains_.alpha_m, "alpha_m");
   // NOLINTNEXTLINE(cppcoreguidelines-prefer-member-initializer): after the gains are checked
   alpha_rate_ = gains_.omega1 * std::sqrt(gains_.gamma1 / 2.0);
@@ -71,6 +99,34 @@ bool ShtesselAdaptiveSuperTwisting::advance(double dt) noexcept {
   v_.swap(next_v_);
   alpha_.swap(next_alpha_);
   return true;
+}
+
+}  // namespace safetwist::control
+
+namespace safetwist::control {
+
+TrackingLawEntry shtesselAdaptiveSuperTwistingEntry() {
+  TrackingLawEntry e;
+  e.name = "shtessel_adaptive_super_twisting";
+  e.summary = "the adaptive-gain super-twisting law of Shtessel, Taleb and Plestan "
+              "(Automatica 48, 2012)";
+  e.documentation =
+      "Per joint: a = q_r'' - c e' + u, u = -alpha |sigma|^(1/2) sgn(sigma) + v, v' = -beta "
+      "sgn(sigma), beta = 2 epsilon alpha, and alpha' = omega1 sqrt(gamma1 / 2) sgn(|sigma| - "
+      "mu) while alpha > alpha_m, else eta. The six adaptation constants are single numbers "
+      "shared by all joints (the paper's law is single-input).";
+  e.schema = Gains::schema().schema();
+  e.make = [](std::unique_ptr<model::DynamicsModel> m, const ParameterValues& v)
+      -> std::unique_ptr<TrackingController> {
+    return std::make_unique<ShtesselAdaptiveSuperTwisting>(std::move(m), Gains::schema().build(v));
+  };
+  e.presets = {{"shtessel_adaptive_super_twisting",
+                "the defaults above with alpha0 = the scenario's alpha, on its c",
+                [](const PresetContext& p) -> std::vector<std::string> {
+                  return {controllerBlock("shtessel_adaptive_super_twisting",
+                                          {{"c", p.surface_slope}, {"alpha0", p.alpha}})};
+                }}};
+  return e;
 }
 
 }  // namespace safetwist::control

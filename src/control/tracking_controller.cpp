@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "safetwist/common/error.hpp"
-#include "safetwist/control/gain_checks.hpp"
+#include "safetwist/common/parameters.hpp"
 
 namespace safetwist::control {
 namespace {
@@ -35,7 +35,14 @@ ComputedTorqueController::ComputedTorqueController(const ComputedTorqueControlle
       non_finite_events_(other.non_finite_events_) {}
 
 void ComputedTorqueController::setSurfaceSlope(const Vector& c) {
-  requireJointGains("controller.c", c, dof(), GainBound::kPositive);
+  // The laws' schemas have checked their gains; c of PD is kp / kd, which may still overflow.
+  checkSize("controller.c (one per joint)", c.size(), dof());
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    if (!(std::isfinite(c[i]) && c[i] > 0.0)) {
+      throw ParameterError("controller.c", static_cast<int>(i + 1),
+                           "expected a finite slope > 0, got " + formatNumber(c[i]));
+    }
+  }
   c_ = c;
 }
 

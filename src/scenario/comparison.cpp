@@ -9,6 +9,7 @@
 #include <set>
 
 #include "safetwist/control/tracking_controller.hpp"
+#include "safetwist/registry/builtin.hpp"
 #include "safetwist/sim/csv_number.hpp"
 #include "yaml_reader.hpp"
 
@@ -17,97 +18,18 @@ namespace {
 
 const std::string kScenarioPart = "scenario";
 
-/// "[a, b, c]" in shortest round-trip form: a YAML flow list.
-std::string flowList(const Vector& v) {
-  std::string out = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (i) out += ", ";
-    sim::appendShortestDouble(out, v[i]);
-  }
-  return out + "]";
-}
-
-/// One number when every entry is the same (what a scalar-only key needs), else the list.
-std::string flowGain(const Vector& v) {
-  if (v.size() > 0 && (v.array() == v[0]).all()) {
-    std::string out;
-    sim::appendShortestDouble(out, v[0]);
-    return out;
-  }
-  return flowList(v);
-}
-
-/// What the presets take from the base scenario.
-struct PresetContext {
-  const Scenario& base;
-  Vector c;      // sliding-surface slope of the scenario's controller, per joint
-  Vector alpha;  // its super-twisting alpha (2 per joint if it has none)
-  bool base_is_paper_law;
-};
-
-PresetContext presetContext(const Scenario& base) {
+/// What the presets take from the base scenario: its law's surface slope c and alpha.
+control::PresetContext presetContext(const Scenario& base) {
   const int n = base.robot->dof();
-  PresetContext p{base, Vector::Constant(n, 50.0), Vector::Constant(n, 2.0),
-                  base.controller_type == "adaptive_super_twisting"};
-  if (const auto* ct =
-          dynamic_cast<const control::ComputedTorqueController*>(base.controller.get())) {
-    p.c = ct->surfaceSlope();
+  control::PresetContext p{n, Vector::Constant(n, 50.0), Vector::Constant(n, 2.0),
+                           base.controller.type()};
+  const std::unique_ptr<control::TrackingController> law =
+      base.controller.build(base.controller_model->clone());
+  if (const auto* ct = dynamic_cast<const control::ComputedTorqueController*>(law.get())) {
+    p.surface_slope = ct->surfaceSlope();
   }
-  if (base.gains.alpha.size() == n) p.alpha = base.gains.alpha;
+  if (base.controller.parameters.has("alpha")) p.alpha = base.controller.parameters.vector("alpha");
   return p;
-}
-
-/// The paper's law (Section 5 gains) on the scenario's surface, as a full block.
-std::string paperLawBlock(const PresetContext& p, const std::string& extra) {
-  return "controller={type: adaptive_super_twisting, c: " + flowGain(p.c) +
-         ", alpha: " + flowGain(p.alpha) + ", rho: 50, kappa: 0.01, sigma0: 0.2" + extra + "}";
-}
-
-using PresetBuilder = std::function<std::vector<std::string>(const PresetContext&)>;
-
-const std::vector<std::pair<std::string, PresetBuilder>>& controllerPresetTable() {
-  // Gains: docs/scenario.md ("Comparison presets") gives the reasoning for each.
-  static const std::vector<std::pair<std::string, PresetBuilder>> table = {
-      {"adaptive_super_twisting",
-       [](const PresetContext& p) -> std::vector<std::string> {
-         // The scenario's own gains when it uses the paper's law, without the guard.
-         if (p.base_is_paper_law) return {"controller.gamma_min=~"};
-         return {paperLawBlock(p, "")};
-       }},
-      {"adaptive_super_twisting_guarded",
-       [](const PresetContext& p) -> std::vector<std::string> {
-         if (p.base_is_paper_law) return {"controller.gamma_min=0"};
-         return {paperLawBlock(p, ", gamma_min: 0")};
-       }},
-      {"super_twisting",
-       [](const PresetContext& p) -> std::vector<std::string> {
-         return {"controller={type: super_twisting, c: " + flowGain(p.c) +
-                 ", alpha: " + flowGain(p.alpha) + ", gamma: 10}"};
-       }},
-      {"shtessel_adaptive_super_twisting",
-       [](const PresetContext& p) -> std::vector<std::string> {
-         return {"controller={type: shtessel_adaptive_super_twisting, c: " + flowGain(p.c) +
-                 ", alpha0: " + flowGain(p.alpha) +
-                 ", omega1: 20, gamma1: 2, mu: 0.05, epsilon: 1, alpha_m: 1, eta: 1}"};
-       }},
-      {"sliding_mode",
-       [](const PresetContext& p) -> std::vector<std::string> {
-         return {"controller={type: sliding_mode, c: " + flowGain(p.c) + ", k: 5}"};
-       }},
-      {"sliding_mode_boundary_layer",
-       [](const PresetContext& p) -> std::vector<std::string> {
-         return {"controller={type: sliding_mode, c: " + flowGain(p.c) +
-                 ", k: 5, phi: 0.05}"};
-       }},
-      {"pd",
-       [](const PresetContext& p) -> std::vector<std::string> {
-         // Critically damped with both poles at -c: the surface's own bandwidth.
-         const Vector kp = p.c.cwiseProduct(p.c);
-         const Vector kd = 2.0 * p.c;
-         return {"controller={type: pd, kp: " + flowGain(kp) + ", kd: " + flowGain(kd) + "}"};
-       }},
-  };
-  return table;
 }
 
 /// Safety presets: name -> the `safety` block.
@@ -140,19 +62,20 @@ std::string unknownPart(const std::string& kind, const std::string& name,
   return "unknown " + kind + " '" + name + "' (known: " + known + ", scenario)";
 }
 
-std::vector<std::string> controllerOverrides(const PresetContext& p, const std::string& name) {
+std::vector<std::string> controllerOverrides(const Scenario& base, const control::PresetContext& p,
+                                             const std::string& name) {
   if (name == kScenarioPart) return {};
-  const auto& custom = p.base.comparison.controllers;
+  const auto& custom = base.comparison.controllers;
   if (auto it = custom.find(name); it != custom.end()) return {"controller=" + it->second};
-  for (const auto& [preset, build] : controllerPresetTable()) {
-    if (preset == name) return build(p);
+  for (const control::LawPreset* preset : registry::lawPresets()) {
+    if (preset->name == name) return preset->overrides(p);
   }
   return {};  // not reached: methodProblem() checked the name
 }
 
-std::vector<std::string> safetyOverrides(const PresetContext& p, const std::string& name) {
+std::vector<std::string> safetyOverrides(const Scenario& base, const std::string& name) {
   if (name == kScenarioPart) return {};
-  const auto& custom = p.base.comparison.safety;
+  const auto& custom = base.comparison.safety;
   if (auto it = custom.find(name); it != custom.end()) return {"safety=" + it->second};
   for (const auto& [preset, block] : kSafetyPresetBlocks) {
     if (preset == name) return {"safety=" + block};
@@ -165,7 +88,7 @@ std::vector<std::string> safetyOverrides(const PresetContext& p, const std::stri
 const std::vector<std::string>& controllerPresets() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;
-    for (const auto& [name, _] : controllerPresetTable()) out.push_back(name);
+    for (const control::LawPreset* preset : registry::lawPresets()) out.push_back(preset->name);
     return out;
   }();
   return names;
@@ -217,7 +140,7 @@ std::vector<std::string> defaultMethods(const Scenario& base) {
 
 std::vector<ComparisonMethod> resolveMethods(const Scenario& base,
                                              const std::vector<std::string>& names) {
-  const PresetContext p = presetContext(base);
+  const control::PresetContext p = presetContext(base);
   std::vector<ComparisonMethod> out;
   std::set<std::string> seen;
   for (const std::string& name : names) {
@@ -236,8 +159,8 @@ std::vector<ComparisonMethod> resolveMethods(const Scenario& base,
     const auto plus = name.find('+');
     m.controller = name.substr(0, plus);
     m.safety = plus == std::string::npos ? kScenarioPart : name.substr(plus + 1);
-    m.overrides = controllerOverrides(p, m.controller);
-    for (auto& o : safetyOverrides(p, m.safety)) m.overrides.push_back(std::move(o));
+    m.overrides = controllerOverrides(base, p, m.controller);
+    for (auto& o : safetyOverrides(base, m.safety)) m.overrides.push_back(std::move(o));
     out.push_back(std::move(m));
   }
   return out;
@@ -404,7 +327,7 @@ ComparisonRow runComparisonMethod(const ComparisonMethod& method, const Scenario
   const Status status = simulator->run();
   ComparisonRow row;
   row.method = method.name;
-  row.controller_type = scenario.controller_type;
+  row.controller_type = scenario.controller.type();
   row.safety_method = toString(scenario.safety);
   row.status = status;
   row.stopped_at = simulator->stoppedAt();

@@ -86,7 +86,7 @@ std::string marginSummaryJson(const Scenario& scenario, const MarginOptions& o,
   j.beginObject();
   j.key("scenario").value(scenario.name);
   j.key("safety").value(toString(scenario.safety));
-  j.key("controller").value(scenario.controller_type);
+  j.key("controller").value(scenario.controller.type());
   j.key("runs").value(o.sweep.runs);
   j.key("seed").value(std::to_string(o.sweep.seed));
   j.key("low").value(o.low);

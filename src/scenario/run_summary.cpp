@@ -6,6 +6,25 @@
 
 namespace safetwist::scenario {
 
+void writeParameters(sim::JsonWriter& j, const ParameterSchema& schema,
+                     const ParameterValues& values) {
+  j.beginObject();
+  for (const ParameterSpec& spec : schema.specs()) {
+    j.key(spec.key);
+    const ParameterValue& v = values.at(spec.key);
+    if (!v.present) {
+      j.null();
+    } else if (!spec.isNumeric()) {
+      j.value(v.word);
+    } else if (spec.isList()) {
+      j.value(v.numbers);
+    } else {
+      j.value(v.numbers[0]);
+    }
+  }
+  j.endObject();
+}
+
 std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
                         double stopped_at, const std::string& stop_reason,
                         long mujoco_warnings) {
@@ -20,28 +39,19 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   j.key("robot").value(s.robot_description);
   j.key("controller_model").value(s.controller_model_description);
   j.key("trajectory").value(s.trajectory_description);
-  j.key("controller").value(s.controller_type);
+  j.key("controller").value(s.controller.type());
   j.key("safety").value(toString(s.safety));
   j.key("disturbance").value(s.disturbance_description);
   j.key("duration").value(s.settings.duration);
   j.key("control_rate").value(s.settings.control_rate);
-  j.key("integrator").value(s.settings.integrator == sim::Integrator::kRk4 ? "rk4" : "euler");
+  j.key("integrator")
+      .value(s.mujoco_plant ? "mujoco"
+                            : s.settings.integrator == sim::Integrator::kRk4 ? "rk4" : "euler");
   j.key("substeps").value(s.settings.substeps);
   // MuJoCo's warnings over the run (contact or constraint buffer full, ...): MuJoCo plant only.
   if (mujoco_warnings >= 0) j.key("mujoco_warnings").value(mujoco_warnings);
-  j.key("gains").beginObject();
-  for (const ControllerParameter& p : s.controller_parameters) {
-    j.key(p.key);
-    if (p.per_joint) {
-      j.value(p.value);
-    } else {
-      j.value(p.value[0]);
-    }
-  }
-  if (s.controller_type == "adaptive_super_twisting" && !s.gains.gamma_min) {
-    j.key("gamma_min").null();  // the law as printed
-  }
-  j.endObject();
+  j.key("gains");
+  writeParameters(j, s.controller.law->schema, s.controller.parameters);
   if (s.safety == SafetyMethod::kCbfQp) {
     j.key("cbf_qp").beginObject();
     j.key("k0").value(s.cbf.k0);

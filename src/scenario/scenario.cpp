@@ -14,9 +14,6 @@
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
-#include "safetwist/control/computed_torque_pd.hpp"
-#include "safetwist/control/shtessel_adaptive_super_twisting.hpp"
-#include "safetwist/control/sliding_mode_controller.hpp"
 #include "safetwist/model/constant_inertia_model.hpp"
 #include "safetwist/mujoco/mujoco_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
@@ -28,6 +25,7 @@
 #include "safetwist/trajectory/tabulated_trajectory.hpp"
 #include "safetwist/trajectory/csv_trajectory.hpp"
 #include "safetwist/common/input_file.hpp"
+#include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/comparison.hpp"
 #include "robustness_sections.hpp"
 #include "yaml_reader.hpp"
@@ -254,94 +252,22 @@ BuiltTrajectory buildTrajectory(const Context& ctx, const YAML::Node& node, int 
   }
 }
 
-/// Reads a gain (one number for every joint, or n numbers) and records it for summary.json.
-Vector jointGain(MapReader& in, Scenario& s, const std::string& name, int n,
-                 const std::optional<Vector>& fallback = std::nullopt) {
-  Vector v = fallback ? in.vector(name, n, true, "one per joint", *fallback)
-                      : in.vector(name, n, true, "one per joint");  // not const: moved out
-  s.controller_parameters.push_back({name, v, true});
-  return v;
-}
-
-double scalarGain(MapReader& in, Scenario& s, const std::string& name,
-                  std::optional<double> fallback = std::nullopt) {
-  const double v = fallback ? in.number(name, *fallback) : in.number(name);
-  s.controller_parameters.push_back({name, Vector::Constant(1, v), false});
-  return v;
-}
-
-/// A factory that builds the law with these gains on any model (a sweep's drawn model).
-template <class Law, class Gains>
-std::function<std::unique_ptr<control::TrackingController>(std::unique_ptr<model::DynamicsModel>)>
-controllerFactory(const Gains& gains) {
-  return [gains](std::unique_ptr<model::DynamicsModel> m) -> std::unique_ptr<control::TrackingController> {
-    return std::make_unique<Law>(std::move(m), gains);
-  };
-}
-
-const std::vector<std::string> kControllerTypes = {
-    "adaptive_super_twisting", "super_twisting", "shtessel_adaptive_super_twisting",
-    "sliding_mode", "pd"};
-
-/// Reads `controller` and builds the validated prototype s.controller on s.controller_model.
+/// Reads `controller`: the registered law of `type` and its parameters (registry/builtin.hpp),
+/// and builds the law once on s.controller_model to check what its schema cannot (a check
+/// across parameters, the model).
 void readController(const Context& ctx, const YAML::Node& node, int n, Scenario& s) {
   MapReader in(ctx, node, "controller");
-  s.controller_type = in.choice("type", kControllerTypes);
-  const std::string& type = s.controller_type;
-  auto model = [&] { return s.controller_model->clone(); };
+  const Registry<control::TrackingLawEntry>& laws = registry::trackingLaws();
+  const control::TrackingLawEntry& law = laws.at(in.choice("type", laws.names()));
+  s.controller.law = &law;
+  s.controller.parameters = detail::readParameters(in, law.schema, n);
+  in.finish();
   try {
-    if (type == "adaptive_super_twisting" || type == "super_twisting") {
-      control::AdaptiveSuperTwistingGains& g = s.gains;
-      g.c = scalarGain(in, s, "c");
-      g.alpha = jointGain(in, s, "alpha", n);
-      if (type == "adaptive_super_twisting") {
-        g.adapt = true;
-        g.rho = jointGain(in, s, "rho", n);
-        g.kappa = scalarGain(in, s, "kappa");
-        g.sigma0 = scalarGain(in, s, "sigma0");
-        g.gamma0 = jointGain(in, s, "gamma0", n, Vector::Zero(n));
-        if (in.has("gamma_min")) g.gamma_min = scalarGain(in, s, "gamma_min");
-      } else {
-        // Fixed-gain super-twisting: gamma is the fixed integral gain.
-        g.adapt = false;
-        g.gamma0 = jointGain(in, s, "gamma", n);
-        g.rho = Vector::Zero(n);
-        g.kappa = 0.0;
-        g.sigma0 = 0.0;
-      }
-      in.finish();
-      s.make_controller = controllerFactory<control::AdaptiveSuperTwisting>(g);
-    } else if (type == "shtessel_adaptive_super_twisting") {
-      control::ShtesselAdaptiveSuperTwistingGains g;
-      g.c = jointGain(in, s, "c", n);
-      g.alpha0 = jointGain(in, s, "alpha0", n);
-      g.omega1 = scalarGain(in, s, "omega1");
-      g.gamma1 = scalarGain(in, s, "gamma1");
-      g.mu = scalarGain(in, s, "mu");
-      g.epsilon = scalarGain(in, s, "epsilon");
-      g.alpha_m = scalarGain(in, s, "alpha_m");
-      g.eta = scalarGain(in, s, "eta");
-      in.finish();
-      s.make_controller = controllerFactory<control::ShtesselAdaptiveSuperTwisting>(g);
-    } else if (type == "sliding_mode") {
-      control::SlidingModeGains g;
-      g.c = jointGain(in, s, "c", n);
-      g.k = jointGain(in, s, "k", n);
-      g.phi = jointGain(in, s, "phi", n, Vector::Zero(n));
-      in.finish();
-      s.make_controller = controllerFactory<control::SlidingModeController>(g);
-    } else {
-      control::ComputedTorquePdGains g;
-      g.kp = jointGain(in, s, "kp", n);
-      g.kd = jointGain(in, s, "kd", n);
-      in.finish();
-      s.make_controller = controllerFactory<control::ComputedTorquePd>(g);
-    }
-    s.controller = s.make_controller(model());  // validates the gains against the model
-  } catch (const ScenarioError&) {
-    throw;
+    s.controller.build(s.controller_model->clone());
+  } catch (const ParameterError& e) {
+    detail::failAtParameter(in, e);
   } catch (const ConfigError& e) {
-    failAtNamedKey(ctx, node, "controller", e.what());
+    ctx.fail(node, "controller", e.what());
   }
 }
 

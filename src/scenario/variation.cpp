@@ -172,7 +172,7 @@ std::unique_ptr<sim::Simulator> Scenario::makeSimulator(const RunVariation& vari
   run_settings.keep_log = variation.keep_log;
   auto simulator = std::make_unique<sim::Simulator>(
       robot->clone(), trajectory->clone(), set, std::move(stages),
-      make_controller(std::move(model)),
+      controller.build(std::move(model)),
       disturbance_spec.build(n, variation.disturbance_scale,
                              subSeed(variation.seed, SeedStream::kDisturbance)),
       run_settings);

@@ -17,6 +17,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "safetwist/common/error.hpp"
+#include "safetwist/common/parameters.hpp"
 #include "safetwist/common/types.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "text_checks.hpp"
@@ -606,5 +607,63 @@ class MapReader {
   std::string path_;
   std::set<std::string> known_;
 };
+
+/// Reports a ParameterError of a schema or a factory at the key it names inside the map
+/// `in` (the section whose keys the schema describes): the key's line and column, or the
+/// entry's for an index, or its --set origin; a key outside the section at the section.
+[[noreturn]] inline void failAtParameter(const MapReader& in, const ParameterError& e) {
+  const std::string section = in.key("");  // "controller." or "" at the top level
+  std::string name = e.key();
+  if (!section.empty() && section != "." && name.rfind(section, 0) == 0) {
+    name = name.substr(section.size());
+  }
+  YAML::Node at = in.node();
+  bool entry = false;  // the index names an entry of a list the file gave (not a broadcast number)
+  if (in.node().IsMap() && in.node()[name].IsDefined()) {
+    at = in.node()[name];
+    if (e.index() > 0 && at.IsSequence() && static_cast<std::size_t>(e.index()) <= at.size()) {
+      at = at[static_cast<std::size_t>(e.index() - 1)];
+      entry = true;
+    }
+  }
+  const std::string key = entry || (e.index() > 0 && !at.IsScalar())
+                              ? e.key() + "[" + std::to_string(e.index()) + "]"
+                              : e.key();
+  in.context().fail(at, key, e.message(), e.hint());
+}
+
+/// Reads the keys of `schema` from the map `in` (each in its shape: one number, n numbers or
+/// one number for all, a fixed-length list, a word of the choices) and completes them:
+/// defaults filled in, bounds checked. Errors are placed at the key (failAtParameter).
+/// Keys outside the schema are left for in.finish().
+inline ParameterValues readParameters(MapReader& in, const ParameterSchema& schema, int n) {
+  ParameterValues given;
+  for (const ParameterSpec& spec : schema.specs()) {
+    const std::string& key = spec.key;
+    if (spec.presence == ParameterPresence::kRequired) in.required(key);
+    if (!in.has(key)) continue;
+    ParameterValue v;
+    v.present = true;
+    switch (spec.shape) {
+      case ParameterShape::kScalar:
+      case ParameterShape::kWholeNumber: v.numbers = Vector::Constant(1, in.number(key)); break;
+      case ParameterShape::kPerJoint: v.numbers = in.vector(key, n, true, "one per joint"); break;
+      case ParameterShape::kJointList: v.numbers = in.vector(key, n, false, "one per joint"); break;
+      case ParameterShape::kFixedList: v.numbers = in.vector(key, spec.size, false, ""); break;
+      case ParameterShape::kList:
+        v.numbers = in.anyVector(key, static_cast<std::size_t>(spec.size));
+        break;
+      case ParameterShape::kChoice: v.word = in.choice(key, spec.choices); break;
+      case ParameterShape::kText: v.word = in.text(key); break;
+    }
+    given.set(key, std::move(v));
+  }
+  const std::string section = in.key("");
+  try {
+    return schema.complete(given, n, section.empty() ? "" : section.substr(0, section.size() - 1));
+  } catch (const ParameterError& e) {
+    failAtParameter(in, e);
+  }
+}
 
 }  // namespace safetwist::scenario::detail

@@ -21,7 +21,7 @@ using testing::DiagonalModel;  // tau_i = m_i a_i + d_i v_i
 AdaptiveSuperTwistingGains scalarGains(double c, double alpha, double rho, double kappa,
                                        double sigma0, double gamma0) {
   AdaptiveSuperTwistingGains g;
-  g.c = c;
+  g.c = Vector::Constant(1, c);
   g.alpha = Vector::Constant(1, alpha);
   g.rho = Vector::Constant(1, rho);
   g.kappa = kappa;
@@ -239,16 +239,16 @@ TEST(AdaptiveSuperTwisting, AStateUpdateThatWouldOverflowKeepsTheState) {
 TEST(AdaptiveSuperTwistingGains, PaperRejectsAJointCountOutsideOneToMaxJoints) {
   for (int dof : {-1, 0, kMaxJoints + 1}) {
     try {
-      AdaptiveSuperTwistingGains::paper(dof);
+      AdaptiveSuperTwistingGains::defaults(dof);
       ADD_FAILURE() << dof;
     } catch (const ConfigError& error) {
-      EXPECT_EQ(std::string(error.what()), "AdaptiveSuperTwistingGains::paper: expected 1 to " +
+      EXPECT_EQ(std::string(error.what()), "AdaptiveSuperTwistingGains::defaults: expected 1 to " +
                                                std::to_string(kMaxJoints) + " joints, got " +
                                                std::to_string(dof));
     }
   }
-  EXPECT_EQ(AdaptiveSuperTwistingGains::paper(1).alpha.size(), 1);
-  EXPECT_EQ(AdaptiveSuperTwistingGains::paper(kMaxJoints).rho.size(), kMaxJoints);
+  EXPECT_EQ(AdaptiveSuperTwistingGains::defaults(1).alpha.size(), 1);
+  EXPECT_EQ(AdaptiveSuperTwistingGains::defaults(kMaxJoints).rho.size(), kMaxJoints);
 }
 
 TEST(AdaptiveSuperTwisting, NonFiniteModelOutputIsReplacedByZeroTorque) {
@@ -269,7 +269,7 @@ TEST(AdaptiveSuperTwisting, ComputedTorqueUsesTheModelsInverseDynamics) {
       model::Planar3rLumped::kPaperTheta, Eigen::Vector3d::Constant(2.6e-4));
   model::Planar3rLumped reference(model::Planar3rLumped::kPaperTheta,
                                   Eigen::Vector3d::Constant(2.6e-4));
-  AdaptiveSuperTwisting controller(std::move(robot), AdaptiveSuperTwistingGains::paper(3));
+  AdaptiveSuperTwisting controller(std::move(robot), AdaptiveSuperTwistingGains::defaults(3));
   const Vector q = (Vector(3) << 0.3, -0.7, 1.1).finished();
   const Vector v = (Vector(3) << 0.5, 0.2, -0.4).finished();
   const Vector a = (Vector(3) << -1.0, 2.0, 0.5).finished();
@@ -282,7 +282,7 @@ TEST(AdaptiveSuperTwisting, ComputedTorqueUsesTheModelsInverseDynamics) {
 TEST(AdaptiveSuperTwisting, StepAllocatesNothing) {
   auto robot = std::make_unique<model::Planar3rLumped>(
       model::Planar3rLumped::kPaperTheta, Eigen::Vector3d::Constant(2.6e-4));
-  auto gains = AdaptiveSuperTwistingGains::paper(3);
+  auto gains = AdaptiveSuperTwistingGains::defaults(3);
   gains.gamma_min = 0.0;
   AdaptiveSuperTwisting controller(std::move(robot), gains);
   std::mt19937 rng(7);
@@ -335,7 +335,7 @@ TEST(AdaptiveSuperTwisting, ConstructorRejectsBadGains) {
     }
   };
   auto g = base;
-  g.c = 0.0;
+  g.c = Vector::Constant(1, 0.0);
   expectThrow(g, "controller.c");
   g = base;
   g.alpha = Vector::Constant(2, 1.0);
@@ -353,7 +353,7 @@ TEST(AdaptiveSuperTwisting, ConstructorRejectsBadGains) {
   g.sigma0 = std::numeric_limits<double>::quiet_NaN();
   expectThrow(g, "sigma0");
   g = base;
-  g.gamma0 = Vector();
+  g.gamma0 = Vector::Constant(2, 0.0);
   expectThrow(g, "gamma0");
   g = base;
   g.gamma_min = 1.0;

@@ -127,9 +127,9 @@ TEST(ShtesselAdaptiveSuperTwisting, AStateUpdateThatWouldOverflowKeepsTheState) 
 }
 
 TEST(ShtesselAdaptiveSuperTwistingGains, SuggestedRejectsAJointCountOutsideOneToMaxJoints) {
-  EXPECT_THROW(ShtesselAdaptiveSuperTwistingGains::suggested(-1), ConfigError);
-  EXPECT_THROW(ShtesselAdaptiveSuperTwistingGains::suggested(0), ConfigError);
-  EXPECT_EQ(ShtesselAdaptiveSuperTwistingGains::suggested(2).c.size(), 2);
+  EXPECT_THROW(ShtesselAdaptiveSuperTwistingGains::defaults(-1), ConfigError);
+  EXPECT_THROW(ShtesselAdaptiveSuperTwistingGains::defaults(0), ConfigError);
+  EXPECT_EQ(ShtesselAdaptiveSuperTwistingGains::defaults(2).c.size(), 2);
 }
 
 TEST(ShtesselAdaptiveSuperTwisting, IntegralTermFollowsTheSignOfSigma) {
@@ -355,11 +355,11 @@ void expectRejected(const Gains& base,
 TEST(ShtesselAdaptiveSuperTwisting, ConstructorRejectsBadGainsNamingTheKey) {
   using G = ShtesselAdaptiveSuperTwistingGains;
   expectRejected<ShtesselAdaptiveSuperTwisting>(
-      G::suggested(3),
+      G::defaults(3),
       {
           {[](G& g) { g.c[1] = -1.0; }, "controller.c[2]: expected > 0, got -1"},
           {[](G& g) { g.alpha0 = Vector::Constant(2, 2.0); },
-           "controller.alpha0 (one per joint): expected 3 values, got 2"},
+           "controller.alpha0: expected 3 values (one per joint), got 2"},
           {[](G& g) { g.alpha0[2] = 0.5; },
            "controller.alpha0[3]: expected >= alpha_m = 1, got 0.5"},
           {[](G& g) { g.omega1 = 0.0; }, "controller.omega1: expected > 0, got 0"},
@@ -376,8 +376,8 @@ TEST(SlidingModeController, ConstructorRejectsBadGainsNamingTheKey) {
   expectRejected<SlidingModeController>(
       G{Vector::Constant(3, 50.0), Vector::Constant(3, 5.0), {}},
       {
-          {[](G& g) { g.c = Vector::Constant(1, 50.0); },
-           "controller.c (one per joint): expected 3 values, got 1"},
+          {[](G& g) { g.c = Vector::Constant(2, 50.0); },
+           "controller.c: expected 3 values (one per joint), got 2"},
           {[](G& g) { g.k[2] = -1.0; }, "controller.k[3]: expected > 0, got -1"},
           {[](G& g) { g.k[0] = 0.0; }, "controller.k[1]: expected > 0, got 0"},
           {[](G& g) {
@@ -385,7 +385,7 @@ TEST(SlidingModeController, ConstructorRejectsBadGainsNamingTheKey) {
              g.phi[1] = -0.1;
            },
            "controller.phi[2]: expected >= 0, got -0.1"},
-          {[](G& g) { g.phi = Vector::Constant(2, 0.1); }, "controller.phi (one per joint)"},
+          {[](G& g) { g.phi = Vector::Constant(2, 0.1); }, "controller.phi: expected 3 values (one per joint), got 2"},
       });
 }
 
@@ -396,7 +396,7 @@ TEST(ComputedTorquePd, ConstructorRejectsBadGainsNamingTheKey) {
       {
           {[](G& g) { g.kp[0] = 0.0; }, "controller.kp[1]: expected > 0, got 0"},
           {[](G& g) { g.kd = Vector::Constant(4, 1.0); },
-           "controller.kd (one per joint): expected 3 values, got 4"},
+           "controller.kd: expected 3 values (one per joint), got 4"},
           {[](G& g) { g.kd[2] = std::numeric_limits<double>::infinity(); },
            "controller.kd[3]: expected a finite number, got inf"},
       });

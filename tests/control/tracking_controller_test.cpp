@@ -44,13 +44,13 @@ std::vector<Law> allLaws() {
   return {
       {"adaptive_super_twisting",
        [](std::unique_ptr<model::DynamicsModel> m) {
-         auto g = AdaptiveSuperTwistingGains::paper(3);
+         auto g = AdaptiveSuperTwistingGains::defaults(3);
          g.gamma0.setConstant(0.5);
          return std::make_unique<AdaptiveSuperTwisting>(std::move(m), g);
        }},
       {"super_twisting",
        [](std::unique_ptr<model::DynamicsModel> m) {
-         auto g = AdaptiveSuperTwistingGains::paper(3);
+         auto g = AdaptiveSuperTwistingGains::defaults(3);
          g.adapt = false;
          g.gamma0.setConstant(3.0);
          return std::make_unique<AdaptiveSuperTwisting>(std::move(m), g);
@@ -58,7 +58,7 @@ std::vector<Law> allLaws() {
       {"shtessel_adaptive_super_twisting",
        [](std::unique_ptr<model::DynamicsModel> m) {
          return std::make_unique<ShtesselAdaptiveSuperTwisting>(
-             std::move(m), ShtesselAdaptiveSuperTwistingGains::suggested(3));
+             std::move(m), ShtesselAdaptiveSuperTwistingGains::defaults(3));
        }},
       {"sliding_mode",
        [](std::unique_ptr<model::DynamicsModel> m) {

@@ -76,7 +76,7 @@ def test_errors_arrive_with_the_cpp_message():
     with pytest.raises(safetwist.ConfigError, match="expected 3 entries, got 2"):
         safetwist.Planar3rLumped.paper().mass_matrix(np.zeros(2))
     controller = safetwist.AdaptiveSuperTwisting(safetwist.Planar3rLumped.paper(),
-                                                 safetwist.AdaptiveSuperTwistingGains.paper(3))
+                                                 safetwist.AdaptiveSuperTwistingGains.defaults(3))
     with pytest.raises(safetwist.ConfigError, match="qr_dot: expected 3 entries, got 4"):
         controller.step(np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(4), np.zeros(3), 1e-3)
     # a non-finite input is not an error but the documented safe torque and a status
@@ -84,7 +84,7 @@ def test_errors_arrive_with_the_cpp_message():
                                   np.zeros(3), 1e-3)
     assert status == "non_finite_input" and np.array_equal(tau, np.zeros(3))
     with pytest.raises(safetwist.ConfigError, match="gains.alpha|controller.alpha"):
-        gains = safetwist.AdaptiveSuperTwistingGains.paper(3)
+        gains = safetwist.AdaptiveSuperTwistingGains.defaults(3)
         gains.alpha = np.array([2.0, -1.0, 2.0])
         safetwist.AdaptiveSuperTwisting(safetwist.Planar3rLumped.paper(), gains)
 

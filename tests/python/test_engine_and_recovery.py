@@ -42,7 +42,7 @@ def test_mujoco_warnings_are_in_the_summary_of_mujoco_runs_only(tmp_path, monkey
 
 def paper_controller():
     return safetwist.AdaptiveSuperTwisting(safetwist.Planar3rLumped.paper(),
-                                           safetwist.AdaptiveSuperTwistingGains.paper(3))
+                                           safetwist.AdaptiveSuperTwistingGains.defaults(3))
 
 
 def test_a_huge_or_zero_period_is_invalid_and_leaves_the_controller_usable():
@@ -76,5 +76,5 @@ def test_forward_dynamics_reports_a_non_finite_torque():
 def test_gains_for_an_impossible_joint_count_are_refused():
     for dof in (-1, 0, 1001):
         with pytest.raises(safetwist.ConfigError, match=f"expected 1 to 1000 joints, got {dof}"):
-            safetwist.AdaptiveSuperTwistingGains.paper(dof)
-    assert len(safetwist.AdaptiveSuperTwistingGains.paper(2).alpha) == 2
+            safetwist.AdaptiveSuperTwistingGains.defaults(dof)
+    assert len(safetwist.AdaptiveSuperTwistingGains.defaults(2).alpha) == 2

@@ -51,8 +51,8 @@ TEST(ComparisonMethods, EveryDefaultMethodLoadsAsNamed) {
         m.controller == "sliding_mode_boundary_layer" ? "sliding_mode"
         : m.controller == "adaptive_super_twisting_guarded" ? "adaptive_super_twisting"
                                                              : m.controller;
-    EXPECT_EQ(s.controller_type, expected_type) << m.name;
-    EXPECT_EQ(s.controller->typeName(), expected_type) << m.name;
+    EXPECT_EQ(s.controller.type(), expected_type) << m.name;
+    EXPECT_EQ(s.controller.build(s.controller_model->clone())->typeName(), expected_type) << m.name;
     EXPECT_EQ(toString(s.safety), m.safety == "cbf_qp_acceleration" ? "cbf_qp" : m.safety)
         << m.name;
   }
@@ -61,17 +61,17 @@ TEST(ComparisonMethods, EveryDefaultMethodLoadsAsNamed) {
 TEST(ComparisonMethods, PresetsShareTheScenarioSurface) {
   // PD gets both poles of s^2 + kd s + kp at -c = -50: kp = c^2, kd = 2c.
   const Scenario pd = methodScenario(kPaper, "pd+none");
-  ASSERT_EQ(pd.controller_parameters.size(), 2u);
-  EXPECT_EQ(pd.controller_parameters[0].key, "kp");
-  EXPECT_EQ(pd.controller_parameters[0].value, Vector::Constant(3, 2500.0));
-  EXPECT_EQ(pd.controller_parameters[1].value, Vector::Constant(3, 100.0));
+  ASSERT_EQ(pd.controller.parameters.entries().size(), 2u);
+  EXPECT_EQ(pd.controller.parameters.entries()[0].first, "kp");
+  EXPECT_EQ(pd.controller.parameters.entries()[0].second.numbers, Vector::Constant(3, 2500.0));
+  EXPECT_EQ(pd.controller.parameters.entries()[1].second.numbers, Vector::Constant(3, 100.0));
   // The guarded law is the file's law plus gamma_min = 0; the plain one drops the guard.
   const Scenario guarded = methodScenario(kPaper, "adaptive_super_twisting_guarded");
-  ASSERT_TRUE(guarded.gains.gamma_min.has_value());
-  EXPECT_EQ(*guarded.gains.gamma_min, 0.0);
+  ASSERT_TRUE(guarded.controller.parameters.has("gamma_min"));
+  EXPECT_EQ(guarded.controller.parameters.number("gamma_min"), 0.0);
   const Scenario printed =
       methodScenario(kPaper, "adaptive_super_twisting", {"controller.gamma_min=-1"});
-  EXPECT_FALSE(printed.gains.gamma_min.has_value());
+  EXPECT_FALSE(printed.controller.parameters.has("gamma_min"));
   EXPECT_EQ(printed.safety, SafetyMethod::kReferenceShaping);  // "scenario" safety
 }
 
@@ -99,14 +99,14 @@ TEST(ComparisonMethods, TheScenarioCompareBlockDefinesAndOverridesMethods) {
   const Scenario base = loadScenario(kPaper, overrides);
   EXPECT_EQ(defaultMethods(base), (std::vector<std::string>{"stiff+slow", "pd+none"}));
   const Scenario stiff = methodScenario(kPaper, "stiff+slow", overrides);
-  EXPECT_EQ(stiff.controller_type, "pd");
-  EXPECT_EQ(stiff.controller_parameters[0].value, Vector::Constant(3, 10000.0));
+  EXPECT_EQ(stiff.controller.type(), "pd");
+  EXPECT_EQ(stiff.controller.parameters.entries()[0].second.numbers, Vector::Constant(3, 10000.0));
   EXPECT_EQ(stiff.safety, SafetyMethod::kCbfQp);
   EXPECT_EQ(stiff.cbf.k0, 25.0);
   EXPECT_EQ(stiff.cbf.k1, 10.0);
   // A name in the block wins over the preset of the same name.
   const Scenario pd = methodScenario(kPaper, "pd+none", overrides);
-  EXPECT_EQ(pd.controller_parameters[0].value, Vector::Constant(3, 1.0));
+  EXPECT_EQ(pd.controller.parameters.entries()[0].second.numbers, Vector::Constant(3, 1.0));
   // Names must be one word without '+'.
   EXPECT_THROW(loadScenario(kPaper, {"compare={controllers: {a+b: {type: pd, kp: 1, kd: 1}}}"}),
                ScenarioError);

@@ -73,7 +73,7 @@ const std::vector<MalformedCase>& catalogue() {
       {"missing", kPaper, "duration: 70.0", "", {"duration", "required key is missing"}},
       {"missing", kPaper, "control_rate: 1000.0", "", {"control_rate", "missing"}},
       {"missing", kPaper, "  type: planar3r_lumped\n", "", {"robot.type", "missing"}},
-      {"missing", kPaper, "  alpha: 2\n", "", {"controller.alpha", "missing"}},
+      {"missing", kPaper, "  type: adaptive_super_twisting\n", "", {"controller.type", "missing"}},
       {"missing", kPaper, "  amplitude: [1.5, 0.6, 0.9]", "", {"trajectory.amplitude", "missing"}},
       {"missing", kPaper, "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}",
        "  - {w: [1, 1, 1], tolerance: 0.1}", {"constraints[1].b", "missing"}},

@@ -68,9 +68,9 @@ TEST(ScenarioLoader, LoadsTheBaseScenario) {
   EXPECT_EQ(s.name, "small");
   EXPECT_EQ(s.robot->dof(), 3);
   EXPECT_EQ(s.settings.q0, Vector::Zero(3));
-  EXPECT_EQ(s.gains.rho, Vector::Constant(3, 50.0));  // a scalar stands for every joint
-  EXPECT_EQ(s.gains.gamma0, Vector::Zero(3));         // default gamma(0) = 0
-  EXPECT_FALSE(s.gains.gamma_min.has_value());        // the law as printed by default
+  EXPECT_EQ(s.controller.parameters.vector("rho"), Vector::Constant(3, 50.0));  // a scalar stands for every joint
+  EXPECT_EQ(s.controller.parameters.vector("gamma0"), Vector::Zero(3));         // default gamma(0) = 0
+  EXPECT_FALSE(s.controller.parameters.has("gamma_min"));        // the law as printed by default
   EXPECT_EQ(s.safety, SafetyMethod::kReferenceShaping);
   EXPECT_EQ(s.constraints.size(), 1u);
   EXPECT_EQ(s.disturbance, nullptr);
@@ -79,7 +79,21 @@ TEST(ScenarioLoader, LoadsTheBaseScenario) {
 
 TEST(ScenarioLoader, MissingKeyIsNamed) {
   expectError(replace(kBase, "duration: 0.5\n", ""), {"test.yaml:1:1", "duration", "missing"});
-  expectError(replace(kBase, "  c: 50\n", ""), {"controller.c", "missing"});
+  // A gain without a default (pd has none) is required; one with a default is not.
+  expectError(replace(kBase, "adaptive_super_twisting", "pd"), {"controller.kp", "missing"});
+}
+
+TEST(ScenarioLoader, OmittedGainsTakeTheirSchemaDefaults) {
+  // The paper's Section 5 gains are the defaults of adaptive_super_twisting.
+  const Scenario s = loadScenarioFromString(kBase, "test.yaml", {"controller={type: adaptive_super_twisting}"});
+  const ParameterValues& p = s.controller.parameters;
+  EXPECT_EQ(p.vector("c"), Vector::Constant(3, 50.0));
+  EXPECT_EQ(p.vector("alpha"), Vector::Constant(3, 2.0));
+  EXPECT_EQ(p.vector("rho"), Vector::Constant(3, 50.0));
+  EXPECT_EQ(p.number("kappa"), 0.01);
+  EXPECT_EQ(p.number("sigma0"), 0.2);
+  EXPECT_EQ(p.vector("gamma0"), Vector::Zero(3));
+  EXPECT_FALSE(p.has("gamma_min"));
 }
 
 TEST(ScenarioLoader, UnknownKeyIsAnErrorWithAHint) {
@@ -127,8 +141,8 @@ TEST(ScenarioLoader, OverridesApplyBeforeValidation) {
   EXPECT_EQ(off.safety, SafetyMethod::kNone);
   const Scenario guarded =
       loadScenarioFromString(kBase, "test.yaml", {"controller.gamma_min=0", "duration=2"});
-  ASSERT_TRUE(guarded.gains.gamma_min.has_value());
-  EXPECT_EQ(*guarded.gains.gamma_min, 0.0);
+  ASSERT_TRUE(guarded.controller.parameters.has("gamma_min"));
+  EXPECT_EQ(guarded.controller.parameters.number("gamma_min"), 0.0);
   EXPECT_EQ(guarded.settings.duration, 2.0);
   // A new nested key is created.
   const Scenario moved = loadScenarioFromString(kBase, "test.yaml", {"initial_state.q=[0.1, 0, 0]"});
@@ -145,17 +159,17 @@ TEST(ScenarioLoader, EveryControllerTypeLoadsAndNamesItsBadGains) {
   auto with = [&](const std::string& block) { return replace(kBase, ast_block, block); };
   const Scenario pd = loadScenarioFromString(
       with("controller: {type: pd, kp: [2500, 2500, 2500], kd: 100}\n"), "test.yaml");
-  EXPECT_EQ(pd.controller_type, "pd");
-  EXPECT_EQ(pd.controller->typeName(), std::string("pd"));
-  EXPECT_EQ(pd.controller_parameters[1].value, Vector::Constant(3, 100.0));  // broadcast
+  EXPECT_EQ(pd.controller.type(), "pd");
+  EXPECT_EQ(pd.controller.build(pd.controller_model->clone())->typeName(), std::string("pd"));
+  EXPECT_EQ(pd.controller.parameters.entries()[1].second.numbers, Vector::Constant(3, 100.0));  // broadcast
   const Scenario smc = loadScenarioFromString(
       with("controller: {type: sliding_mode, c: 50, k: 5, phi: 0.05}\n"), "test.yaml");
-  EXPECT_EQ(smc.controller->typeName(), std::string("sliding_mode"));
+  EXPECT_EQ(smc.controller.build(smc.controller_model->clone())->typeName(), std::string("sliding_mode"));
   const Scenario stp = loadScenarioFromString(
       with("controller: {type: shtessel_adaptive_super_twisting, c: 50, alpha0: 2, omega1: 20,"
            " gamma1: 2, mu: 0.05, epsilon: 1, alpha_m: 1, eta: 1}\n"),
       "test.yaml");
-  EXPECT_EQ(stp.controller->typeName(), std::string("shtessel_adaptive_super_twisting"));
+  EXPECT_EQ(stp.controller.build(stp.controller_model->clone())->typeName(), std::string("shtessel_adaptive_super_twisting"));
   // A gain the controller rejects is reported at its own key, with line and column.
   expectError(with("controller:\n  type: pd\n  kp: 2500\n  kd: -1\n"),
               {"test.yaml:14:7", "controller.kd", "> 0"});

@@ -123,7 +123,7 @@ TEST(Faults, ThePlantGetsTheDelayedTorque) {
         std::make_unique<trajectory::PaperTrajectory>(Eigen::Vector2d(0.5, 0.3), 0.2, M_PI / 2, 2),
         safety::LinearConstraintSet(2, {}), SafetyStages{},
         std::make_unique<control::AdaptiveSuperTwisting>(
-            plant(), control::AdaptiveSuperTwistingGains::paper(2)),
+            plant(), control::AdaptiveSuperTwistingGains::defaults(2)),
         nullptr, settings);
     EXPECT_EQ(sim.step(), Status::kOk);
     EXPECT_FALSE(sim.computedTorque().isZero(0.0));

@@ -56,7 +56,7 @@ inline Simulator makeSimulator(const LoopSetup& s) {
   settings.seed = s.seed;
   auto controller = std::make_unique<control::AdaptiveSuperTwisting>(
       std::make_unique<model::PlanarArm>(twoLinkArm()),
-      control::AdaptiveSuperTwistingGains::paper(2));
+      control::AdaptiveSuperTwistingGains::defaults(2));
   std::vector<SineTerm> terms = {
       {Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(2.0, 4.0), Eigen::Vector2d::Zero()}};
   SafetyStages stages;

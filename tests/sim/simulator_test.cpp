@@ -162,7 +162,7 @@ TEST(Simulator, RejectsBadSettings) {
                     safety::LinearConstraintSet(2, {}), SafetyStages{},
                     std::make_unique<control::AdaptiveSuperTwisting>(
                         std::make_unique<model::PlanarArm>(twoLinkArm()),
-                        control::AdaptiveSuperTwistingGains::paper(2)),
+                        control::AdaptiveSuperTwistingGains::defaults(2)),
                     nullptr, settings);
       FAIL() << "expected ConfigError about " << needle;
     } catch (const ConfigError& e) {

@@ -100,7 +100,7 @@ struct PoisonedLoop {
             poisonFor(Target::kTrajectory), f.output),
         safety::LinearConstraintSet(2, constraints), std::move(stages),
         std::make_unique<control::AdaptiveSuperTwisting>(
-            arm(Target::kController), control::AdaptiveSuperTwistingGains::paper(2)),
+            arm(Target::kController), control::AdaptiveSuperTwistingGains::defaults(2)),
         nullptr, settings);
   }
 
@@ -285,7 +285,7 @@ TEST(SimulatorLogDecimation, KeepsEveryMthRowOfTheFullLogAndOnlyThoseRows) {
     settings.log_decimation = m;
     auto controller = std::make_unique<control::AdaptiveSuperTwisting>(
         std::make_unique<model::PlanarArm>(test::twoLinkArm()),
-        control::AdaptiveSuperTwistingGains::paper(2));
+        control::AdaptiveSuperTwistingGains::defaults(2));
     SafetyStages stages;
     stages.reference = std::make_unique<safety::ReferenceShaper>(
         safety::LinearConstraintSet(2, setup.constraints));
@@ -316,7 +316,7 @@ TEST(SimulatorLogDecimation, KeepsEveryMthRowOfTheFullLogAndOnlyThoseRows) {
                          safety::LinearConstraintSet(2, setup.constraints), SafetyStages{},
                          std::make_unique<control::AdaptiveSuperTwisting>(
                              std::make_unique<model::PlanarArm>(test::twoLinkArm()),
-                             control::AdaptiveSuperTwistingGains::paper(2)),
+                             control::AdaptiveSuperTwistingGains::defaults(2)),
                          nullptr, bad),
                ConfigError);
 }

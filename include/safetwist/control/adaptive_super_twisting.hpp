@@ -35,33 +35,49 @@
 #include <memory>
 #include <optional>
 
+#include "safetwist/common/parameters.hpp"
 #include "safetwist/common/types.hpp"
+#include "safetwist/control/law_entry.hpp"
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 
 namespace safetwist::control {
 
-/// Gains of the controller. Vectors have one entry per joint (n).
+/// Gains of the controller, each declared once in schema() (the scenario's `controller.*`
+/// keys, their bounds and defaults). Vectors have one entry per joint (n); a vector of one
+/// entry stands for every joint. A default-constructed struct is empty: start from
+/// defaults(n), the paper's Section 5 gains.
 struct AdaptiveSuperTwistingGains {
-  double c = 50.0;            ///< sliding-surface slope c > 0 [1/s]
-  Vector alpha;               ///< super-twisting proportional gains alpha_i > 0
-  Vector rho;                 ///< adaptation rates rho_i >= 0
-  double kappa = 0.01;        ///< decay factor inside the boundary layer, kappa >= 0 [1/s]
-  double sigma0 = 0.2;        ///< boundary layer on ||sigma||_2, sigma0 >= 0
-  Vector gamma0;              ///< initial integral gains gamma_i(0) (paper: silent; default 0)
+  Vector c;                         ///< sliding-surface slopes c_i > 0 [1/s]
+  Vector alpha;                     ///< super-twisting proportional gains alpha_i > 0
+  Vector rho;                       ///< adaptation rates rho_i >= 0
+  double kappa = 0.0;               ///< decay factor inside the boundary layer, >= 0 [1/s]
+  double sigma0 = 0.0;              ///< boundary layer on ||sigma||_2, >= 0 [rad/s]
+  Vector gamma0;                    ///< initial integral gains gamma_i(0) >= 0
   std::optional<double> gamma_min;  ///< if set: keep gamma_i >= gamma_min (not in the paper)
-  bool adapt = true;          ///< false: fixed-gain super-twisting (gamma_i = gamma0_i)
+  bool adapt = true;                ///< false: fixed-gain super-twisting (gamma_i = gamma0_i)
 
-  /// The paper's Section 5 gains for n joints: c = 50, alpha = 2, rho = 50, kappa = 0.01,
-  /// sigma0 = 0.2, gamma0 = 0. Throws ConfigError unless 1 <= dof <= kMaxJoints.
-  static AdaptiveSuperTwistingGains paper(int dof);
+  /// The adaptive law's keys (`type: adaptive_super_twisting`), with the paper's Section 5
+  /// gains as defaults: c = 50, alpha = 2, rho = 50, kappa = 0.01, sigma0 = 0.2, gamma0 = 0
+  /// (the paper is silent on gamma0), gamma_min absent.
+  static const StructSchema<AdaptiveSuperTwistingGains>& schema();
+  /// The fixed-gain law's keys (`type: super_twisting`): c, alpha and gamma (= gamma0).
+  static const StructSchema<AdaptiveSuperTwistingGains>& fixedGainSchema();
+  /// The paper's Section 5 gains for n joints (schema()'s defaults). Throws ConfigError
+  /// unless 1 <= dof <= kMaxJoints.
+  static AdaptiveSuperTwistingGains defaults(int dof);
 };
+
+/// The registry entries of `adaptive_super_twisting` and `super_twisting`.
+TrackingLawEntry adaptiveSuperTwistingEntry();
+TrackingLawEntry superTwistingEntry();
 
 /// The paper's law (typeName() "adaptive_super_twisting"), or fixed-gain super-twisting
 /// (typeName() "super_twisting") when gains.adapt is false. gainUsed() = gammaUsed().
 class AdaptiveSuperTwisting final : public ComputedTorqueController {
  public:
-  /// Validates the gains against model->dof() (throws ConfigError naming the gain).
+  /// Validates the gains against model->dof() with the type's schema (throws ParameterError
+  /// naming the `controller.*` key); one-entry vectors are broadcast to every joint.
   AdaptiveSuperTwisting(std::unique_ptr<model::DynamicsModel> model,
                         AdaptiveSuperTwistingGains gains);
   /// Copies the state too (clone() gives the reset state); own model copy.

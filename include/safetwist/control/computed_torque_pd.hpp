@@ -17,22 +17,31 @@
 
 #include <memory>
 
+#include "safetwist/common/parameters.hpp"
 #include "safetwist/common/types.hpp"
+#include "safetwist/control/law_entry.hpp"
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 
 namespace safetwist::control {
 
-/// Gains of ComputedTorquePd; scenario keys controller.<name>. Each n entries.
+/// Gains of ComputedTorquePd, declared once in schema() (keys controller.<name>). Each n
+/// entries, or one entry standing for every joint.
 struct ComputedTorquePdGains {
   Vector kp;  ///< position gains kp_i > 0 [1/s^2]
   Vector kd;  ///< velocity gains kd_i > 0 [1/s]
+
+  static const StructSchema<ComputedTorquePdGains>& schema();
 };
+
+/// The registry entry of `pd`.
+TrackingLawEntry computedTorquePdEntry();
 
 /// typeName() "pd"; surfaceSlope() = kp ./ kd; gainUsed() = 0 (n).
 class ComputedTorquePd final : public ComputedTorqueController {
  public:
-  /// Validates the gains against model->dof() (throws ConfigError naming the key).
+  /// Validates the gains against model->dof() with schema() (throws ParameterError naming
+  /// the key); one-entry vectors are broadcast to every joint.
   ComputedTorquePd(std::unique_ptr<model::DynamicsModel> model, ComputedTorquePdGains gains);
   ComputedTorquePd(const ComputedTorquePd&) = default;
 

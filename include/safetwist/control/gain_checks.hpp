@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// Configure-time validation of controller gains, shared by every tracking law. Each check
-/// throws ConfigError naming the scenario key, in the style
-/// "controller.k[2]: expected > 0, got -1" (joints are numbered from 1). Not real-time.
+/// Configure-time checks of controller gains beyond each schema's own bounds (those are in
+/// the gains structs' StructSchema, common/parameters.hpp). Each throws ParameterError naming
+/// the scenario key, e.g. "controller.gamma0[2]: expected >= gamma_min = 0.5, got 0" (joints
+/// are numbered from 1). Not real-time.
 
 #include <string>
 
@@ -10,29 +11,15 @@
 
 namespace safetwist::control {
 
-/// What a gain must satisfy besides being finite.
-enum class GainBound {
-  kAny,          ///< any finite number
-  kPositive,     ///< > 0
-  kNonNegative,  ///< >= 0
-};
-
-/// value finite and within bound; key is the full key, e.g. "controller.kappa".
-void requireGain(const std::string& key, double value, GainBound bound);
-
-/// The most joints a gain set may be made for (by paper(), suggested()): more is a typo,
-/// not a robot, and would allocate without bound.
+/// The most joints a gain set may be made for (by defaults()): more is a typo, not a robot,
+/// and would allocate without bound.
 inline constexpr int kMaxJoints = 1000;
 
 /// 1 <= dof <= kMaxJoints, else ConfigError "<what>: expected 1 to 1000 joints, got <dof>".
 void requireJointCount(const std::string& what, int dof);
 
-/// values has n entries ("<key> (one per joint): expected n values, got m"), each finite and
-/// within bound ("<key>[i]: ...").
-void requireJointGains(const std::string& key, const Vector& values, int n, GainBound bound);
-
-/// Each of the n entries of values (already checked finite) is >= min, where min is the
-/// gain named min_key: "<key>[i]: expected >= <min_key> = <min>, got <value>".
+/// Each of the entries of values (already checked finite) is >= min, where min is the gain
+/// named min_key: ParameterError(key, i, "expected >= <min_key> = <min>, got <value>").
 void requireJointGainsAtLeast(const std::string& key, const Vector& values, double min,
                               const std::string& min_key);
 

@@ -41,33 +41,43 @@
 
 #include <memory>
 
+#include "safetwist/common/parameters.hpp"
 #include "safetwist/common/types.hpp"
+#include "safetwist/control/law_entry.hpp"
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 
 namespace safetwist::control {
 
-/// Gains of ShtesselAdaptiveSuperTwisting; scenario keys controller.<name>.
+/// Gains of ShtesselAdaptiveSuperTwisting, each declared once in schema() (keys
+/// controller.<name>, bounds, defaults). A default-constructed struct has empty vectors and
+/// zero constants: start from defaults(n).
 struct ShtesselAdaptiveSuperTwistingGains {
   Vector c;              ///< sliding-surface slopes c_i > 0 [1/s], n
   Vector alpha0;         ///< initial gains alpha_i(0) >= alpha_m, n
-  double omega1 = 20.0;  ///< adaptation speed omega1 > 0
-  double gamma1 = 2.0;   ///< adaptation constant gamma1 > 0 (rate = omega1 sqrt(gamma1/2))
-  double mu = 0.05;      ///< sliding accuracy threshold on |sigma_i|, mu > 0 [rad/s]
-  double epsilon = 1.0;  ///< beta_i = 2 epsilon alpha_i, epsilon > 0
-  double alpha_m = 1.0;  ///< lower gain threshold alpha_m > 0
-  double eta = 1.0;      ///< rate of alpha_i at or below alpha_m, eta > 0
+  double omega1 = 0.0;   ///< adaptation speed omega1 > 0
+  double gamma1 = 0.0;   ///< adaptation constant gamma1 > 0 (rate = omega1 sqrt(gamma1/2))
+  double mu = 0.0;       ///< sliding accuracy threshold on |sigma_i|, mu > 0 [rad/s]
+  double epsilon = 0.0;  ///< beta_i = 2 epsilon alpha_i, epsilon > 0
+  double alpha_m = 0.0;  ///< lower gain threshold alpha_m > 0
+  double eta = 0.0;      ///< rate of alpha_i at or below alpha_m, eta > 0
 
-  /// Suggested gains for the paper's scenario (not tuned by the paper, which has no such
-  /// baseline): c = 50 and alpha0 = 2 as the paper's law, and the defaults above. Throws
-  /// ConfigError unless 1 <= dof <= kMaxJoints.
-  static ShtesselAdaptiveSuperTwistingGains suggested(int dof);
+  /// The keys with their defaults (not tuned by the paper, which has no such baseline):
+  /// c = 50 and alpha0 = 2 as the paper's law, omega1 = 20, gamma1 = 2, mu = 0.05,
+  /// epsilon = 1, alpha_m = 1, eta = 1.
+  static const StructSchema<ShtesselAdaptiveSuperTwistingGains>& schema();
+  /// schema()'s defaults for n joints. Throws ConfigError unless 1 <= dof <= kMaxJoints.
+  static ShtesselAdaptiveSuperTwistingGains defaults(int dof);
 };
+
+/// The registry entry of `shtessel_adaptive_super_twisting`.
+TrackingLawEntry shtesselAdaptiveSuperTwistingEntry();
 
 /// typeName() "shtessel_adaptive_super_twisting"; gainUsed() = beta of the last step.
 class ShtesselAdaptiveSuperTwisting final : public ComputedTorqueController {
  public:
-  /// Validates the gains against model->dof() (throws ConfigError naming the key).
+  /// Validates the gains against model->dof() with schema() (throws ParameterError naming the
+  /// key); one-entry vectors are broadcast to every joint.
   ShtesselAdaptiveSuperTwisting(std::unique_ptr<model::DynamicsModel> model,
                                 ShtesselAdaptiveSuperTwistingGains gains);
   /// Copies the state too (clone() gives the reset state); own model copy.

@@ -18,25 +18,33 @@
 
 #include <memory>
 
+#include "safetwist/common/parameters.hpp"
 #include "safetwist/common/types.hpp"
+#include "safetwist/control/law_entry.hpp"
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 
 namespace safetwist::control {
 
-/// Gains of SlidingModeController; scenario keys controller.<name>. Each n entries.
+/// Gains of SlidingModeController, each declared once in schema() (keys controller.<name>).
+/// Each n entries, or one entry standing for every joint.
 struct SlidingModeGains {
-  Vector c;  ///< sliding-surface slopes c_i > 0 [1/s]
-  Vector k;  ///< switching gains k_i > 0 [rad/s^2]
+  Vector c;    ///< sliding-surface slopes c_i > 0 [1/s]
+  Vector k;    ///< switching gains k_i > 0 [rad/s^2]
   /// Boundary-layer widths phi_i >= 0 [rad/s]; phi_i = 0 is the pure sgn law on joint i.
-  /// Empty (the default) means 0 on every joint; gains() then holds n zeros.
-  Vector phi;
+  Vector phi = Vector::Zero(1);
+
+  static const StructSchema<SlidingModeGains>& schema();
 };
+
+/// The registry entry of `sliding_mode`.
+TrackingLawEntry slidingModeEntry();
 
 /// typeName() "sliding_mode"; gainUsed() = k.
 class SlidingModeController final : public ComputedTorqueController {
  public:
-  /// Validates the gains against model->dof() (throws ConfigError naming the key).
+  /// Validates the gains against model->dof() with schema() (throws ParameterError naming
+  /// the key); one-entry vectors are broadcast to every joint.
   SlidingModeController(std::unique_ptr<model::DynamicsModel> model, SlidingModeGains gains);
   SlidingModeController(const SlidingModeController&) = default;
 

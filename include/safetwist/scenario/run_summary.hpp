@@ -8,6 +8,7 @@
 
 #include "safetwist/common/status.hpp"
 #include "safetwist/scenario/scenario.hpp"
+#include "safetwist/sim/json_writer.hpp"
 #include "safetwist/sim/metrics.hpp"
 
 namespace safetwist::scenario {
@@ -21,6 +22,11 @@ namespace safetwist::scenario {
 std::string summaryJson(const Scenario& scenario, const sim::Metrics& metrics, Status status,
                         double stopped_at, const std::string& stop_reason = {},
                         long mujoco_warnings = -1);
+
+/// An entry's parameters as one JSON object, in its schema's order: a list for a per-joint
+/// or list parameter, a number, a word, or null for an absent optional one.
+void writeParameters(sim::JsonWriter& json, const ParameterSchema& schema,
+                     const ParameterValues& values);
 
 /// A few lines for stdout.
 std::string summaryText(const Scenario& scenario, const sim::Metrics& metrics, Status status);

@@ -17,7 +17,8 @@
 #include <vector>
 
 #include "safetwist/common/error.hpp"
-#include "safetwist/control/adaptive_super_twisting.hpp"
+#include "safetwist/common/parameters.hpp"
+#include "safetwist/control/law_entry.hpp"
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 #include "safetwist/safety/cbf_qp_filter.hpp"
@@ -109,11 +110,20 @@ struct WorkspacePlane {
   double tolerance = 0.0;   ///< margin of the safety stage, >= 0
 };
 
-/// One gain of the controller as read from the file (for summary.json).
-struct ControllerParameter {
-  std::string key;
-  Vector value;  ///< one per joint, or one entry for a scalar gain
-  bool per_joint = true;
+/// The `controller` block: a registered tracking law (registry/builtin.hpp) and the values
+/// of its parameters, complete (defaults filled in) and validated.
+struct ControllerSpec {
+  const control::TrackingLawEntry* law = nullptr;
+  ParameterValues parameters;
+
+  /// `controller.type`, e.g. "adaptive_super_twisting".
+  const std::string& type() const { return law->name; }
+  /// The law with these parameters on `model` (the scenario's, or a sweep's drawn one).
+  /// Allocates; throws ConfigError only for a model the law cannot use.
+  std::unique_ptr<control::TrackingController> build(
+      std::unique_ptr<model::DynamicsModel> model) const {
+    return law->make(std::move(model), parameters);
+  }
 };
 
 struct Scenario {
@@ -135,15 +145,7 @@ struct Scenario {
   std::string controller_model_description;  ///< e.g. "constant_inertia(diag) + robot bias"
   std::unique_ptr<trajectory::Trajectory> trajectory;
   std::string trajectory_description;
-  std::string controller_type;  ///< `controller.type`, e.g. "adaptive_super_twisting"
-  /// The gains of the (adaptive_)super_twisting types (empty vectors for the other types).
-  control::AdaptiveSuperTwistingGains gains;
-  std::vector<ControllerParameter> controller_parameters;  ///< every gain, as read
-  /// The validated controller, on controller_model (for its accessors).
-  std::unique_ptr<control::TrackingController> controller;
-  /// Builds the controller with these gains on a given model (a sweep's drawn model).
-  std::function<std::unique_ptr<control::TrackingController>(std::unique_ptr<model::DynamicsModel>)>
-      make_controller;
+  ControllerSpec controller;  ///< `controller`
   std::vector<safety::LinearConstraint> constraints;
   std::vector<WorkspacePlane> workspace;  ///< `workspace` (kept by reference_governor and cbf_qp)
   SafetyMethod safety = SafetyMethod::kNone;

@@ -11,7 +11,7 @@ int main() {
   auto robot = std::make_unique<model::Planar3rLumped>(model::Planar3rLumped::kPaperTheta,
                                                         Eigen::Vector3d::Constant(2.6e-4));
   control::AdaptiveSuperTwisting controller(std::move(robot),
-                                            control::AdaptiveSuperTwistingGains::paper(3));
+                                            control::AdaptiveSuperTwistingGains::defaults(3));
   safety::ReferenceShaper shaper(safety::LinearConstraintSet(
       3, {{Eigen::Vector3d(1, 1, 1), -3.0, 0.1}, {Eigen::Vector3d(-1, -1, -1), -3.0, 0.1}}));
   const Eigen::Vector3d q(0.1, 0.2, 0.3), v(0, 0, 0), qd(2, 2, 2), zero(0, 0, 0);

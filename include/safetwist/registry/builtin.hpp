@@ -1,0 +1,21 @@
+#pragma once
+/// \file
+/// The built-in registries: every tracking law, safety stage, model type and trajectory type
+/// the scenario files, `compare`, summary.json, the documentation, the fuzz dictionaries and
+/// the Python bindings know. Each is assembled once (thread-safe static initialisation) in
+/// src/registry/builtin.cpp, one registration line per entry; read-only afterwards.
+/// Not real-time.
+
+#include "safetwist/common/registry.hpp"
+#include "safetwist/control/law_entry.hpp"
+
+namespace safetwist::registry {
+
+/// `controller.type`: adaptive_super_twisting, super_twisting,
+/// shtessel_adaptive_super_twisting, sliding_mode, pd.
+const Registry<control::TrackingLawEntry>& trackingLaws();
+
+/// Every comparison preset of every law, in registration order (compare's default order).
+std::vector<const control::LawPreset*> lawPresets();
+
+}  // namespace safetwist::registry
