@@ -33,7 +33,7 @@ def paper_scenario(duration, safety_method):
                   "viscous_friction": 2.6e-4},
         # the authors' crude controller model: constant inertia, the true bias
         "controller_model": {"type": "constant_inertia", "inertia": [0.8, 0.5, 0.35]},
-        "initial_state": {"q": [0, 0, 0], "qdot": [0, 0, 0]},
+        "initial_state": {"q": [0, 0, 0], "q_dot": [0, 0, 0]},
         "trajectory": {"type": "paper", "amplitude": [1.5, 0.6, 0.9], "start": 3.0,
                        "omega": np.pi / 8},
         "controller": {"type": "adaptive_super_twisting", "c": 50, "alpha": 2, "rho": 50,

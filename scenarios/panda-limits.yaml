@@ -14,7 +14,7 @@ controller_model: {type: mujoco, file: ../models/panda.xml}
 
 initial_state:
   q: [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8]
-  qdot: [0, 0, 0, 0, 0, 0, 0]
+  q_dot: [0, 0, 0, 0, 0, 0, 0]
 
 # q_d = q_home + smoothstep(t / 2 s) A sin(2 pi 0.2 t): scenarios/data/make_panda_trajectory.py
 trajectory: {type: csv, file: data/panda_trajectory.csv}

@@ -17,7 +17,7 @@ controller_model:
   type: constant_inertia
   inertia: [0.8, 0.5, 0.35]
 
-initial_state: {q: [0, 0, 0], qdot: [0, 0, 0]}
+initial_state: {q: [0, 0, 0], q_dot: [0, 0, 0]}
 
 trajectory:
   type: paper

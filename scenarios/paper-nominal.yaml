@@ -10,7 +10,7 @@ robot:
   theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]
   viscous_friction: 2.6e-4        # N m s/rad, every joint
 
-initial_state: {q: [0, 0, 0], qdot: [0, 0, 0]}
+initial_state: {q: [0, 0, 0], q_dot: [0, 0, 0]}
 
 trajectory:
   type: paper

@@ -21,7 +21,7 @@ controller_model:
     type: planar3r_lumped
     theta: [0.6255, 0.26388, 0.10728, 0.10452, 0.016854, 0.024282]
 
-initial_state: {q: [0, 0, 0], qdot: [0, 0, 0]}
+initial_state: {q: [0, 0, 0], q_dot: [0, 0, 0]}
 
 trajectory:
   type: paper

@@ -19,7 +19,7 @@ robot:
 # The controller's model: every mass and inertia 20 % low.
 controller_model: {type: robot, inertia_scale: 0.8}
 
-initial_state: {q: [0, 0, 0], qdot: [0, 0, 0]}
+initial_state: {q: [0, 0, 0], q_dot: [0, 0, 0]}
 
 trajectory:
   type: paper

@@ -23,11 +23,24 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+# log.csv of safetwist before 0.2 named q' and q_r' "dq" and "dqr": read as q_dot and qr_dot.
+_OLD_PREFIXES = (("dqr", "qr_dot"), ("dq", "q_dot"))
+
+
+def _current_name(name):
+    for old, new in _OLD_PREFIXES:
+        if name.startswith(old) and name[len(old):].isdigit():
+            return new + name[len(old):]
+    return name
+
+
 def load_log(path):
+    """log.csv as column name -> array; a log of an older safetwist (dq1, dqr1) reads with
+    today's names (q_dot1, qr_dot1)."""
     with open(path) as f:
         header = f.readline().strip().split(",")
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {name: data[:, i] for i, name in enumerate(header)}
+    return {_current_name(name): data[:, i] for i, name in enumerate(header)}
 
 
 def block(log, prefix, n):

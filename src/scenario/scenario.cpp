@@ -636,7 +636,15 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   if (top.has("initial_state")) {
     MapReader initial(ctx, top.optional("initial_state"), "initial_state");
     s.settings.q0 = initial.vector("q", n, true, "rad, one per joint", s.settings.q0);
-    s.settings.q_dot0 = initial.vector("qdot", n, true, "rad/s, one per joint", s.settings.q_dot0);
+    // q' is spelt q_dot everywhere; `qdot`, the spelling of older scenario files, still reads.
+    const bool old_spelling = initial.has("qdot");
+    if (old_spelling && initial.has("q_dot")) {
+      ctx.fail(initial.node()["qdot"], "initial_state.qdot",
+               "given together with initial_state.q_dot", "keep q_dot");
+    }
+    const char* velocity_key = old_spelling ? "qdot" : "q_dot";
+    s.settings.q_dot0 =
+        initial.vector(velocity_key, n, true, "rad/s, one per joint", s.settings.q_dot0);
     allow_outside = initial.boolean("allow_outside", false);
     initial.finish();
   }

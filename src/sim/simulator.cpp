@@ -22,7 +22,7 @@ SimulationLog::SimulationLog(int dof, int constraints, long rows, bool latest_on
     : dof_(dof), constraints_(constraints), latest_only_(latest_only) {
   if (latest_only_) rows = std::min(rows, 1L);
   columns_.push_back("t");
-  for (const char* block : {"q", "dq", "qd", "qr", "dqr", "e", "sigma", "gamma", "tau"}) {
+  for (const char* block : {"q", "q_dot", "qd", "qr", "qr_dot", "e", "sigma", "gamma", "tau"}) {
     for (int i = 1; i <= dof; ++i) columns_.push_back(block + std::to_string(i));
   }
   for (int i = 1; i <= constraints; ++i) columns_.push_back("phi" + std::to_string(i));
@@ -197,7 +197,7 @@ Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
   if (safety_.torque) checkSize("safety torque stage (joints)", safety_.torque->dof(), n_);
   if (disturbance_) checkSize("disturbance (joints)", disturbance_->dof(), n_);
   checkSize("initial_state.q", settings_.q0.size(), n_);
-  checkSize("initial_state.qdot", settings_.q_dot0.size(), n_);
+  checkSize("initial_state.q_dot", settings_.q_dot0.size(), n_);
   if (!settings_.q0.allFinite() || !settings_.q_dot0.allFinite()) {
     throw ConfigError("initial_state: expected finite numbers");
   }

@@ -47,7 +47,7 @@ std::string lowercase(std::string_view text) {
 // Column 1..3n of the header: block 0 positions, 1 velocities, 2 accelerations.
 const std::vector<std::string>& acceptedPrefixes(int block) {
   static const std::vector<std::string> positions = {"q"};
-  static const std::vector<std::string> velocities = {"v", "qd", "qdot"};
+  static const std::vector<std::string> velocities = {"v", "qd", "qdot", "q_dot"};
   static const std::vector<std::string> accelerations = {"a", "qdd", "qddot"};
   if (block == 0) return positions;
   if (block == 1) return velocities;

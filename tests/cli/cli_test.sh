@@ -47,7 +47,7 @@ case $case_name in
     [ -s "$work/out/log.csv" ] || fail "no log.csv"
     [ -s "$work/out/summary.json" ] || fail "no summary.json"
     header=$(head -1 "$work/out/log.csv")
-    for col in t q1 q3 dq1 qd2 qr2 e3 sigma1 gamma3 tau2 phi1 phi2; do
+    for col in t q1 q3 q_dot1 qd2 qr2 e3 sigma1 gamma3 tau2 phi1 phi2; do
       grep -q -E "(^|,)$col(,|$)" <<<"$header" || fail "column $col missing in: $header"
     done
     rows=$(($(wc -l <"$work/out/log.csv") - 1))

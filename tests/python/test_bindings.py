@@ -119,7 +119,7 @@ def test_controller_stepped_from_python_gives_the_cpp_torques():
     def joints(prefix):
         return np.stack([log[f"{prefix}{i}"] for i in (1, 2, 3)], axis=1)
 
-    q, q_dot, tau_cpp = joints("q"), joints("dq"), joints("tau")
+    q, q_dot, tau_cpp = joints("q"), joints("q_dot"), joints("tau")
     ticks = len(log["t"])
     assert ticks == 4001
     for k in range(ticks):
@@ -220,7 +220,7 @@ def test_any_law_of_a_scenario_steps_from_python():
     for k in range(len(log["t"])):
         qd, qd_dot, qd_ddot = s.desired(log["t"][k])
         q = np.array([log[f"q{i}"][k] for i in (1, 2, 3)])
-        q_dot = np.array([log[f"dq{i}"][k] for i in (1, 2, 3)])
+        q_dot = np.array([log[f"q_dot{i}"][k] for i in (1, 2, 3)])
         tau, status = controller.step(q, q_dot, qd, qd_dot, qd_ddot, s.control_period)
         assert status == "ok"
         assert np.array_equal(tau, [log[f"tau{i}"][k] for i in (1, 2, 3)]), k

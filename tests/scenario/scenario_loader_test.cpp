@@ -83,6 +83,14 @@ TEST(ScenarioLoader, MissingKeyIsNamed) {
   expectError(replace(kBase, "adaptive_super_twisting", "pd"), {"controller.kp", "missing"});
 }
 
+TEST(ScenarioLoader, InitialVelocityReadsInTheOldSpellingToo) {
+  // q' is q_dot everywhere; `qdot`, as older scenario files spell it, still reads.
+  const Scenario now = loadScenarioFromString(kBase, "test.yaml", {"initial_state.q_dot=[0.1, 0, 0]"});
+  const Scenario old = loadScenarioFromString(kBase, "test.yaml", {"initial_state.qdot=[0.1, 0, 0]"});
+  EXPECT_EQ(now.settings.q_dot0, Vector::Unit(3, 0) * 0.1);
+  EXPECT_EQ(old.settings.q_dot0, now.settings.q_dot0);
+}
+
 TEST(ScenarioLoader, OmittedGainsTakeTheirSchemaDefaults) {
   // The paper's Section 5 gains are the defaults of adaptive_super_twisting.
   const Scenario s = loadScenarioFromString(kBase, "test.yaml", {"controller={type: adaptive_super_twisting}"});

@@ -33,7 +33,7 @@ TEST(Simulator, TicksAndLogLayout) {
   ASSERT_EQ(log.rows(), 2001);
   EXPECT_EQ(log.columns().size(), 1u + 9 * 2 + 2);
   EXPECT_EQ(log.columns()[log.q()], "q1");
-  EXPECT_EQ(log.columns()[log.qDot() + 1], "dq2");
+  EXPECT_EQ(log.columns()[log.qDot() + 1], "q_dot2");
   EXPECT_EQ(log.columns()[log.qd()], "qd1");
   EXPECT_EQ(log.columns()[log.qr() + 1], "qr2");
   EXPECT_EQ(log.columns()[log.gamma() + 1], "gamma2");
@@ -173,7 +173,7 @@ TEST(Simulator, RejectsBadSettings) {
   expectThrow([](SimulationSettings& s) { s.control_rate = -1.0; }, "control_rate");
   expectThrow([](SimulationSettings& s) { s.substeps = 0; }, "substeps");
   expectThrow([](SimulationSettings& s) { s.q0 = Vector::Zero(3); }, "initial_state.q");
-  expectThrow([](SimulationSettings& s) { s.q_dot0 = Vector::Zero(1); }, "initial_state.qdot");
+  expectThrow([](SimulationSettings& s) { s.q_dot0 = Vector::Zero(1); }, "initial_state.q_dot");
   // Measurement and actuation faults (issue 4): sizes, signs, finiteness.
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -186,7 +186,7 @@ TEST_F(CsvTrajectoryTest, BadHeaderNames) {
   expectError(write("bad_order.csv", "t,q2,q1\n0,0,0\n1,0,0\n"), 2,
               {"header column 2", "expected 'q1'", "found 'q2'"});
   expectError(write("bad_v.csv", "t,q1,speed1\n0,0,0\n1,0,0\n"), 1,
-              {"header column 3", "'v1' (or 'qd1', 'qdot1')", "found 'speed1'"});
+              {"header column 3", "'v1' (or 'qd1', 'qdot1', 'q_dot1')", "found 'speed1'"});
   expectError(write("bad_a.csv", "t,q1,v1,acc1\n0,0,0,0\n1,0,0,0\n"), 1,
               {"header column 4", "'a1' (or 'qdd1', 'qddot1')"});
   // No header at all: the first data row is taken as the header and rejected.

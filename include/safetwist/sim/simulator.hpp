@@ -158,12 +158,12 @@ std::string describe(const StopReason& reason);
 
 /// One row per control tick (per log_decimation ticks, SimulationSettings), columns named
 /// as in log.csv:
-///   t, q1..qn, dq1..dqn (q'), qd1..qdn (q_d), qr1..qrn (q_r), dqr1..dqrn (q_r'),
+///   t, q1..qn, q_dot1..q_dotn (q'), qd1..qdn (q_d), qr1..qrn (q_r), qr_dot1..qr_dotn (q_r'),
 ///   e1..en (q - q_r), sigma1..sigman, gamma1..gamman (the gain of the law's discontinuous
 ///   or integral term used at that tick: TrackingController::gainUsed()), tau1..taun (the
 ///   torque applied, after the torque stage), phi1..phir (w_i^T q + b_i, hard constraint
 ///   values), then one phi per measured barrier (-h_j(q), SimulationSettings).
-/// Under measurement and actuation faults (the Simulator's settings): q, dq, e and phi use
+/// Under measurement and actuation faults (the Simulator's settings): q, q_dot, e and phi use
 /// the TRUE state (not q_m, q'_m); sigma and gamma are the controller's, computed from the
 /// measured state; tau is tau_applied, the torque the plant got over the period that
 /// starts at t (after saturation and the delay line), not the one computed at t.
