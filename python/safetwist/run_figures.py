@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-# log.csv of safetwist before 0.2 named q' and q_r' "dq" and "dqr": read as q_dot and qr_dot.
+# log.csv of older safetwist versions named q' and q_r' "dq" and "dqr": read as q_dot and qr_dot.
 _OLD_PREFIXES = (("dqr", "qr_dot"), ("dq", "q_dot"))
 
 
