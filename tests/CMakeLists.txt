@@ -24,7 +24,7 @@ function(safetwist_area_tests area)
   gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
 endfunction()
 
-foreach(area model control safety trajectory sim scenario mujoco)
+foreach(area common model control safety trajectory sim registry scenario mujoco)
   safetwist_area_tests(${area})
 endforeach()
 
