@@ -28,6 +28,11 @@ foreach(area common model control safety trajectory sim registry scenario mujoco
   safetwist_area_tests(${area})
 endforeach()
 
+# The tracking-controller contract runs on every registered law (registry/builtin.hpp).
+if(TARGET test_control)
+  target_link_libraries(test_control PRIVATE safetwist_registry)
+endif()
+
 # The MuJoCo tests cross-check the Panda against Orocos KDL (Debian liborocos-kdl-dev).
 if(TARGET test_mujoco)
   find_package(orocos_kdl REQUIRED)

@@ -252,6 +252,26 @@ void ParameterSchema::validate(const ParameterValues& values, int n,
   }
 }
 
+ParameterValues ParameterSchema::example(int n, const std::string& section) const {
+  ParameterValues given;
+  for (const ParameterSpec& spec : specs_) {
+    if (spec.presence != ParameterPresence::kRequired) continue;
+    if (spec.shape == ParameterShape::kChoice) {
+      given.setWord(spec.key, spec.choices.empty() ? std::string() : spec.choices.front());
+    } else if (spec.shape == ParameterShape::kText) {
+      given.setWord(spec.key, "example");
+    } else {
+      double x = 1.0;
+      if (!spec.range.contains(x)) {
+        x = std::isfinite(spec.range.min) ? spec.range.min + 1.0 : spec.range.max - 1.0;
+      }
+      const long count = expectedCount(spec, n);
+      given.setVector(spec.key, Vector::Constant(count < 1 ? 1 : count, x));
+    }
+  }
+  return complete(given, n, section);
+}
+
 std::string ParameterSchema::markdownTable() const {
   if (specs_.empty()) return "This entry takes no parameters.\n";
   std::string out = "| key | value | default | meaning |\n|---|---|---|---|\n";

@@ -230,6 +230,19 @@ TEST(ParameterSchema, MarkdownTableHasARowPerKeyWithPipesEscaped) {
   EXPECT_EQ(ParameterSchema().markdownTable(), "This entry takes no parameters.\n");
 }
 
+TEST(ParameterSchema, ExampleValuesAreValidAndInsideTheBounds) {
+  EXPECT_EQ(exampleSchema().example(2).number("k"), 1.0);  // 1 is allowed
+  const ParameterSchema far({{.key = "x", .shape = Shape::kJointList,
+                              .range = ParameterRange::closed(5.0, 9.0)},
+                             {.key = "y", .shape = Shape::kScalar,
+                              .range = {-std::numeric_limits<double>::infinity(), -3.0}},
+                             {.key = "m", .shape = Shape::kChoice, .choices = {"a", "b"}}});
+  const ParameterValues v = far.example(2);
+  EXPECT_EQ(v.vector("x"), Vector::Constant(2, 6.0));  // the bound + 1
+  EXPECT_EQ(v.number("y"), -4.0);
+  EXPECT_EQ(v.word("m"), "a");
+}
+
 TEST(ParameterSchema, AKeyDeclaredTwiceIsRefused) {
   EXPECT_THROW(ParameterSchema({{.key = "a"}, {.key = "a"}}), ConfigError);
 }

@@ -19,6 +19,7 @@
 #include "safetwist/control/shtessel_adaptive_super_twisting.hpp"
 #include "safetwist/control/sliding_mode_controller.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/registry/builtin.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/poisoned.hpp"
 #include "support/random.hpp"
@@ -40,40 +41,17 @@ struct Law {
 
 std::ostream& operator<<(std::ostream& out, const Law& law) { return out << law.type; }
 
+/// Every registered law (registry/builtin.hpp), with its schema's example values (the defaults,
+/// and each required gain at a representative value), so that a newly registered law is
+/// held to the contract without editing this file.
 std::vector<Law> allLaws() {
-  return {
-      {"adaptive_super_twisting",
-       [](std::unique_ptr<model::DynamicsModel> m) {
-         auto g = AdaptiveSuperTwistingGains::defaults(3);
-         g.gamma0.setConstant(0.5);
-         return std::make_unique<AdaptiveSuperTwisting>(std::move(m), g);
-       }},
-      {"super_twisting",
-       [](std::unique_ptr<model::DynamicsModel> m) {
-         auto g = AdaptiveSuperTwistingGains::defaults(3);
-         g.adapt = false;
-         g.gamma0.setConstant(3.0);
-         return std::make_unique<AdaptiveSuperTwisting>(std::move(m), g);
-       }},
-      {"shtessel_adaptive_super_twisting",
-       [](std::unique_ptr<model::DynamicsModel> m) {
-         return std::make_unique<ShtesselAdaptiveSuperTwisting>(
-             std::move(m), ShtesselAdaptiveSuperTwistingGains::defaults(3));
-       }},
-      {"sliding_mode",
-       [](std::unique_ptr<model::DynamicsModel> m) {
-         SlidingModeGains g{Vector::Constant(3, 50.0), Vector::Constant(3, 5.0),
-                            Vector::Constant(3, 0.05)};
-         g.phi[1] = 0.0;  // one joint with the pure sgn law
-         return std::make_unique<SlidingModeController>(std::move(m), g);
-       }},
-      {"pd",
-       [](std::unique_ptr<model::DynamicsModel> m) {
-         return std::make_unique<ComputedTorquePd>(
-             std::move(m),
-             ComputedTorquePdGains{Vector::Constant(3, 2500.0), Vector::Constant(3, 100.0)});
-       }},
-  };
+  std::vector<Law> laws;
+  for (const TrackingLawEntry& entry : registry::trackingLaws().entries()) {
+    laws.push_back({entry.name, [&entry](std::unique_ptr<model::DynamicsModel> m) {
+                      return entry.make(std::move(m), entry.schema.example(3));
+                    }});
+  }
+  return laws;
 }
 
 /// A fixed sequence of random ticks (5 vectors of 3 each), the same for every law.

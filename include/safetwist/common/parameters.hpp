@@ -170,6 +170,11 @@ class ParameterSchema {
     return complete({}, n, section);
   }
 
+  /// defaults(), with every required number at a representative value within its bound (1
+  /// where allowed, else the bound + 1), a required choice at its first word and a required
+  /// word "example": valid values for tests and documentation examples.
+  ParameterValues example(int n, const std::string& section = "") const;
+
   /// The documentation table: | key | default | meaning |, one row per parameter.
   std::string markdownTable() const;
 
