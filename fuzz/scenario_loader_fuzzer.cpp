@@ -98,14 +98,16 @@ void checkLoaded(const scenario::Scenario& s) {
     SAFETWIST_FUZZ_CHECK(c.w.dot(st.q0) + c.b <= 0.0 || !std::isfinite(c.w.dot(st.q0)),
                          "initial state violates constraint %zu", i);
   }
-  if (s.safety != scenario::SafetyMethod::kNone) {
-    const bool general = s.safety == scenario::SafetyMethod::kReferenceGovernor ||
-                         s.safety == scenario::SafetyMethod::kCbfQp;
-    SAFETWIST_FUZZ_CHECK(
-        !s.constraints.empty() ||
-            (general && (!s.workspace.empty() || s.reference_velocity_limit.size() > 0 ||
-                         s.reference_acceleration_limit.size() > 0)),
-        "safety method %s with nothing to keep", scenario::toString(s.safety).c_str());
+  SAFETWIST_FUZZ_CHECK(s.safety.stage != nullptr, "no safety stage (not even none)");
+  if (s.safety.stage->needs_constraints) {
+    bool has_limits = false;
+    for (const std::string& key : s.safety.stage->constraint_parameters) {
+      has_limits = has_limits || s.safety.parameters.has(key);
+    }
+    SAFETWIST_FUZZ_CHECK(!s.constraints.empty() ||
+                             (s.safety.stage->keeps_general_constraints &&
+                              (!s.workspace.empty() || has_limits)),
+                         "safety method %s with nothing to keep", s.safety.method().c_str());
   }
   for (std::size_t i = 0; i < s.workspace.size(); ++i) {
     const auto& w = s.workspace[i];
@@ -114,10 +116,6 @@ void checkLoaded(const scenario::Scenario& s) {
                              w.tolerance >= 0.0,
                          "workspace %zu", i);
   }
-  SAFETWIST_FUZZ_CHECK(emptyOrSizedFinite(s.reference_velocity_limit, n) &&
-                           emptyOrSizedFinite(s.reference_acceleration_limit, n),
-                       "velocity / acceleration limits");
-
   for (const auto& [key, v] : s.controller.parameters.entries()) {
     const safetwist::ParameterSpec* spec = s.controller.law->schema.find(key);
     SAFETWIST_FUZZ_CHECK(spec != nullptr, "controller parameter %s not in the schema", key.c_str());
@@ -125,6 +123,14 @@ void checkLoaded(const scenario::Scenario& s) {
                              (allFinite(v.numbers) &&
                               (spec->shape != safetwist::ParameterShape::kPerJoint || v.numbers.size() == n)),
                          "controller parameter %s", key.c_str());
+  }
+  for (const auto& [key, v] : s.safety.parameters.entries()) {
+    const safetwist::ParameterSpec* spec = s.safety.stage->schema.find(key);
+    SAFETWIST_FUZZ_CHECK(spec != nullptr, "safety parameter %s not in the schema", key.c_str());
+    SAFETWIST_FUZZ_CHECK(!v.present || !spec->isNumeric() ||
+                             (allFinite(v.numbers) &&
+                              (spec->shape != safetwist::ParameterShape::kPerJoint || v.numbers.size() == n)),
+                         "safety parameter %s", key.c_str());
   }
 
   const auto& d = s.disturbance_spec;

@@ -333,7 +333,7 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
     for (std::size_t k = 0; k < prepared.size(); ++k) {
       const auto& [method, scenario] = prepared[k];
       sc::ComparisonSweepRow row{method.name, scenario.controller.type(),
-                                 sc::toString(scenario.safety), sc::runSweep(scenario, options)};
+                                 scenario.safety.method(), sc::runSweep(scenario, options)};
       const fs::path dir = temporary / "methods" / method.name;
       fs::create_directories(dir);
       writeSweep(dir, ids[k], sc::runsCsv(row.runs), false);
@@ -634,7 +634,7 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir, 
     return failOutput(output, e.what());
   }
   if (!quiet) {
-    std::cout << "margin " << scenario.name << " (" << sc::toString(scenario.safety) << ", "
+    std::cout << "margin " << scenario.name << " (" << scenario.safety.method() << ", "
               << options.sweep.runs << " runs per delta): ";
     if (result.delta) {
       std::cout << "delta = " << *result.delta << " kept the hard constraints in every run";

@@ -1,9 +1,16 @@
 #include "safetwist/registry/builtin.hpp"
 
+#include <algorithm>
+#include <string>
+
 #include "safetwist/control/adaptive_super_twisting.hpp"
 #include "safetwist/control/computed_torque_pd.hpp"
 #include "safetwist/control/shtessel_adaptive_super_twisting.hpp"
 #include "safetwist/control/sliding_mode_controller.hpp"
+#include "safetwist/safety/cbf_qp_filter.hpp"
+#include "safetwist/safety/reference_clamp.hpp"
+#include "safetwist/safety/reference_governor.hpp"
+#include "safetwist/safety/reference_shaper.hpp"
 
 namespace safetwist::registry {
 
@@ -24,6 +31,40 @@ std::vector<const control::LawPreset*> lawPresets() {
   std::vector<const control::LawPreset*> out;
   for (const control::TrackingLawEntry& law : trackingLaws().entries()) {
     for (const control::LawPreset& p : law.presets) out.push_back(&p);
+  }
+  return out;
+}
+
+const Registry<safety::SafetyStageEntry>& safetyStages() {
+  static const Registry<safety::SafetyStageEntry> stages = [] {
+    Registry<safety::SafetyStageEntry> r("safety method");
+    r.add(safety::noStageEntry());
+    r.add(safety::referenceShapingEntry());
+    r.add(safety::clampEntry());
+    r.add(safety::referenceGovernorEntry());
+    r.add(safety::cbfQpEntry());
+    return r;
+  }();
+  return stages;
+}
+
+std::vector<const safety::StagePreset*> stagePresets() {
+  // The order of compare's messages and documentation, kept from before the registry: the
+  // paper's layer first, the baselines last. A preset not listed here follows them.
+  static const std::vector<std::string> kCompareOrder = {
+      "reference_shaping", "reference_governor", "cbf_qp", "cbf_qp_acceleration", "clamp",
+      "none"};
+  std::vector<const safety::StagePreset*> all, out;
+  for (const safety::SafetyStageEntry& stage : safetyStages().entries()) {
+    for (const safety::StagePreset& p : stage.presets) all.push_back(&p);
+  }
+  for (const std::string& name : kCompareOrder) {
+    for (const safety::StagePreset* p : all) {
+      if (p->name == name) out.push_back(p);
+    }
+  }
+  for (const safety::StagePreset* p : all) {
+    if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
   }
   return out;
 }

@@ -10,26 +10,72 @@ namespace safetwist::safety {
 
 namespace {
 
-void requirePositive(const char* key, double value, const char* unit) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    throw ConfigError(std::string(key) + ": expected a finite value > 0 " + unit + ", got " +
-                      formatNumber(value));
+// The settings checked for n joints (schema()'s bounds, then k1^2 >= 4 k0), per-joint
+// entries broadcast to n.
+CbfQpSettings validated(const CbfQpSettings& settings, int n) {
+  CbfQpSettings out = CbfQpSettings::schema().normalized(settings, n, "safety");
+  if (out.k1 * out.k1 < 4.0 * out.k0) {
+    throw ParameterError("safety.k1", 0,
+                         "expected k1^2 >= 4 k0 (real roots of s^2 + k1 s + k0, which the "
+                         "barrier's forward invariance needs), got k1 = " +
+                             formatNumber(out.k1) + ", k0 = " + formatNumber(out.k0),
+                         "k1 = 2 lambda, k0 = lambda^2");
   }
+  return out;
 }
 
-const CbfQpSettings& validated(const CbfQpSettings& settings) {
-  requirePositive("safety.k0", settings.k0, "[1/s^2]");
-  requirePositive("safety.k1", settings.k1, "[1/s]");
-  if (settings.k1 * settings.k1 < 4.0 * settings.k0) {
-    throw ConfigError("safety.k1: expected k1^2 >= 4 k0 (real roots of s^2 + k1 s + k0, which "
-                      "the barrier's forward invariance needs), got k1 = " +
-                      formatNumber(settings.k1) + ", k0 = " + formatNumber(settings.k0) +
-                      ". Hint: k1 = 2 lambda, k0 = lambda^2");
-  }
-  return settings;  // relaxation_weight is checked by CbfQp
+ReferenceConstraintSet withLimits(ReferenceConstraintSet constraints,
+                                  const CbfQpSettings& settings) {
+  constraints.tightenLimits(settings.velocity_limit, settings.acceleration_limit);
+  return constraints;
 }
 
 }  // namespace
+
+const StructSchema<CbfQpSettings>& CbfQpSettings::schema() {
+  using S = CbfQpSettings;
+  using Shape = ParameterShape;
+  using Presence = ParameterPresence;
+  static const StructSchema<S> schema = [] {
+    StructSchema<S> s;
+    s.number(&S::k0, {.key = "k0", .presence = Presence::kDefault, .default_number = 100.0,
+                      .range = ParameterRange::positive(), .unit = "1/s^2",
+                      .text = "h'' + k1 h' + k0 h >= 0 for every constraint"});
+    s.number(&S::k1, {.key = "k1", .presence = Presence::kDefault, .default_number = 20.0,
+                      .range = ParameterRange::positive(), .unit = "1/s",
+                      .text = "with k1^2 >= 4 k0 (real roots, so h does not oscillate through "
+                              "0); the defaults put both roots at -10/s"});
+    s.number(&S::relaxation_weight,
+             {.key = "relaxation_weight", .presence = Presence::kDefault,
+              .default_number = 1e6, .range = ParameterRange::positive(),
+              .text = "when the conditions cannot all hold, the filter solves min ||tau - "
+                      "tau_nom||^2 + relaxation_weight ||s||^2 with every condition relaxed "
+                      "by s >= 0, returns that torque, and counts a warning"});
+    s.choice(&S::metric,
+             {.key = "metric", .shape = Shape::kChoice, .presence = Presence::kDefault,
+              .default_word = "torque", .choices = {"torque", "acceleration"},
+              .text = "torque: minimise ||tau - tau_nom||^2. acceleration: minimise ||a - "
+                      "a_nom||^2 with a = M^^-1 (tau - bias^), so that the correction changes "
+                      "the acceleration only along the constraint normals (what reference "
+                      "shaping does to q_r''). Same conditions, different torque"},
+             std::vector<CbfQpMetric>{CbfQpMetric::kTorque, CbfQpMetric::kAcceleration});
+    s.list(&S::velocity_limit,
+           {.key = "velocity_limit", .shape = Shape::kPerJoint, .presence = Presence::kOptional,
+            .range = ParameterRange::positive(), .unit = "rad/s",
+            .text = "|q_i'| <= limit on the measured velocity: h' + k1 h >= 0 on h = v_max -+ "
+                    "q_i'",
+            .hint = "omit the key for no limit"});
+    s.list(&S::acceleration_limit,
+           {.key = "acceleration_limit", .shape = Shape::kPerJoint,
+            .presence = Presence::kOptional, .range = ParameterRange::positive(),
+            .unit = "rad/s^2", .text = "|q_i''| <= limit",
+            .hint = "omit the key for no limit"});
+    return s;
+  }();
+  return schema;
+}
+
+CbfQpSettings CbfQpSettings::defaults() { return schema().build(schema().schema().defaults(1)); }
 
 int CbfQpFilter::rowCount(const ReferenceConstraintSet& c) noexcept {
   int rows = c.positionCount();
@@ -45,9 +91,9 @@ CbfQpFilter::CbfQpFilter(LinearConstraintSet constraints,
 
 CbfQpFilter::CbfQpFilter(ReferenceConstraintSet constraints,
                          std::unique_ptr<model::DynamicsModel> model, CbfQpSettings settings)
-    : constraints_(std::move(constraints)),
+    : settings_(validated(settings, constraints.dof())),
+      constraints_(withLimits(std::move(constraints), settings_)),
       model_(std::move(model)),
-      settings_(validated(settings)),
       qp_(constraints_.dof(), rowCount(constraints_), settings_.relaxation_weight) {
   const int n = constraints_.dof(), r = rowCount(constraints_);
   if (!model_) throw ConfigError("CbfQpFilter: expected a model, got none");
@@ -77,9 +123,9 @@ CbfQpFilter::CbfQpFilter(ReferenceConstraintSet constraints,
 
 CbfQpFilter::CbfQpFilter(const CbfQpFilter& other)
     : TorqueStage(other),
+      settings_(other.settings_),
       constraints_(other.constraints_),
       model_(other.model_->clone()),
-      settings_(other.settings_),
       qp_(other.qp_),
       mass_(other.mass_),
       mass_factors_{other.mass_factors_[0], other.mass_factors_[1]},
@@ -225,6 +271,45 @@ void CbfQpFilter::setAccelerationRow(int row, ConstVectorRef d, double beta) noe
   mass_factors_[good_factor_].solveInPlace(column_);  // the factor of this filter() call
   condition_matrix_.row(row) = column_.transpose();
   condition_bound_(row) = column_.dot(bias_) + beta;
+}
+
+}  // namespace safetwist::safety
+
+namespace safetwist::safety {
+
+SafetyStageEntry cbfQpEntry() {
+  SafetyStageEntry e;
+  e.name = "cbf_qp";
+  e.kind = StageKind::kTorque;
+  e.summary =
+      "a control-barrier-function filter: tau = argmin ||tau - tau_nom||^2 subject to h_i'' + "
+      "k1 h_i' + k0 h_i >= 0 for every constraint, with h_i(q) = -(w_i^T q + b_i + "
+      "tolerance_i) and q'' = M^^-1 (tau - bias^) from the controller's model. The controller "
+      "tracks q_d itself";
+  e.documentation =
+      "Besides `constraints` it keeps the `workspace` barriers (h'' = grad h^T q'' + q'^T Hess "
+      "h q') and the joint limits of its keys, on the measured state: a velocity limit is the "
+      "condition h' + k1 h >= 0 on h = v_max -+ q_i', an acceleration limit a bound on q''. "
+      "With a limit or a workspace entry it may run without `constraints`. The conditions "
+      "and the relaxed QP: include/safetwist/safety/cbf_qp_filter.hpp.";
+  e.schema = CbfQpSettings::schema().schema();
+  e.keeps_general_constraints = true;
+  e.needs_constraints = true;
+  e.constraint_parameters = {"velocity_limit", "acceleration_limit"};
+  e.make = [](const ParameterValues& v, const StageContext& c) {
+    BuiltStage out;
+    out.torque = std::make_unique<CbfQpFilter>(c.general, c.model.clone(),
+                                               CbfQpSettings::schema().build(v));
+    return out;
+  };
+  e.presets = {
+      {"cbf_qp", "the default gains: both roots of s^2 + k1 s + k0 at -10/s, metric torque",
+       "{method: cbf_qp}"},
+      {"cbf_qp_acceleration",
+       "the same conditions, minimising the change in acceleration instead of torque",
+       "{method: cbf_qp, metric: acceleration}"},
+  };
+  return e;
 }
 
 }  // namespace safetwist::safety

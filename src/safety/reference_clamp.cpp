@@ -39,3 +39,27 @@ std::unique_ptr<ReferenceStage> ReferenceClamp::clone() const {
 }
 
 }  // namespace safetwist::safety
+
+namespace safetwist::safety {
+
+SafetyStageEntry clampEntry() {
+  SafetyStageEntry e;
+  e.name = "clamp";
+  e.kind = StageKind::kReference;
+  e.summary =
+      "the naive saturation many stacks use: q_r as for reference_shaping, but q_r' = q_d' and "
+      "q_r'' = q_d'' (no derivative handling)";
+  e.documentation =
+      "It projects onto the linear `constraints` only and takes no keys besides `method`.";
+  e.needs_constraints = true;
+  e.make = [](const ParameterValues&, const StageContext& c) {
+    BuiltStage out;
+    out.reference = std::make_unique<ReferenceClamp>(c.constraints);
+    return out;
+  };
+  e.presets = {{"clamp", "the naive saturation, the baseline of reference shaping",
+                "{method: clamp}"}};
+  return e;
+}
+
+}  // namespace safetwist::safety

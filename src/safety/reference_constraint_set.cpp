@@ -67,6 +67,17 @@ void ReferenceConstraintSet::setAccelerationLimits(Vector a_max) {
   acceleration_limits_ = std::move(a_max);
 }
 
+void ReferenceConstraintSet::tightenLimits(const Vector& v_max, const Vector& a_max) {
+  if (v_max.size() > 0) {
+    checkLimits("velocity limit", v_max, dof());
+    setVelocityLimits(velocity_limits_.cwiseMin(v_max));
+  }
+  if (a_max.size() > 0) {
+    checkLimits("acceleration limit", a_max, dof());
+    setAccelerationLimits(acceleration_limits_.cwiseMin(a_max));
+  }
+}
+
 void ReferenceConstraintSet::addBarrier(const PositionBarrier& barrier) {
   if (barrier.dof() != dof()) {
     throw ConfigError("ReferenceConstraintSet: barrier " + std::to_string(barriers_.size()) +

@@ -20,26 +20,14 @@ bool isWithin(const Vector& a, const Vector& b, double tolerance) noexcept {
   return true;
 }
 
-// Kp or Kd: 1 entry (broadcast) or n entries, finite, >= 0.
-Vector jointGains(const std::string& what, const Vector& gains, int n) {
-  if (gains.size() != 1 && gains.size() != n) {
-    throw ConfigError("ReferenceGovernor: " + what + ": expected 1 or " + std::to_string(n) +
-                      " values (one per joint), got " + std::to_string(gains.size()));
-  }
-  for (Eigen::Index j = 0; j < gains.size(); ++j) {
-    if (!std::isfinite(gains(j)) || gains(j) < 0.0) {
-      throw ConfigError("ReferenceGovernor: " + what + ": expected finite values >= 0, got " +
-                        formatNumber(gains(j)));
-    }
-  }
-  return gains.size() == n ? gains : Vector::Constant(n, gains(0));
-}
-
-void requireRate(const std::string& what, double rate, double max_rate_times_dt, double dt) {
-  if (!std::isfinite(rate) || !(rate > 0.0) || rate * dt > max_rate_times_dt) {
-    throw ConfigError("ReferenceGovernor: " + what + ": expected a finite value > 0 with " + what +
-                      " * control_period <= " + formatNumber(max_rate_times_dt) + ", got " +
-                      formatNumber(rate) + " (control_period " + formatNumber(dt) + ")");
+// A rate r of (G3) with r dt <= max_rate_times_dt (its bound r > 0 is the schema's).
+void requireRate(const std::string& key, double rate, double max_rate_times_dt, double dt) {
+  if (rate * dt > max_rate_times_dt) {
+    throw ParameterError("safety." + key, 0,
+                         "expected " + key + " * control_period <= " +
+                             formatNumber(max_rate_times_dt) + ", got " + formatNumber(rate) +
+                             " (control_period " + formatNumber(dt) + " s)",
+                         "lower " + key + " or raise control_rate");
   }
 }
 
@@ -74,27 +62,87 @@ int rowCount(const ReferenceConstraintSet& constraints) {
 
 }  // namespace
 
+const StructSchema<ReferenceGovernorSettings>& ReferenceGovernorSettings::schema() {
+  using S = ReferenceGovernorSettings;
+  using Shape = ParameterShape;
+  using Presence = ParameterPresence;
+  static const StructSchema<S> schema = [] {
+    StructSchema<S> s;
+    s.list(&S::stiffness,
+           {.key = "stiffness", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
+            .default_number = 400.0, .range = ParameterRange::nonNegative(), .unit = "1/s^2",
+            .text = "Kp of the nominal acceleration q_d'' + Kp (q_d - q_r) + Kd (q_d' - q_r')"});
+    s.list(&S::damping,
+           {.key = "damping", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
+            .default_number = 40.0, .range = ParameterRange::nonNegative(), .unit = "1/s",
+            .text = "Kd of the nominal acceleration (400 and 40: critically damped at 20/s)"});
+    s.number(&S::position_rate,
+             {.key = "position_rate", .presence = Presence::kDefault, .default_number = 10.0,
+              .range = ParameterRange::positive(), .unit = "1/s",
+              .text = "lambda of the barrier conditions; lambda dt <= 2"});
+    s.number(&S::braking_rate,
+             {.key = "braking_rate", .presence = Presence::kDefault, .default_number = 10.0,
+              .range = ParameterRange::positive(), .unit = "1/s",
+              .text = "mu of the barrier conditions; mu dt <= 1"});
+    s.number(&S::velocity_recovery,
+             {.key = "velocity_recovery", .presence = Presence::kDefault, .default_number = 1.0,
+              .range = ParameterRange::leftOpen(0.0, 1.0),
+              .text = "how fast an excess over the velocity limit is removed (1: in one tick)"});
+    s.list(&S::velocity_limit,
+           {.key = "velocity_limit", .shape = Shape::kPerJoint, .presence = Presence::kOptional,
+            .range = ParameterRange::positive(), .unit = "rad/s",
+            .text = "|q_r,i'| <= limit (the paper's Problem 2, relative degree one)",
+            .hint = "omit the key for no limit"});
+    s.list(&S::acceleration_limit,
+           {.key = "acceleration_limit", .shape = Shape::kPerJoint,
+            .presence = Presence::kOptional, .range = ParameterRange::positive(),
+            .unit = "rad/s^2", .text = "|q_r,i''| <= limit",
+            .hint = "omit the key for no limit"});
+    s.number(&S::relaxation_weight,
+             {.key = "relaxation_weight", .presence = Presence::kDefault,
+              .default_number = 1e8, .range = ParameterRange::positive(),
+              .text = "the slack weight of the fallback QP when the conditions conflict"});
+    return s;
+  }();
+  return schema;
+}
+
+ReferenceGovernorSettings ReferenceGovernorSettings::defaults(double control_period) {
+  ReferenceGovernorSettings settings = schema().build(schema().schema().defaults(1));
+  settings.control_period = control_period;
+  return settings;
+}
+
+ReferenceGovernorSettings ReferenceGovernor::validated(const ReferenceGovernorSettings& settings,
+                                                       int n) {
+  const double dt = validPeriod(settings.control_period);
+  ReferenceGovernorSettings out =
+      ReferenceGovernorSettings::schema().normalized(settings, n, "safety");
+  requireRate("position_rate", out.position_rate, 2.0, dt);
+  requireRate("braking_rate", out.braking_rate, 1.0, dt);
+  requireTolerance("sync_position_tolerance", out.sync_position_tolerance);
+  requireTolerance("sync_velocity_tolerance", out.sync_velocity_tolerance);
+  return out;
+}
+
+ReferenceConstraintSet ReferenceGovernor::withLimits(ReferenceConstraintSet constraints,
+                                                     const ReferenceGovernorSettings& settings) {
+  constraints.tightenLimits(settings.velocity_limit, settings.acceleration_limit);
+  return constraints;
+}
+
 ReferenceGovernor::ReferenceGovernor(ReferenceConstraintSet constraints,
                                      const ReferenceGovernorSettings& settings)
-    : constraints_(std::move(constraints)),
-      settings_(settings),
-      dt_(validPeriod(settings.control_period)),
-      stiffness_(jointGains("stiffness", settings.stiffness, constraints_.dof())),
-      damping_(jointGains("damping", settings.damping, constraints_.dof())),
+    : settings_(validated(settings, constraints.dof())),
+      constraints_(withLimits(std::move(constraints), settings_)),
+      dt_(settings_.control_period),
+      stiffness_(settings_.stiffness),
+      damping_(settings_.damping),
       velocity_joints_(limitedJoints(constraints_.velocityLimits())),
       acceleration_joints_(limitedJoints(constraints_.accelerationLimits())),
-      qp_(constraints_.dof(), rowCount(constraints_), settings.relaxation_weight),
+      qp_(constraints_.dof(), rowCount(constraints_), settings_.relaxation_weight),
       rows_(Matrix::Zero(rowCount(constraints_), constraints_.dof())),
       bounds_(Vector::Zero(rowCount(constraints_))) {
-  requireRate("position_rate", settings.position_rate, 2.0, dt_);
-  requireRate("braking_rate", settings.braking_rate, 1.0, dt_);
-  const double gamma = settings.velocity_recovery;
-  if (!std::isfinite(gamma) || !(gamma > 0.0) || gamma > 1.0) {
-    throw ConfigError("ReferenceGovernor: velocity_recovery: expected a value in (0, 1], got " +
-                      formatNumber(gamma));
-  }
-  requireTolerance("sync_position_tolerance", settings.sync_position_tolerance);
-  requireTolerance("sync_velocity_tolerance", settings.sync_velocity_tolerance);
   const int n = constraints_.dof();
   for (Vector* v :
        {&gradient_, &qd_, &qd_dot_, &qd_ddot_, &q_, &v_, &a_, &q_next_, &v_next_, &a_nominal_}) {
@@ -295,6 +343,40 @@ void ReferenceGovernor::writeState(VectorRef qr, VectorRef qr_dot,
 
 std::unique_ptr<ReferenceStage> ReferenceGovernor::clone() const {
   return std::make_unique<ReferenceGovernor>(*this);
+}
+
+}  // namespace safetwist::safety
+
+namespace safetwist::safety {
+
+SafetyStageEntry referenceGovernorEntry() {
+  SafetyStageEntry e;
+  e.name = "reference_governor";
+  e.kind = StageKind::kReference;
+  e.summary =
+      "a C1 reference: the state (q_r, q_r') advances each tick by an exact double integrator "
+      "under an acceleration a_r, the one closest to q_d'' + Kp (q_d - q_r) + Kd (q_d' - q_r') "
+      "that keeps every constraint invariant for the reference in discrete time. q_r = q_d bit "
+      "for bit while no constraint is near; q_r' is continuous, only q_r'' jumps";
+  e.documentation =
+      "Besides `constraints` it keeps the `workspace` barriers and the joint limits of its "
+      "keys, on the reference; the arm follows it through the tracking controller. With a "
+      "limit or a workspace entry it may run without `constraints`. The conditions: "
+      "include/safetwist/safety/reference_governor.hpp.";
+  e.schema = ReferenceGovernorSettings::schema().schema();
+  e.keeps_general_constraints = true;
+  e.needs_constraints = true;
+  e.constraint_parameters = {"velocity_limit", "acceleration_limit"};
+  e.make = [](const ParameterValues& v, const StageContext& c) {
+    ReferenceGovernorSettings base;  // the settings a scenario does not set: their defaults
+    base.control_period = c.control_period;
+    BuiltStage out;
+    out.reference = std::make_unique<ReferenceGovernor>(
+        c.general, ReferenceGovernorSettings::schema().build(v, base));
+    return out;
+  };
+  e.presets = {{"reference_governor", "the default settings", "{method: reference_governor}"}};
+  return e;
 }
 
 }  // namespace safetwist::safety

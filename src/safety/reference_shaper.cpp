@@ -103,3 +103,27 @@ void ReferenceShaper::writeHeld(VectorRef qr) const noexcept {
 }
 
 }  // namespace safetwist::safety
+
+namespace safetwist::safety {
+
+SafetyStageEntry referenceShapingEntry() {
+  SafetyStageEntry e;
+  e.name = "reference_shaping";
+  e.kind = StageKind::kReference;
+  e.summary =
+      "the paper's layer: q_r = the point of the tightened set S nearest to q_d, q_r' = P "
+      "q_d', q_r'' = P q_d'' (eq. 32)";
+  e.documentation =
+      "It projects onto the linear `constraints` only (the `workspace` barriers are kept by "
+      "reference_governor and cbf_qp) and takes no keys besides `method`.";
+  e.needs_constraints = true;
+  e.make = [](const ParameterValues&, const StageContext& c) {
+    BuiltStage out;
+    out.reference = std::make_unique<ReferenceShaper>(c.constraints);
+    return out;
+  };
+  e.presets = {{"reference_shaping", "the paper's layer", "{method: reference_shaping}"}};
+  return e;
+}
+
+}  // namespace safetwist::safety

@@ -32,23 +32,6 @@ control::PresetContext presetContext(const Scenario& base) {
   return p;
 }
 
-/// Safety presets: name -> the `safety` block.
-const std::vector<std::pair<std::string, std::string>> kSafetyPresetBlocks = {
-    {"reference_shaping", "{method: reference_shaping}"},
-    {"reference_governor", "{method: reference_governor}"},
-    {"cbf_qp", "{method: cbf_qp}"},
-    {"cbf_qp_acceleration", "{method: cbf_qp, metric: acceleration}"},
-    {"clamp", "{method: clamp}"},
-    {"none", "{method: none}"},
-};
-
-const std::vector<std::string> kSafetyPresets = [] {
-  std::vector<std::string> out;
-  out.reserve(kSafetyPresetBlocks.size());
-  for (const auto& [name, _] : kSafetyPresetBlocks) out.push_back(name);
-  return out;
-}();
-
 /// Where `name` is found among the controller (or safety) names: a block of the compare
 /// section, a preset, "scenario"; "" when known, else the message.
 std::string unknownPart(const std::string& kind, const std::string& name,
@@ -77,8 +60,8 @@ std::vector<std::string> safetyOverrides(const Scenario& base, const std::string
   if (name == kScenarioPart) return {};
   const auto& custom = base.comparison.safety;
   if (auto it = custom.find(name); it != custom.end()) return {"safety=" + it->second};
-  for (const auto& [preset, block] : kSafetyPresetBlocks) {
-    if (preset == name) return {"safety=" + block};
+  for (const safety::StagePreset* preset : registry::stagePresets()) {
+    if (preset->name == name) return {"safety=" + preset->block};
   }
   return {};  // not reached: methodProblem() checked the name
 }
@@ -94,7 +77,14 @@ const std::vector<std::string>& controllerPresets() {
   return names;
 }
 
-const std::vector<std::string>& safetyPresets() { return kSafetyPresets; }
+const std::vector<std::string>& safetyPresets() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const safety::StagePreset* preset : registry::stagePresets()) out.push_back(preset->name);
+    return out;
+  }();
+  return names;
+}
 
 std::string methodProblem(const ComparisonSettings& settings, const std::string& name) {
   // The name is a directory of compare's output (methods/NAME/) and a cell of its tables.
@@ -108,7 +98,7 @@ std::string methodProblem(const ComparisonSettings& settings, const std::string&
       !problem.empty()) {
     return problem;
   }
-  return unknownPart("safety stage", safety, kSafetyPresets, settings.safety);
+  return unknownPart("safety stage", safety, safetyPresets(), settings.safety);
 }
 
 void validateComparison(const Scenario& base, const ScenarioLoader& load,
@@ -328,7 +318,7 @@ ComparisonRow runComparisonMethod(const ComparisonMethod& method, const Scenario
   ComparisonRow row;
   row.method = method.name;
   row.controller_type = scenario.controller.type();
-  row.safety_method = toString(scenario.safety);
+  row.safety_method = scenario.safety.method();
   row.status = status;
   row.stopped_at = simulator->stoppedAt();
   row.safety_warnings = simulator->safetyWarnings();

@@ -85,7 +85,7 @@ std::string marginSummaryJson(const Scenario& scenario, const MarginOptions& o,
   sim::JsonWriter j;
   j.beginObject();
   j.key("scenario").value(scenario.name);
-  j.key("safety").value(toString(scenario.safety));
+  j.key("safety").value(scenario.safety.method());
   j.key("controller").value(scenario.controller.type());
   j.key("runs").value(o.sweep.runs);
   j.key("seed").value(std::to_string(o.sweep.seed));

@@ -40,7 +40,7 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   j.key("controller_model").value(s.controller_model_description);
   j.key("trajectory").value(s.trajectory_description);
   j.key("controller").value(s.controller.type());
-  j.key("safety").value(toString(s.safety));
+  j.key("safety").value(s.safety.method());
   j.key("disturbance").value(s.disturbance_description);
   j.key("duration").value(s.settings.duration);
   j.key("control_rate").value(s.settings.control_rate);
@@ -52,24 +52,10 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   if (mujoco_warnings >= 0) j.key("mujoco_warnings").value(mujoco_warnings);
   j.key("gains");
   writeParameters(j, s.controller.law->schema, s.controller.parameters);
-  if (s.safety == SafetyMethod::kCbfQp) {
-    j.key("cbf_qp").beginObject();
-    j.key("k0").value(s.cbf.k0);
-    j.key("k1").value(s.cbf.k1);
-    j.key("relaxation_weight").value(s.cbf.relaxation_weight);
-    j.key("metric").value(s.cbf.metric == safety::CbfQpMetric::kTorque ? "torque" : "acceleration");
-    j.endObject();
-  }
-  if (s.safety == SafetyMethod::kReferenceGovernor) {
-    j.key("reference_governor").beginObject();
-    j.key("stiffness").value(s.governor.stiffness);
-    j.key("damping").value(s.governor.damping);
-    j.key("position_rate").value(s.governor.position_rate);
-    j.key("braking_rate").value(s.governor.braking_rate);
-    j.key("velocity_recovery").value(s.governor.velocity_recovery);
-    j.key("velocity_limit").value(s.reference_velocity_limit);
-    j.key("acceleration_limit").value(s.reference_acceleration_limit);
-    j.endObject();
+  // The stage's settings under its method's name (nothing for a stage without parameters).
+  if (s.safety.stage && !s.safety.stage->schema.specs().empty()) {
+    j.key(s.safety.method());
+    writeParameters(j, s.safety.stage->schema, s.safety.parameters);
   }
   // Faults and uncertainty (issue 4): what the run saw, as configured.
   j.key("seed").value(std::to_string(s.seed));
@@ -167,7 +153,7 @@ std::string summaryText(const Scenario& s, const sim::Metrics& m, Status status)
                 "  torque variation       %.4g N m/s\n"
                 "  gamma                  min %.4g, max |.| %.4g\n",
                 s.name.c_str(), std::string(toString(status)).c_str(), m.ticks,
-                toString(s.safety).c_str(), m.max_constraint_value,
+                s.safety.method().c_str(), m.max_constraint_value,
                 m.max_constraint_value <= 0.0 ? "hard constraints held" : "VIOLATED",
                 m.violation_time, m.rms_tracking_error, m.settle_time, m.max_tracking_error,
                 m.rms_torque, m.torque_variation, m.gamma_min, m.gamma_max);

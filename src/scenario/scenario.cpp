@@ -53,24 +53,6 @@ using detail::readUncertainty;
 
 // ---- sections --------------------------------------------------------------------------
 
-/// Re-throws a ConfigError of a library constructor ("SECTION.KEY[...]: message") at the
-/// key it names inside `node` (the SECTION map), so that it carries the key's line and
-/// column or its --set origin; other messages are reported at the section.
-[[noreturn]] void failAtNamedKey(const Context& ctx, const YAML::Node& node,
-                                 const std::string& section, const std::string& message) {
-  const std::string prefix = section + ".";
-  const auto colon = message.find(": ");
-  if (message.rfind(prefix, 0) == 0 && colon != std::string::npos) {
-    const std::string key = message.substr(0, colon);
-    const std::string name = key.substr(prefix.size(), key.find_first_of("[ ") - prefix.size());
-    if (node.IsMap() && node[name].IsDefined()) {
-      ctx.fail(node[name], section + "." + name, message.substr(colon + 2) +
-               (key.size() > prefix.size() + name.size() ? " (" + key + ")" : ""));
-    }
-  }
-  ctx.fail(node, section, message);
-}
-
 struct BuiltModel {
   std::unique_ptr<model::DynamicsModel> model;
   std::string description;
@@ -332,72 +314,61 @@ std::optional<safety::LinearConstraintSet> readConstraints(const Context& ctx,
   }
 }
 
-const std::vector<std::string> kSafetyMethods = {"reference_shaping", "reference_governor",
-                                                 "cbf_qp", "clamp", "none"};
-
-/// `velocity_limit` and `acceleration_limit` of reference_governor and cbf_qp.
-void readJointLimits(MapReader& in, int n, Scenario& s) {
-  if (in.has("velocity_limit")) {
-    s.reference_velocity_limit = in.boundedVector("velocity_limit", n, "rad/s, one per joint",
-                                                  true, "omit the key for no limit");
+/// "a, b and c" (or "a, b or c").
+std::string listOf(const std::vector<std::string>& words, const std::string& last) {
+  std::string out;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    out += (i == 0 ? "" : i + 1 == words.size() ? " " + last + " " : ", ") + words[i];
   }
-  if (in.has("acceleration_limit")) {
-    s.reference_acceleration_limit = in.boundedVector(
-        "acceleration_limit", n, "rad/s^2, one per joint", true, "omit the key for no limit");
-  }
+  return out;
 }
 
-void readGovernor(MapReader& in, int n, Scenario& s) {
-  safety::ReferenceGovernorSettings& g = s.governor;
-  g.control_period = 1.0 / s.settings.control_rate;
-  // The struct's defaults are one number for every joint.
-  g.stiffness = in.vector("stiffness", n, true, "Kp [1/s^2], one per joint",
-                          Vector::Constant(n, g.stiffness[0]));
-  g.damping = in.vector("damping", n, true, "Kd [1/s], one per joint",
-                        Vector::Constant(n, g.damping[0]));
-  g.position_rate = in.number("position_rate", g.position_rate);
-  g.braking_rate = in.number("braking_rate", g.braking_rate);
-  g.velocity_recovery = in.number("velocity_recovery", g.velocity_recovery);
-  g.relaxation_weight = in.number("relaxation_weight", g.relaxation_weight);
-  readJointLimits(in, n, s);
-}
-
-void readSafety(const Context& ctx, const YAML::Node& node, Scenario& s) {
-  s.safety = SafetyMethod::kNone;
-  if (!node.IsDefined() || node.IsNull()) return;
+/// Reads `safety`: the registered stage of `method` and its parameters (registry/builtin.hpp),
+/// checks that it has something to keep, and builds it once on `set` (the `constraints`, if
+/// any) to check what its schema cannot (a check across parameters or against the control
+/// period, the controller's model). An absent block is `none`.
+void readSafety(const Context& ctx, const YAML::Node& node,
+                const std::optional<safety::LinearConstraintSet>& set, int n, Scenario& s) {
+  const Registry<safety::SafetyStageEntry>& stages = registry::safetyStages();
+  if (!node.IsDefined() || node.IsNull()) {
+    s.safety.stage = &stages.at("none");
+    s.safety.parameters = s.safety.stage->schema.defaults(n, "safety");
+    return;
+  }
   MapReader in(ctx, node, "safety");
-  const std::string method = in.choice("method", kSafetyMethods);
-  if (method == "reference_shaping") s.safety = SafetyMethod::kReferenceShaping;
-  if (method == "clamp") s.safety = SafetyMethod::kClamp;
-  if (method == "reference_governor") {
-    s.safety = SafetyMethod::kReferenceGovernor;
-    readGovernor(in, s.robot->dof(), s);
-  }
-  if (method == "cbf_qp") {
-    s.safety = SafetyMethod::kCbfQp;
-    s.cbf.k0 = in.number("k0", s.cbf.k0);
-    s.cbf.k1 = in.number("k1", s.cbf.k1);
-    s.cbf.relaxation_weight = in.number("relaxation_weight", s.cbf.relaxation_weight);
-    static const std::string kTorque = "torque";
-    s.cbf.metric = in.choice("metric", {"torque", "acceleration"}, &kTorque) == "torque"
-                       ? safety::CbfQpMetric::kTorque
-                       : safety::CbfQpMetric::kAcceleration;
-    readJointLimits(in, s.robot->dof(), s);
-  }
+  const safety::SafetyStageEntry& stage = stages.at(in.choice("method", stages.names()));
+  s.safety.stage = &stage;
+  s.safety.parameters = detail::readParameters(in, stage.schema, n);
   in.finish();
-  const bool has_limits =
-      s.reference_velocity_limit.size() > 0 || s.reference_acceleration_limit.size() > 0;
-  const bool general = s.safety == SafetyMethod::kReferenceGovernor || s.safety == SafetyMethod::kCbfQp;
-  if (!s.workspace.empty() && !general && s.safety != SafetyMethod::kNone) {
-    ctx.fail(node["method"], "safety.method",
-             "workspace constraints are kept by reference_governor and cbf_qp (" + method +
-                 " projects onto linear constraints only)",
-             "set safety.method: reference_governor or cbf_qp, or remove workspace");
+  const std::string& method = stage.name;
+  std::vector<std::string> keepers;  // the stages that keep the workspace barriers
+  for (const safety::SafetyStageEntry& e : stages.entries()) {
+    if (e.keeps_general_constraints) keepers.push_back(e.name);
   }
-  if (s.safety != SafetyMethod::kNone && s.constraints.empty() &&
-      !(general && (has_limits || !s.workspace.empty()))) {
+  if (!s.workspace.empty() && !stage.keeps_general_constraints &&
+      stage.kind != safety::StageKind::kNone) {
+    ctx.fail(node["method"], "safety.method",
+             "workspace constraints are kept by " + listOf(keepers, "and") + " (" + method +
+                 " keeps linear constraints only)",
+             "set safety.method: " + listOf(keepers, "or") + ", or remove workspace");
+  }
+  bool has_limits = false;  // one of the stage's own constraints is given
+  for (const std::string& key : stage.constraint_parameters) {
+    has_limits = has_limits || s.safety.parameters.has(key);
+  }
+  if (stage.needs_constraints && s.constraints.empty() &&
+      !(stage.keeps_general_constraints && (has_limits || !s.workspace.empty()))) {
     ctx.fail(node, "safety.method", method + " needs at least one entry in 'constraints'",
              "add constraints, or set safety.method: none");
+  }
+  try {
+    const safety::LinearConstraintSet linear = set ? *set : safety::LinearConstraintSet(n, {});
+    const safety::ReferenceConstraintSet general = s.generalConstraints(linear);
+    s.safety.build({linear, general, *s.controller_model, 1.0 / s.settings.control_rate});
+  } catch (const ParameterError& e) {
+    detail::failAtParameter(in, e);
+  } catch (const ConfigError& e) {
+    ctx.fail(node, "safety", e.what());
   }
 }
 
@@ -650,17 +621,7 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   const std::optional<safety::LinearConstraintSet> constraint_set =
       readConstraints(ctx, top.optional("constraints"), n, s);
   readWorkspace(ctx, top.optional("workspace"), n, s);
-  readSafety(ctx, top.optional("safety"), s);
-  try {  // validates the stage's settings (against the controller's model for cbf_qp)
-    const safety::LinearConstraintSet set =
-        constraint_set ? *constraint_set : safety::LinearConstraintSet(n, {});
-    if (s.safety == SafetyMethod::kCbfQp) {
-      safety::CbfQpFilter check(s.generalConstraints(set), s.controller_model->clone(), s.cbf);
-    }
-    if (s.safety == SafetyMethod::kReferenceGovernor) s.referenceGovernor(set);
-  } catch (const ConfigError& e) {
-    failAtNamedKey(ctx, root["safety"], "safety", e.what());
-  }
+  readSafety(ctx, top.optional("safety"), constraint_set, n, s);
   readComparison(ctx, top.optional("compare"), s);
   readDisturbance(ctx, top.optional("disturbance"), n, s);
   readMeasurement(ctx, top.optional("measurement"), n, s.settings.measurement);
@@ -807,16 +768,5 @@ Scenario loadScenarioFromString(const std::string& yaml, const std::string& name
   return loadFromNode(root, ctx, name_for_messages, overrides);
 }
 
-
-std::string toString(SafetyMethod method) {
-  switch (method) {
-    case SafetyMethod::kReferenceShaping: return "reference_shaping";
-    case SafetyMethod::kClamp: return "clamp";
-    case SafetyMethod::kCbfQp: return "cbf_qp";
-    case SafetyMethod::kReferenceGovernor: return "reference_governor";
-    case SafetyMethod::kNone: break;
-  }
-  return "none";
-}
 
 }  // namespace safetwist::scenario

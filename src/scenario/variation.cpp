@@ -6,8 +6,7 @@
 #include <random>
 
 #include "safetwist/mujoco/mujoco_plant.hpp"
-#include "safetwist/safety/reference_clamp.hpp"
-#include "safetwist/safety/reference_shaper.hpp"
+#include "safetwist/safety/position_barrier.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/scenario/seeds.hpp"
 #include "safetwist/sim/csv_number.hpp"
@@ -56,21 +55,11 @@ std::string DisturbanceSpec::describe() const {
 safety::ReferenceConstraintSet Scenario::generalConstraints(
     const safety::LinearConstraintSet& set) const {
   safety::ReferenceConstraintSet general(set);
-  const int n = set.dof();
-  if (reference_velocity_limit.size() == n) general.setVelocityLimits(reference_velocity_limit);
-  if (reference_acceleration_limit.size() == n) {
-    general.setAccelerationLimits(reference_acceleration_limit);
-  }
   for (const WorkspacePlane& w : workspace) {
     general.addBarrier(
         safety::PlanarTipHalfPlaneBarrier(w.lengths, w.normal, w.offset, w.tolerance));
   }
   return general;
-}
-
-std::unique_ptr<safety::ReferenceGovernor> Scenario::referenceGovernor(
-    const safety::LinearConstraintSet& set) const {
-  return std::make_unique<safety::ReferenceGovernor>(generalConstraints(set), governor);
 }
 
 RunVariation Scenario::nominal() const {
@@ -150,23 +139,9 @@ std::unique_ptr<sim::Simulator> Scenario::makeSimulator(const RunVariation& vari
     for (auto& c : run_constraints) c.tolerance = *variation.tolerance;
   }
   const safety::LinearConstraintSet set(n, run_constraints);  // validates a drawn tolerance
-  sim::SafetyStages stages;
-  switch (safety) {
-    case SafetyMethod::kReferenceShaping:
-      stages.reference = std::make_unique<safety::ReferenceShaper>(set);
-      break;
-    case SafetyMethod::kClamp:
-      stages.reference = std::make_unique<safety::ReferenceClamp>(set);
-      break;
-    case SafetyMethod::kCbfQp:
-      stages.torque =
-          std::make_unique<safety::CbfQpFilter>(generalConstraints(set), model->clone(), cbf);
-      break;
-    case SafetyMethod::kReferenceGovernor:
-      stages.reference = referenceGovernor(set);
-      break;
-    case SafetyMethod::kNone: break;
-  }
+  safety::BuiltStage built =
+      safety.build({set, generalConstraints(set), *model, 1.0 / settings.control_rate});
+  sim::SafetyStages stages{std::move(built.reference), std::move(built.torque)};
   sim::SimulationSettings run_settings = settings;
   run_settings.seed = subSeed(variation.seed, SeedStream::kMeasurement);
   run_settings.keep_log = variation.keep_log;

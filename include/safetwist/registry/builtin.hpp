@@ -8,6 +8,7 @@
 
 #include "safetwist/common/registry.hpp"
 #include "safetwist/control/law_entry.hpp"
+#include "safetwist/safety/stage_entry.hpp"
 
 namespace safetwist::registry {
 
@@ -17,5 +18,13 @@ const Registry<control::TrackingLawEntry>& trackingLaws();
 
 /// Every comparison preset of every law, in registration order (compare's default order).
 std::vector<const control::LawPreset*> lawPresets();
+
+/// `safety.method`: none, reference_shaping, clamp, reference_governor, cbf_qp.
+const Registry<safety::SafetyStageEntry>& safetyStages();
+
+/// Every comparison preset of every stage: compare's order (reference_shaping,
+/// reference_governor, cbf_qp, cbf_qp_acceleration, clamp, none), then any other in
+/// registration order.
+std::vector<const safety::StagePreset*> stagePresets();
 
 }  // namespace safetwist::registry

@@ -102,6 +102,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "safetwist/common/parameters.hpp"
 #include "safetwist/common/status.hpp"
 #include "safetwist/common/types.hpp"
 #include "safetwist/model/dynamics_model.hpp"
@@ -109,6 +110,7 @@
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/reference_constraint_set.hpp"
 #include "safetwist/safety/safety_stage.hpp"
+#include "safetwist/safety/stage_entry.hpp"
 
 namespace safetwist::safety {
 
@@ -118,42 +120,56 @@ enum class CbfQpMetric {
   kAcceleration,  ///< (4a): ||a - a_nom||^2, a = M^-1 (tau - bias)
 };
 
+/// The filter's settings (`safety.*` of `method: cbf_qp`), each declared once, with its bound
+/// and default, in schema(); a default-constructed struct leaves k0, k1 and
+/// relaxation_weight zero (invalid): start from defaults().
 struct CbfQpSettings {
-  /// lambda of the defaults [1/s]: (2) with the double root s = -lambda, so a barrier
-  /// approaches 0 no faster than (1 + lambda t) e^{-lambda t}. 10/s is 100 ticks at 1 kHz
-  /// (slow against the sampling) and fast against the paper's trajectory (omega = pi/8).
-  static constexpr double kDefaultRate = 10.0;
-
-  /// k0 > 0 [1/s^2], default lambda^2 = 100.
-  double k0 = kDefaultRate * kDefaultRate;
+  /// k0 > 0 [1/s^2], default lambda^2 = 100 with lambda = 10/s: (2) with the double root
+  /// s = -lambda, so a barrier approaches 0 no faster than (1 + lambda t) e^{-lambda t}. 10/s
+  /// is 100 ticks at 1 kHz (slow against the sampling) and fast against the paper's
+  /// trajectory (omega = pi/8).
+  double k0 = 0.0;
   /// k1 > 0 [1/s] with k1^2 >= 4 k0, default 2 lambda = 20.
-  double k1 = 2.0 * kDefaultRate;
+  double k1 = 0.0;
   /// rho > 0 of the relaxed QP (5), default 1e6: violating a condition by 1 (w^T q'' units)
   /// costs as much as changing the torque by 1000 (N m).
-  double relaxation_weight = 1e6;
+  double relaxation_weight = 0.0;
   CbfQpMetric metric = CbfQpMetric::kTorque;
+  /// |q_i'| <= velocity_limit_i [rad/s], |q_i''| <= acceleration_limit_i [rad/s^2] (see
+  /// "General constraints"): empty (no limit), 1 entry (all joints) or n entries, > 0. Kept
+  /// together with the constraint set's own limits (the tighter of the two per joint).
+  Vector velocity_limit;
+  Vector acceleration_limit;
 
-  /// k1 = 2 lambda, k0 = lambda^2 (critically damped (2)), default relaxation_weight.
-  static CbfQpSettings withRate(double lambda) noexcept {
-    CbfQpSettings settings;
+  /// The `safety.*` keys of cbf_qp, with the defaults above (metric torque, no limits).
+  static const StructSchema<CbfQpSettings>& schema();
+  /// schema()'s defaults.
+  static CbfQpSettings defaults();
+  /// k1 = 2 lambda, k0 = lambda^2 (critically damped (2)), the other settings' defaults.
+  static CbfQpSettings withRate(double lambda) {
+    CbfQpSettings settings = defaults();
     settings.k0 = lambda * lambda;
     settings.k1 = 2.0 * lambda;
     return settings;
   }
 };
 
+/// The registry entry of `cbf_qp`.
+SafetyStageEntry cbfQpEntry();
+
 class CbfQpFilter final : public TorqueStage {
  public:
   /// constraints: the validated set (r >= 0 constraints on n joints); model: the
-  /// controller's model, non-null, dof() == n; settings: k0, k1, relaxation_weight finite
-  /// and > 0, k1^2 >= 4 k0. Throws ConfigError naming "safety.k0", "safety.k1" or
-  /// "safety.relaxation_weight", or the model (null, wrong dof, M(0) not positive definite:
-  /// the initial fallback factor). Allocates every workspace.
+  /// controller's model, non-null, dof() == n; settings: within schema()'s bounds (for n
+  /// joints) and k1^2 >= 4 k0. Throws ParameterError naming "safety.k0", "safety.k1",
+  /// "safety.relaxation_weight", ..., or ConfigError naming the model (null, wrong dof, M(0)
+  /// not positive definite: the initial fallback factor). Adds the settings' joint limits to
+  /// the constraints. Allocates every workspace.
   CbfQpFilter(LinearConstraintSet constraints, std::unique_ptr<model::DynamicsModel> model,
-              CbfQpSettings settings = {});
+              CbfQpSettings settings = CbfQpSettings::defaults());
   /// The same with barriers and velocity / acceleration limits (see "General constraints").
   CbfQpFilter(ReferenceConstraintSet constraints, std::unique_ptr<model::DynamicsModel> model,
-              CbfQpSettings settings = {});
+              CbfQpSettings settings = CbfQpSettings::defaults());
 
   /// (q, q', tau_nom) -> tau, all n entries; tau may alias tau_nominal. Statuses as in the
   /// file comment: kOk, kInfeasible and kIterationLimit (tau from (5)), kSingularMatrix
@@ -188,8 +204,10 @@ class CbfQpFilter final : public TorqueStage {
   long infeasibleCount() const noexcept { return infeasible_count_; }
   long singularCount() const noexcept { return singular_count_; }
 
+  /// The validated settings, every per-joint entry n long.
   const CbfQpSettings& settings() const noexcept { return settings_; }
   const LinearConstraintSet& constraints() const noexcept { return constraints_.linear(); }
+  /// Every constraint kept: the set given, with the settings' joint limits.
   const ReferenceConstraintSet& allConstraints() const noexcept { return constraints_; }
   /// The QP (4)-(5) of the last call (its projectors: working sets, certificates).
   const CbfQp& qp() const noexcept { return qp_; }
@@ -204,9 +222,9 @@ class CbfQpFilter final : public TorqueStage {
   // Writes row `row` as d^T q'' <= beta (d into condition_matrix_, beta into the bound).
   void setAccelerationRow(int row, ConstVectorRef d, double beta) noexcept;
 
+  CbfQpSettings settings_;  // before constraints_: it adds its limits to them
   ReferenceConstraintSet constraints_;
   std::unique_ptr<model::DynamicsModel> model_;
-  CbfQpSettings settings_;
   CbfQp qp_;
 
   // Workspace, sized in the constructor.

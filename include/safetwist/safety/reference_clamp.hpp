@@ -30,8 +30,12 @@
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
 #include "safetwist/safety/safety_stage.hpp"
+#include "safetwist/safety/stage_entry.hpp"
 
 namespace safetwist::safety {
+
+/// The registry entry of `clamp`.
+SafetyStageEntry clampEntry();
 
 class ReferenceClamp final : public ReferenceStage {
  public:

@@ -44,6 +44,9 @@ class ReferenceConstraintSet {
   void setVelocityLimits(Vector v_max);
   /// a_max: n entries, each > 0 (NaN rejected; +inf = no limit). Throws ConfigError.
   void setAccelerationLimits(Vector a_max);
+  /// Keeps, per joint, the tighter of the current limits and the given ones (n entries each,
+  /// > 0; an empty vector changes nothing). Throws ConfigError as the setters do.
+  void tightenLimits(const Vector& v_max, const Vector& a_max);
   /// Adds a copy (clone()) of a nonlinear barrier with dof() == n. Throws ConfigError.
   void addBarrier(const PositionBarrier& barrier);
 

@@ -134,39 +134,60 @@
 
 #include <vector>
 
+#include "safetwist/common/parameters.hpp"
 #include "safetwist/common/status.hpp"
 #include "safetwist/common/types.hpp"
 #include "safetwist/safety/cbf_qp.hpp"
 #include "safetwist/safety/reference_constraint_set.hpp"
 #include "safetwist/safety/safety_stage.hpp"
+#include "safetwist/safety/stage_entry.hpp"
 
 namespace safetwist::safety {
 
+/// The governor's settings. Those a scenario sets (`safety.*` of `method:
+/// reference_governor`) are declared once, with their bounds and defaults, in schema(); a
+/// default-constructed struct leaves them zero (invalid): start from defaults(dt).
 struct ReferenceGovernorSettings {
   /// dt (s), the control period: > 0 and finite. Required (no default that could be wrong).
   double control_period = 0.0;
-  /// Kp of (G2) (1/s^2): 1 entry (all joints) or n entries, finite, >= 0. Default: critically
-  /// damped at 20 rad/s (Kp = 20^2, Kd = 2 * 20).
-  Vector stiffness = Vector::Constant(1, 400.0);
-  /// Kd of (G2) (1/s): 1 or n entries, finite, >= 0.
-  Vector damping = Vector::Constant(1, 40.0);
-  /// lambda of (G3) (1/s): finite, > 0, lambda dt <= 2.
-  double position_rate = 10.0;
-  /// mu of (G3a) (1/s): finite, > 0, mu dt <= 1.
-  double braking_rate = 10.0;
+  /// Kp of (G2) (1/s^2): 1 entry (all joints) or n entries, >= 0.
+  Vector stiffness;
+  /// Kd of (G2) (1/s): 1 or n entries, >= 0.
+  Vector damping;
+  /// lambda of (G3) (1/s): > 0, lambda dt <= 2.
+  double position_rate = 0.0;
+  /// mu of (G3a) (1/s): > 0, mu dt <= 1.
+  double braking_rate = 0.0;
   /// gamma_v of (G4): in (0, 1]. 1 = the velocity limit is reached in one tick (deadbeat).
-  double velocity_recovery = 1.0;
-  /// rho_s of the relaxed fallback QP: finite, > 0.
-  double relaxation_weight = 1e8;
+  double velocity_recovery = 0.0;
+  /// rho_s of the relaxed fallback QP: > 0.
+  double relaxation_weight = 0.0;
+  /// |q_r,i'| <= velocity_limit_i (rad/s) and |q_r,i''| <= acceleration_limit_i (rad/s^2):
+  /// empty (no limit), 1 entry (all joints) or n entries, > 0. Kept together with the
+  /// constraint set's own limits (the tighter of the two per joint).
+  Vector velocity_limit;
+  Vector acceleration_limit;
   /// Tolerances of the snap (G6), rad and rad/s: finite, >= 0 (0 = snap only when exact).
   double sync_position_tolerance = 1e-7;
   double sync_velocity_tolerance = 1e-4;
+
+  /// The `safety.*` keys of reference_governor: stiffness 400 and damping 40 (critically
+  /// damped at 20 rad/s: Kp = 20^2, Kd = 2 * 20), position_rate 10, braking_rate 10,
+  /// velocity_recovery 1, relaxation_weight 1e8, no limits.
+  static const StructSchema<ReferenceGovernorSettings>& schema();
+  /// schema()'s defaults with the control period dt (one-entry gains: every joint).
+  static ReferenceGovernorSettings defaults(double control_period);
 };
+
+/// The registry entry of `reference_governor`.
+SafetyStageEntry referenceGovernorEntry();
 
 class ReferenceGovernor final : public ReferenceStage {
  public:
-  /// Validates the settings against n = constraints.dof() and sizes every workspace.
-  /// Throws ConfigError naming the offending setting.
+  /// Validates the settings against n = constraints.dof() (schema()'s bounds, then
+  /// lambda dt <= 2 and mu dt <= 1: ParameterError naming `safety.KEY`; the control period
+  /// and the snap tolerances: ConfigError), adds the settings' joint limits to the
+  /// constraints and sizes every workspace.
   ReferenceGovernor(ReferenceConstraintSet constraints, const ReferenceGovernorSettings& settings);
 
   /// (q_d, q_d', q_d'') -> (q_r, q_r', q_r'' = a_r), all n entries; outputs may alias inputs.
@@ -201,12 +222,19 @@ class ReferenceGovernor final : public ReferenceStage {
   const Vector& acceleration() const noexcept { return a_; }
   /// The nominal acceleration (G2) of the last shape().
   const Vector& nominalAcceleration() const noexcept { return a_nominal_; }
+  /// The constraints kept: the set given, with the settings' joint limits.
   const ReferenceConstraintSet& constraints() const noexcept { return constraints_; }
+  /// The validated settings, every per-joint entry n long.
   const ReferenceGovernorSettings& settings() const noexcept { return settings_; }
   /// The QP of the last shape() (multipliers, relaxation, solver state).
   const CbfQp& qp() const noexcept { return qp_; }
 
  private:
+  // The settings checked (schema, rates against dt, tolerances), per-joint entries n long.
+  static ReferenceGovernorSettings validated(const ReferenceGovernorSettings& settings, int n);
+  // The constraints with the settings' joint limits (the tighter per joint).
+  static ReferenceConstraintSet withLimits(ReferenceConstraintSet constraints,
+                                           const ReferenceGovernorSettings& settings);
   // h, g = grad h (into gradient_) and c at (q, v) for position constraint i.
   double positionValue(int i, const Vector& q) const noexcept;
   void positionGradient(int i, const Vector& q) noexcept;
@@ -217,8 +245,8 @@ class ReferenceGovernor final : public ReferenceStage {
   bool buildRows() noexcept;
   void writeState(VectorRef qr, VectorRef qr_dot, VectorRef qr_ddot) const noexcept;
 
+  ReferenceGovernorSettings settings_;  // before constraints_: it adds its limits to them
   ReferenceConstraintSet constraints_;
-  ReferenceGovernorSettings settings_;
   double dt_;
   Vector stiffness_;                      // n
   Vector damping_;                        // n

@@ -52,8 +52,12 @@
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/polyhedral_projector.hpp"
 #include "safetwist/safety/safety_stage.hpp"
+#include "safetwist/safety/stage_entry.hpp"
 
 namespace safetwist::safety {
+
+/// The registry entry of `reference_shaping`.
+SafetyStageEntry referenceShapingEntry();
 
 class ReferenceShaper final : public ReferenceStage {
  public:

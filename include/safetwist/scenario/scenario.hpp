@@ -21,9 +21,9 @@
 #include "safetwist/control/law_entry.hpp"
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/model/dynamics_model.hpp"
-#include "safetwist/safety/cbf_qp_filter.hpp"
 #include "safetwist/safety/linear_constraint_set.hpp"
-#include "safetwist/safety/reference_governor.hpp"
+#include "safetwist/safety/reference_constraint_set.hpp"
+#include "safetwist/safety/stage_entry.hpp"
 #include "safetwist/sim/disturbance.hpp"
 #include "safetwist/sim/simulator.hpp"
 #include "safetwist/trajectory/trajectory.hpp"
@@ -34,11 +34,6 @@ class ScenarioError : public ConfigError {
  public:
   using ConfigError::ConfigError;
 };
-
-/// The safety stage of the run (`safety.method`): a reference stage (reference_shaping,
-/// clamp, reference_governor) between the trajectory and the controller, or a torque stage (cbf_qp) between
-/// the controller and the plant, or none.
-enum class SafetyMethod { kNone, kReferenceShaping, kClamp, kCbfQp, kReferenceGovernor };
 
 /// The `compare:` block: what `safetwist compare` runs when no --methods are given, and
 /// named controller / safety blocks that methods may refer to (comparison.hpp).
@@ -126,6 +121,25 @@ struct ControllerSpec {
   }
 };
 
+/// The `safety` block: a registered safety stage (registry/builtin.hpp) and the values of its
+/// parameters, complete (defaults filled in) and validated. A null stage is `none`.
+struct SafetySpec {
+  const safety::SafetyStageEntry* stage = nullptr;
+  ParameterValues parameters;
+
+  /// `safety.method`, e.g. "reference_shaping"; "none" for a null stage.
+  const std::string& method() const {
+    static const std::string kNone = "none";
+    return stage ? stage->name : kNone;
+  }
+  safety::StageKind kind() const { return stage ? stage->kind : safety::StageKind::kNone; }
+  /// The stage with these parameters in `context` (a null stage builds nothing).
+  /// Allocates; throws ConfigError for constraints or a model the stage cannot use.
+  safety::BuiltStage build(const safety::StageContext& context) const {
+    return stage ? stage->make(parameters, context) : safety::BuiltStage{};
+  }
+};
+
 struct Scenario {
   std::string name;         ///< `name`, or the file's stem
   std::string source_path;  ///< the file it was loaded from
@@ -147,15 +161,10 @@ struct Scenario {
   std::string trajectory_description;
   ControllerSpec controller;  ///< `controller`
   std::vector<safety::LinearConstraint> constraints;
-  std::vector<WorkspacePlane> workspace;  ///< `workspace` (kept by reference_governor and cbf_qp)
-  SafetyMethod safety = SafetyMethod::kNone;
-  safety::CbfQpSettings cbf;  ///< safety.k0, k1, relaxation_weight (cbf_qp only)
-  /// reference_governor: its settings (control_period from control_rate). reference_governor
-  /// and cbf_qp: the limits on the joint velocities and accelerations (of the reference for
-  /// the governor, of the measured state for cbf_qp; empty: none).
-  safety::ReferenceGovernorSettings governor;
-  Vector reference_velocity_limit;
-  Vector reference_acceleration_limit;
+  /// `workspace` (kept by the stages that keep the general constraints: reference_governor
+  /// and cbf_qp)
+  std::vector<WorkspacePlane> workspace;
+  SafetySpec safety;  ///< `safety`
   ComparisonSettings comparison;
   std::unique_ptr<sim::Disturbance> disturbance;  ///< null: none (built from disturbance_spec)
   std::string disturbance_description;
@@ -169,13 +178,10 @@ struct Scenario {
   /// The same with a run's variation applied (drawn model, disturbance scale and seeds).
   /// Throws ConfigError if a drawn model is invalid.
   std::unique_ptr<sim::Simulator> makeSimulator(const RunVariation& variation) const;
-  /// `set` with the scenario's workspace barriers (tightened by their tolerance) and
-  /// the stage's velocity and acceleration limits: what reference_governor and cbf_qp keep.
+  /// `set` with the scenario's workspace barriers (tightened by their tolerance): what a
+  /// stage that keeps the general constraints is built on (StageContext::general; its own
+  /// joint limits come from its parameters).
   safety::ReferenceConstraintSet generalConstraints(const safety::LinearConstraintSet& set) const;
-  /// The reference_governor stage on `set` with this scenario's settings and
-  /// limits. Throws ConfigError naming a bad setting.
-  std::unique_ptr<safety::ReferenceGovernor> referenceGovernor(
-      const safety::LinearConstraintSet& set) const;
   /// The variation that changes nothing, with the scenario's seed.
   RunVariation nominal() const;
   /// Run `run_seed`'s draws from the uncertainty block (deterministic in run_seed).
@@ -190,7 +196,5 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 /// The same from text (for tests); `name_for_messages` stands in for the path in errors.
 Scenario loadScenarioFromString(const std::string& yaml, const std::string& name_for_messages,
                                 const std::vector<std::string>& overrides = {});
-
-std::string toString(SafetyMethod method);
 
 }  // namespace safetwist::scenario
