@@ -220,8 +220,7 @@ void BM_ReferenceShaper_PaperTrajectory(benchmark::State& state) {
 BENCHMARK(BM_ReferenceShaper_PaperTrajectory);
 
 void BM_ReferenceGovernor_PaperTrajectory(benchmark::State& state) {
-  safety::ReferenceGovernorSettings settings;
-  settings.control_period = 1e-3;
+  const auto settings = safety::ReferenceGovernorSettings::defaults(1e-3);
   safety::ReferenceGovernor governor(safety::ReferenceConstraintSet(paperSet()), settings);
   referenceStageAlongThePaperTrajectory(state, governor);
 }

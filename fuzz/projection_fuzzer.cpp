@@ -526,8 +526,7 @@ void checkStages(Bytes& in, int n, const Matrix& w, const Vector& c, const Vecto
       for (int j = 0; j < n; ++j) a_max[j] = std::abs(in.value());
       general.setAccelerationLimits(a_max);
     }
-    safety::ReferenceGovernorSettings settings;
-    settings.control_period = (flags & 128) ? 1e-2 : 1e-3;
+    const auto settings = safety::ReferenceGovernorSettings::defaults((flags & 128) ? 1e-2 : 1e-3);
     safety::ReferenceGovernor governor(general, settings);
     runStage(governor, w, c_tightened, qd, qd_dot, qd_ddot, false);
   } catch (const ConfigError&) {

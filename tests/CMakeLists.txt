@@ -46,10 +46,11 @@ if(TARGET test_mujoco AND TARGET safetwist_cli)
   endforeach()
 endif()
 
-# The safety tests check the QP solver against NLopt's SLSQP.
+# The safety tests check the QP solver against NLopt's SLSQP, and run every registered
+# stage (registry/builtin.hpp).
 if(TARGET test_safety)
   find_package(NLopt CONFIG REQUIRED)
-  target_link_libraries(test_safety PRIVATE NLopt::nlopt)
+  target_link_libraries(test_safety PRIVATE NLopt::nlopt safetwist_registry)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)

@@ -55,7 +55,7 @@ std::string messageOf(const CbfQpSettings& settings) {
 }
 
 TEST(CbfQpFilterSettings, DefaultsAndValidation) {
-  const CbfQpSettings defaults;
+  const CbfQpSettings defaults = CbfQpSettings::defaults();
   EXPECT_EQ(defaults.k0, 100.0);  // lambda^2, lambda = 10/s
   EXPECT_EQ(defaults.k1, 20.0);   // 2 lambda
   EXPECT_EQ(defaults.relaxation_weight, 1e6);
@@ -63,20 +63,20 @@ TEST(CbfQpFilterSettings, DefaultsAndValidation) {
   EXPECT_EQ(five.k0, 25.0);
   EXPECT_EQ(five.k1, 10.0);
 
-  CbfQpSettings s;
+  CbfQpSettings s = defaults;
   s.k0 = 0.0;
   EXPECT_NE(messageOf(s).find("safety.k0"), std::string::npos) << messageOf(s);
-  s = {};
+  s = defaults;
   s.k1 = kNaN;
   EXPECT_NE(messageOf(s).find("safety.k1"), std::string::npos) << messageOf(s);
-  s = {};
+  s = defaults;
   s.k1 = 19.0;  // 361 < 400: complex roots
   EXPECT_NE(messageOf(s).find("safety.k1: expected k1^2 >= 4 k0"), std::string::npos)
       << messageOf(s);
-  s = {};
+  s = defaults;
   s.relaxation_weight = -1.0;
   EXPECT_NE(messageOf(s).find("safety.relaxation_weight"), std::string::npos) << messageOf(s);
-  EXPECT_EQ(messageOf({}), "");
+  EXPECT_EQ(messageOf(defaults), "");
 
   EXPECT_THROW(CbfQpFilter(paperConstraints(), nullptr), ConfigError);
   EXPECT_THROW(CbfQpFilter(singleJointConstraint(), paperModel()), ConfigError);  // dof 3 vs 1
@@ -146,7 +146,7 @@ TEST(CbfQpFilter, AccelerationMetricCorrectsOnlyAlongTheNormalByHand) {
   //   g_a = -20 * 0.5 + 100 * 0.4 = 30, a_nom = M^-1 (tau_nom - bias) = (49.75, 10.125),
   //   w^T a_nom = 59.875 > 30: lambda = 29.875 / ||w||^2 = 14.9375,
   //   a = a_nom - lambda w = (34.8125, -4.8125), tau = M a + bias = (70.125, -19.75).
-  CbfQpSettings settings;
+  CbfQpSettings settings = CbfQpSettings::defaults();
   settings.metric = CbfQpMetric::kAcceleration;
   auto model = std::make_unique<DiagonalModel>(Vector2d(2, 4), Vector2d(0.5, 1.0));
   CbfQpFilter filter(LinearConstraintSet(2, {{Vector2d(1, 1), -1.0, 0.1}}), std::move(model),
@@ -297,7 +297,7 @@ LoopResult runPaperLoop(bool filtered) {
   constexpr double kDt = 1e-3, kDuration = 3.0, kKp = 25.0, kKd = 10.0;
   constexpr int kSubsteps = 4;
   const LinearConstraintSet set = paperConstraints();
-  const CbfQpSettings settings;
+  const CbfQpSettings settings = CbfQpSettings::defaults();
   CbfQpFilter filter(set, paperModel(), settings);
   model::Planar3rLumped plant = model::Planar3rLumped::paper();
   model::Planar3rLumped controller_model = model::Planar3rLumped::paper();
@@ -353,7 +353,7 @@ LoopResult runPaperLoop(bool filtered) {
 
 TEST(CbfQpFilterClosedLoop, KeepsTheBarrierOnThePaperArmWithinTheSamplingBound) {
   const LoopResult filtered = runPaperLoop(true);
-  const double k0 = CbfQpSettings().k0;
+  const double k0 = CbfQpSettings::defaults().k0;
   const double bound = filtered.deficit_bound / k0;
   // The QP's own condition at every tick (model = plant): E(t_k) >= 0 to rounding.
   EXPECT_GE(filtered.min_sampled_condition, -1e-9);

@@ -89,9 +89,7 @@ struct ReferenceCase {
 };
 
 ReferenceGovernorSettings governorSettings() {
-  ReferenceGovernorSettings s;
-  s.control_period = kDt;
-  return s;
+  return ReferenceGovernorSettings::defaults(kDt);
 }
 
 std::vector<ReferenceCase> referenceCases() {
@@ -334,7 +332,7 @@ std::unique_ptr<CbfQpFilter> makeFilter(const TorqueCase& c,
                                         PoisonedOutput which) {
   ReferenceConstraintSet set(testing::paperConstraints());
   if (c.barrier) set.addBarrier(PoisonedBarrier(3, 1.5, poison, which));  // q1 <= 1.5
-  CbfQpSettings settings;
+  CbfQpSettings settings = CbfQpSettings::defaults();
   settings.metric = c.metric;
   return std::make_unique<CbfQpFilter>(
       set,

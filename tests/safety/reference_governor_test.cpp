@@ -36,9 +36,7 @@ constexpr double kDt = 1e-3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 ReferenceGovernorSettings settingsWithPeriod(double dt) {
-  ReferenceGovernorSettings settings;
-  settings.control_period = dt;
-  return settings;
+  return ReferenceGovernorSettings::defaults(dt);
 }
 
 // Smallest h over all position constraints of `set` at q (linear: h = -(w^T q + b + delta)).

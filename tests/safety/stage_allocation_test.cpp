@@ -1,7 +1,8 @@
 // No heap allocation in the real-time calls added for the comparison methods:
 // CbfQpFilter::filter (active, inactive, singular-model and non-finite calls),
 // ReferenceClamp::shape, PolyhedralProjector::setConstraints with solve(), and CbfQp::solve
-// on conflicting rows (the relaxed path). Counted with the shared counter of tests/support
+// on conflicting rows (the relaxed path), and every stage of the registry as its factory
+// builds it from its schema's defaults. Counted with the shared counter of tests/support
 // (its sanity tests are in allocation_test.cpp).
 
 #include <gtest/gtest.h>
@@ -16,7 +17,10 @@
 #include "safetwist/safety/cbf_qp.hpp"
 #include "safetwist/safety/cbf_qp_filter.hpp"
 #include "safetwist/safety/polyhedral_projector.hpp"
+#include "safetwist/registry/builtin.hpp"
+#include "safetwist/safety/position_barrier.hpp"
 #include "safetwist/safety/reference_clamp.hpp"
+#include "safetwist/safety/stage_entry.hpp"
 #include "support/diagonal_model.hpp"
 #include "safety/safety_test_support.hpp"
 #include "support/allocation_counter.hpp"
@@ -36,7 +40,7 @@ TEST(SafetyStagesRealTime, CbfQpFilterNeverAllocates) {
   auto owned = std::make_unique<testing::DiagonalModel>(Vector3d(1, 2, 3), Vector3d(1, 1, 1));
   testing::DiagonalModel* diagonal = owned.get();
   CbfQpFilter singular_filter(paperConstraints(), std::move(owned));
-  CbfQpSettings in_acceleration;
+  CbfQpSettings in_acceleration = CbfQpSettings::defaults();
   in_acceleration.metric = CbfQpMetric::kAcceleration;
   CbfQpFilter acceleration_filter(
       paperConstraints(), std::make_unique<model::Planar3rLumped>(model::Planar3rLumped::paper()),
@@ -125,6 +129,78 @@ TEST(SafetyStagesRealTime, SetConstraintsAndRelaxedQpNeverAllocate) {
   }
   EXPECT_EQ(statuses[static_cast<int>(Status::kInfeasible)], kCalls / 2);
   EXPECT_EQ(statuses[static_cast<int>(Status::kOk)], kCalls / 2);
+}
+
+// Every registered stage, built by its entry from its schema's defaults on the paper's two
+// constraints and a workspace barrier, is the kind it says, and runs allocation-free along
+// a reference that crosses a constraint (the stage acts: activeCount() > 0 at some tick).
+TEST(SafetyStagesRealTime, EveryRegisteredStageBuildsFromItsDefaultsAndNeverAllocates) {
+  const LinearConstraintSet linear = paperConstraints();
+  ReferenceConstraintSet general(linear);
+  // The tip of a 3-link arm (links 1, 0.8, 0.5 m) below y = 2 m, 1 cm margin.
+  general.addBarrier(PlanarTipHalfPlaneBarrier(Vector3d(1.0, 0.8, 0.5), Eigen::Vector2d(0, 1),
+                                               2.0, 0.01));
+  const model::Planar3rLumped model = model::Planar3rLumped::paper();
+  constexpr double kDt = 1e-3;
+  constexpr int kTicks = 2000;
+  // q_d = 2 sin(t) (1, 1, 1): q1 + q2 + q3 = 6 sin(t) leaves S (|.| <= 2.9) twice a period.
+  std::vector<Vector> qd, qd_dot, qd_ddot;
+  for (int k = 0; k < kTicks; ++k) {
+    const double t = 4.0 * k * kDt;
+    qd.push_back(Vector3d::Constant(2.0 * std::sin(t)));
+    qd_dot.push_back(Vector3d::Constant(2.0 * std::cos(t)));
+    qd_ddot.push_back(Vector3d::Constant(-2.0 * std::sin(t)));
+  }
+  const auto& stages = registry::safetyStages().entries();
+  ASSERT_EQ(stages.size(), 5u);
+  for (const SafetyStageEntry& entry : stages) {
+    SCOPED_TRACE(entry.name);
+    const ParameterValues defaults = entry.schema.defaults(3, "safety");
+    BuiltStage built = entry.make(defaults, {linear, general, model, kDt});
+    switch (entry.kind) {
+      case StageKind::kNone:
+        EXPECT_EQ(built.reference, nullptr);
+        EXPECT_EQ(built.torque, nullptr);
+        continue;
+      case StageKind::kReference:
+        ASSERT_NE(built.reference, nullptr);
+        EXPECT_EQ(built.torque, nullptr);
+        EXPECT_EQ(built.reference->methodName(), entry.name);
+        EXPECT_EQ(built.reference->dof(), 3);
+        break;
+      case StageKind::kTorque:
+        ASSERT_NE(built.torque, nullptr);
+        EXPECT_EQ(built.reference, nullptr);
+        EXPECT_EQ(built.torque->methodName(), entry.name);
+        EXPECT_EQ(built.torque->dof(), 3);
+        break;
+    }
+    Vector qr(3), qr_dot(3), qr_ddot(3), tau(3);
+    const Vector tau_nominal = Vector3d(30, -20, 10);
+    std::vector<long> statuses(8, 0);
+    int active = 0;
+    bool finite = true;
+    {
+      safetwist::testing::AllocationScope scope;
+      for (int k = 0; k < kTicks; ++k) {
+        if (built.reference) {
+          ++statuses[static_cast<int>(
+              built.reference->shape(qd[k], qd_dot[k], qd_ddot[k], qr, qr_dot, qr_ddot))];
+          active += built.reference->activeCount() > 0;
+          finite = finite && qr.allFinite() && qr_dot.allFinite() && qr_ddot.allFinite();
+        } else {
+          ++statuses[static_cast<int>(built.torque->filter(qd[k], qd_dot[k], tau_nominal, tau))];
+          active += built.torque->activeCount() > 0;
+          finite = finite && tau.allFinite();
+        }
+      }
+      EXPECT_EQ(scope.count(), 0u) << "allocations in " << kTicks << " ticks";
+    }
+    EXPECT_TRUE(finite);
+    EXPECT_EQ(statuses[static_cast<int>(Status::kOk)], kTicks);
+    EXPECT_GT(active, kTicks / 10);
+    EXPECT_LT(active, kTicks);
+  }
 }
 
 }  // namespace

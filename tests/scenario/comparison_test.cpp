@@ -4,6 +4,7 @@
 // (or a comment here) prints, both sides of that figure at the precision it is printed: the
 // runs are deterministic.
 
+#include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/comparison.hpp"
 
 #include <gtest/gtest.h>
@@ -53,9 +54,29 @@ TEST(ComparisonMethods, EveryDefaultMethodLoadsAsNamed) {
                                                              : m.controller;
     EXPECT_EQ(s.controller.type(), expected_type) << m.name;
     EXPECT_EQ(s.controller.build(s.controller_model->clone())->typeName(), expected_type) << m.name;
-    EXPECT_EQ(toString(s.safety), m.safety == "cbf_qp_acceleration" ? "cbf_qp" : m.safety)
+    EXPECT_EQ(s.safety.method(), m.safety == "cbf_qp_acceleration" ? "cbf_qp" : m.safety)
         << m.name;
   }
+}
+
+// Every registered stage has a preset, every preset's block loads as that stage, and the
+// presets keep compare's order.
+TEST(ComparisonMethods, EverySafetyStageHasAPresetThatLoadsAsIt) {
+  for (const safety::SafetyStageEntry& stage : registry::safetyStages().entries()) {
+    EXPECT_FALSE(stage.presets.empty()) << stage.name;
+    EXPECT_FALSE(stage.summary.empty()) << stage.name;
+    EXPECT_FALSE(stage.documentation.empty()) << stage.name;
+    for (const safety::StagePreset& preset : stage.presets) {
+      const Scenario s = methodScenario(kPaper, "scenario+" + preset.name);
+      EXPECT_EQ(s.safety.method(), stage.name) << preset.name;
+      EXPECT_EQ(s.safety.stage, &stage) << preset.name;
+    }
+  }
+  EXPECT_EQ(safetyPresets(),
+            (std::vector<std::string>{"reference_shaping", "reference_governor", "cbf_qp",
+                                      "cbf_qp_acceleration", "clamp", "none"}));
+  const Scenario acceleration = methodScenario(kPaper, "scenario+cbf_qp_acceleration");
+  EXPECT_EQ(acceleration.safety.parameters.word("metric"), "acceleration");
 }
 
 TEST(ComparisonMethods, PresetsShareTheScenarioSurface) {
@@ -72,7 +93,7 @@ TEST(ComparisonMethods, PresetsShareTheScenarioSurface) {
   const Scenario printed =
       methodScenario(kPaper, "adaptive_super_twisting", {"controller.gamma_min=-1"});
   EXPECT_FALSE(printed.controller.parameters.has("gamma_min"));
-  EXPECT_EQ(printed.safety, SafetyMethod::kReferenceShaping);  // "scenario" safety
+  EXPECT_EQ(printed.safety.method(), "reference_shaping");  // "scenario" safety
 }
 
 TEST(ComparisonMethods, UnknownAndDuplicateNamesAreErrors) {
@@ -101,9 +122,9 @@ TEST(ComparisonMethods, TheScenarioCompareBlockDefinesAndOverridesMethods) {
   const Scenario stiff = methodScenario(kPaper, "stiff+slow", overrides);
   EXPECT_EQ(stiff.controller.type(), "pd");
   EXPECT_EQ(stiff.controller.parameters.entries()[0].second.numbers, Vector::Constant(3, 10000.0));
-  EXPECT_EQ(stiff.safety, SafetyMethod::kCbfQp);
-  EXPECT_EQ(stiff.cbf.k0, 25.0);
-  EXPECT_EQ(stiff.cbf.k1, 10.0);
+  EXPECT_EQ(stiff.safety.method(), "cbf_qp");
+  EXPECT_EQ(stiff.safety.parameters.number("k0"), 25.0);
+  EXPECT_EQ(stiff.safety.parameters.number("k1"), 10.0);
   // A name in the block wins over the preset of the same name.
   const Scenario pd = methodScenario(kPaper, "pd+none", overrides);
   EXPECT_EQ(pd.controller.parameters.entries()[0].second.numbers, Vector::Constant(3, 1.0));

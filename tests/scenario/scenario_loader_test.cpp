@@ -13,6 +13,8 @@
 
 #include "safetwist/model/constant_inertia_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/safety/cbf_qp_filter.hpp"
+#include "safetwist/safety/reference_governor.hpp"
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
@@ -71,7 +73,7 @@ TEST(ScenarioLoader, LoadsTheBaseScenario) {
   EXPECT_EQ(s.controller.parameters.vector("rho"), Vector::Constant(3, 50.0));  // a scalar stands for every joint
   EXPECT_EQ(s.controller.parameters.vector("gamma0"), Vector::Zero(3));         // default gamma(0) = 0
   EXPECT_FALSE(s.controller.parameters.has("gamma_min"));        // the law as printed by default
-  EXPECT_EQ(s.safety, SafetyMethod::kReferenceShaping);
+  EXPECT_EQ(s.safety.method(), "reference_shaping");
   EXPECT_EQ(s.constraints.size(), 1u);
   EXPECT_EQ(s.disturbance, nullptr);
   EXPECT_EQ(s.makeSimulator()->tickCount(), 501);
@@ -138,7 +140,7 @@ TEST(ScenarioLoader, InitialStateOutsideTheHardSetIsRejected) {
 
 TEST(ScenarioLoader, OverridesApplyBeforeValidation) {
   const Scenario off = loadScenarioFromString(kBase, "test.yaml", {"safety.method=none"});
-  EXPECT_EQ(off.safety, SafetyMethod::kNone);
+  EXPECT_EQ(off.safety.method(), "none");
   const Scenario guarded =
       loadScenarioFromString(kBase, "test.yaml", {"controller.gamma_min=0", "duration=2"});
   ASSERT_TRUE(guarded.controller.parameters.has("gamma_min"));
@@ -186,12 +188,18 @@ TEST(ScenarioLoader, SafetyMethodsAndTheirKeys) {
       replace(kBase, "  method: reference_shaping\n",
               "  method: cbf_qp\n  k0: 25\n  k1: 10\n  metric: acceleration\n"),
       "test.yaml");
-  EXPECT_EQ(cbf.safety, SafetyMethod::kCbfQp);
-  EXPECT_EQ(cbf.cbf.k0, 25.0);
-  EXPECT_EQ(cbf.cbf.metric, safety::CbfQpMetric::kAcceleration);
+  EXPECT_EQ(cbf.safety.method(), "cbf_qp");
+  EXPECT_EQ(cbf.safety.parameters.number("k0"), 25.0);
+  EXPECT_EQ(cbf.safety.parameters.word("metric"), "acceleration");
   auto sim = cbf.makeSimulator();
   ASSERT_NE(sim->torqueStage(), nullptr);
   EXPECT_EQ(sim->referenceStage(), nullptr);
+  // The stage built is the one the keys describe.
+  const auto* filter = dynamic_cast<const safety::CbfQpFilter*>(sim->torqueStage());
+  ASSERT_NE(filter, nullptr);
+  EXPECT_EQ(filter->settings().k0, 25.0);
+  EXPECT_EQ(filter->settings().k1, 10.0);
+  EXPECT_EQ(filter->settings().metric, safety::CbfQpMetric::kAcceleration);
   const Scenario clamp = loadScenarioFromString(kBase, "test.yaml", {"safety.method=clamp"});
   EXPECT_EQ(clamp.makeSimulator()->referenceStage()->methodName(), std::string("clamp"));
   // k1^2 >= 4 k0 is checked at load, at the key.
@@ -204,20 +212,55 @@ TEST(ScenarioLoader, SafetyMethodsAndTheirKeys) {
               {"safety.method", "needs at least one entry"}, {"safety.method=clamp"});
 }
 
+// A stage's check across parameters (or against the control period), made by its
+// constructor, is placed at the key's line and column; a schema bound of a list at the entry.
+TEST(ScenarioLoader, AStageCheckAcrossParametersIsAtItsKey) {
+  auto with = [](const std::string& block) {
+    return replace(kBase, "  method: reference_shaping\n", block);
+  };
+  // k1^2 >= 4 k0 (CbfQpFilter): k1 is on line 23.
+  expectError(with("  method: cbf_qp\n  k0: 100\n  k1: 19\n"),
+              {"test.yaml:23:7: safety.k1: expected k1^2 >= 4 k0", "got k1 = 19, k0 = 100",
+               "(hint: k1 = 2 lambda, k0 = lambda^2)"});
+  // lambda dt <= 2 and mu dt <= 1 (ReferenceGovernor, dt = 1 ms from control_rate).
+  expectError(with("  method: reference_governor\n  position_rate: 2001\n"),
+              {"test.yaml:22:18: safety.position_rate: expected position_rate * control_period "
+               "<= 2, got 2001"});
+  expectError(with("  method: reference_governor\n  braking_rate: 1000.5\n"),
+              {"test.yaml:22:17: safety.braking_rate: expected braking_rate * control_period "
+               "<= 1, got 1000.5"});
+  EXPECT_NO_THROW(loadScenarioFromString(
+      with("  method: reference_governor\n  position_rate: 2000\n  braking_rate: 1000\n"),
+      "test.yaml"));
+  // Through --set: at the assignment.
+  expectError(kBase, {"--set", "safety.k1", "k1^2 >= 4 k0"}, {"safety={method: cbf_qp, k1: 1}"});
+  // A schema bound on one entry of a list: at that entry, with the hint.
+  expectError(with("  method: cbf_qp\n  velocity_limit: [1, -2, 3]\n"),
+              {"test.yaml:22:23: safety.velocity_limit[2]: expected > 0, got -2",
+               "(hint: omit the key for no limit)"});
+}
+
 TEST(ScenarioLoader, ReferenceGovernorKeys) {
   const Scenario g = loadScenarioFromString(
       kBase, "test.yaml",
       {"safety={method: reference_governor, stiffness: [100, 200, 300], damping: 20, "
        "position_rate: 5, velocity_limit: 0.5, acceleration_limit: [3, 4, 5]}"});
-  EXPECT_EQ(g.safety, SafetyMethod::kReferenceGovernor);
-  EXPECT_EQ(g.governor.stiffness, Eigen::Vector3d(100, 200, 300));
-  EXPECT_EQ(g.governor.damping, Vector::Constant(3, 20.0));
-  EXPECT_EQ(g.governor.position_rate, 5.0);
-  EXPECT_EQ(g.governor.control_period, 1e-3);  // from control_rate
-  EXPECT_EQ(g.reference_velocity_limit, Vector::Constant(3, 0.5));
+  EXPECT_EQ(g.safety.method(), "reference_governor");
+  EXPECT_EQ(g.safety.parameters.vector("stiffness"), Eigen::Vector3d(100, 200, 300));
+  EXPECT_EQ(g.safety.parameters.vector("damping"), Vector::Constant(3, 20.0));
+  EXPECT_EQ(g.safety.parameters.number("position_rate"), 5.0);
+  EXPECT_EQ(g.safety.parameters.vector("velocity_limit"), Vector::Constant(3, 0.5));
   auto sim = g.makeSimulator();
   ASSERT_NE(sim->referenceStage(), nullptr);
   EXPECT_EQ(sim->referenceStage()->methodName(), std::string("reference_governor"));
+  const auto* governor = dynamic_cast<const safety::ReferenceGovernor*>(sim->referenceStage());
+  ASSERT_NE(governor, nullptr);
+  EXPECT_EQ(governor->settings().control_period, 1e-3);  // from control_rate
+  EXPECT_EQ(governor->settings().stiffness, Eigen::Vector3d(100, 200, 300));
+  EXPECT_EQ(governor->settings().braking_rate, 10.0);  // the schema's default
+  // The stage's limits reach the constraints it keeps.
+  EXPECT_EQ(governor->constraints().velocityLimits(), Vector::Constant(3, 0.5));
+  EXPECT_EQ(governor->constraints().accelerationLimits(), Eigen::Vector3d(3, 4, 5));
   // Limits alone are enough without constraints; a bad setting is named.
   const std::string no_constraints =
       replace(kBase, "constraints:\n  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n", "");

@@ -78,8 +78,7 @@ struct PoisonedLoop {
       case Stage::kGovernor: {
         safety::ReferenceConstraintSet set(safety::LinearConstraintSet(2, constraints));
         set.addBarrier(PoisonedBarrier(2, 1.5, poisonFor(Target::kReferenceStage), f.output));
-        safety::ReferenceGovernorSettings settings;
-        settings.control_period = 1e-3;
+        const auto settings = safety::ReferenceGovernorSettings::defaults(1e-3);
         stages.reference = std::make_unique<safety::ReferenceGovernor>(set, settings);
         break;
       }
