@@ -85,6 +85,32 @@ TEST(CbfQpFilterSettings, DefaultsAndValidation) {
                ConfigError);  // M(0) = 0 is not positive definite
 }
 
+// The settings' joint limits join those of the constraint set: the tighter per joint, one
+// number for every joint; a bad one is a ParameterError naming the key and the joint.
+TEST(CbfQpFilterSettings, JointLimitsJoinTheConstraintSet) {
+  ReferenceConstraintSet set(paperConstraints());
+  set.setVelocityLimits(Vector3d(2, 2, 2));
+  CbfQpSettings settings = CbfQpSettings::defaults();
+  settings.velocity_limit = Vector3d(1, 3, 5);
+  settings.acceleration_limit = Vector::Constant(1, 7.0);
+  const CbfQpFilter filter(set, paperModel(), settings);
+  EXPECT_EQ(filter.allConstraints().velocityLimits(), Vector3d(1, 2, 2));
+  EXPECT_EQ(filter.allConstraints().accelerationLimits(), Vector3d(7, 7, 7));
+  EXPECT_EQ(filter.settings().acceleration_limit, Vector3d(7, 7, 7));  // broadcast
+  EXPECT_EQ(filter.conditionMatrix().rows(), 2 + 2 * 3 + 2 * 3);
+  settings.velocity_limit = Vector3d(1, -3, 5);
+  try {
+    CbfQpFilter rejected(set, paperModel(), settings);
+    ADD_FAILURE() << "expected a ParameterError";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.key(), "safety.velocity_limit");
+    EXPECT_EQ(e.index(), 2);
+    EXPECT_EQ(e.hint(), "omit the key for no limit");
+  }
+  // Without limits in the settings the set's own are kept.
+  EXPECT_EQ(CbfQpFilter(set, paperModel()).allConstraints().velocityLimits(), Vector3d(2, 2, 2));
+}
+
 TEST(CbfQpFilter, InactiveConditionsLeaveTheTorqueUnchangedBitForBit) {
   CbfQpFilter filter(paperConstraints(), paperModel());
   EXPECT_STREQ(filter.methodName(), "cbf_qp");

@@ -498,6 +498,24 @@ TEST(ReferenceGovernor, RejectsInvalidSettings) {
   ReferenceGovernorSettings per_joint = settingsWithPeriod(kDt);
   per_joint.stiffness = Vector3d(100, 200, 300);
   EXPECT_NO_THROW(ReferenceGovernor(set, per_joint));
+  // A check against the control period names its key (the loader places it in the file).
+  try {
+    ReferenceGovernorSettings fast = settingsWithPeriod(kDt);
+    fast.braking_rate = 1.1 / kDt;
+    ReferenceGovernor rejected(set, fast);
+    ADD_FAILURE() << "expected a ParameterError";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.key(), "safety.braking_rate");
+    EXPECT_EQ(e.index(), 0);
+  }
+  // The settings' limits join the set's (the tighter per joint).
+  ReferenceGovernorSettings limited = settingsWithPeriod(kDt);
+  limited.velocity_limit = Vector::Constant(1, 0.5);
+  limited.acceleration_limit = Vector3d(1, 2, 3);
+  const ReferenceGovernor governor(set, limited);
+  EXPECT_EQ(governor.constraints().velocityLimits(), Vector3d(0.5, 0.5, 0.5));
+  EXPECT_EQ(governor.constraints().accelerationLimits(), Vector3d(1, 2, 3));
+  EXPECT_EQ(governor.settings().stiffness, Vector3d(400, 400, 400));  // the schema's default
 }
 
 }  // namespace
