@@ -127,9 +127,9 @@ void checkLoaded(const scenario::Scenario& s) {
   for (const auto& [key, v] : s.safety.parameters.entries()) {
     const safetwist::ParameterSpec* spec = s.safety.stage->schema.find(key);
     SAFETWIST_FUZZ_CHECK(spec != nullptr, "safety parameter %s not in the schema", key.c_str());
+    const bool per_joint = spec->shape == safetwist::ParameterShape::kPerJoint;
     SAFETWIST_FUZZ_CHECK(!v.present || !spec->isNumeric() ||
-                             (allFinite(v.numbers) &&
-                              (spec->shape != safetwist::ParameterShape::kPerJoint || v.numbers.size() == n)),
+                             (allFinite(v.numbers) && (!per_joint || v.numbers.size() == n)),
                          "safety parameter %s", key.c_str());
   }
 
