@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "safetwist/common/error.hpp"
+#include "safetwist/model/model_entry.hpp"
 
 namespace safetwist::model {
 Planar3rLumped Planar3rLumped::paper() {
@@ -35,12 +36,12 @@ Planar3rLumped::Planar3rLumped(const std::array<double, 6>& theta,
   const double det = k11 * minor2 - k12 * (k12 * k33 - k23 * k13) + k13 * (k12 * k23 - k22 * k13);
   const auto reject = [&](const std::string& expected, double got) {
     throw ConfigError(
-        "planar3r_lumped.theta (theta1..theta6): M(q) is not positive definite for every q: "
-        "expected K = [[theta1 - theta2, theta4, theta6], [theta4, theta2 - theta3, theta5], "
-        "[theta6, theta5, theta3]] positive definite, i.e. " +
+        "planar3r_lumped.theta (theta_1..theta_6): M(q) is not positive definite for every q: "
+        "expected K = [[theta_1 - theta_2, theta_4, theta_6], [theta_4, theta_2 - theta_3, "
+        "theta_5], [theta_6, theta_5, theta_3]] positive definite, i.e. " +
         expected + ", got " + formatNumber(got) + "; theta does not describe a physical arm");
   };
-  if (!(minor2 > 0.0)) reject("theta3 (theta2 - theta3) - theta5^2 > 0", minor2);
+  if (!(minor2 > 0.0)) reject("theta_3 (theta_2 - theta_3) - theta_5^2 > 0", minor2);
   if (!(det > 0.0)) reject("det K > 0", det);
 }
 
@@ -205,8 +206,8 @@ std::unique_ptr<DynamicsModel> Planar3rLumped::clone() const {
 
 std::vector<std::string> Planar3rLumped::parameterNames() const {
   std::vector<std::string> names;
-  for (int i = 1; i <= 6; ++i) names.push_back("theta" + std::to_string(i));
-  for (int i = 1; i <= 3; ++i) names.push_back("viscous_friction" + std::to_string(i));
+  for (int i = 1; i <= 6; ++i) names.push_back("theta_" + std::to_string(i));
+  for (int i = 1; i <= 3; ++i) names.push_back("viscous_friction_" + std::to_string(i));
   return names;
 }
 
@@ -318,6 +319,45 @@ PlanarArmParameters planarArmFromLumped(const std::array<double, 6>& theta,
   p.viscous_friction = viscous_friction;
   p.coulomb_friction = Vector::Zero(3);
   return p;
+}
+
+ModelEntry planar3rLumpedEntry() {
+  ModelEntry e;
+  e.name = "planar3r_lumped";
+  e.summary = "the paper's planar 3R arm, six lumped inertial parameters (n = 3)";
+  e.documentation =
+      "The paper's planar 3R arm in a horizontal plane (no gravity), described by six lumped "
+      "parameters th1..th6 (n = 3). With c2 = cos q2, c3 = cos q3, c23 = cos(q2 + q3): "
+      "m11 = th1 + 2 th4 c2 + 2 th5 c3 + 2 th6 c23, m12 = th2 + th4 c2 + 2 th5 c3 + th6 c23, "
+      "m13 = th3 + th5 c3 + th6 c23, m22 = th2 + 2 th5 c3, m23 = th3 + th5 c3, m33 = th3. "
+      "C comes from the Christoffel symbols of M; F = f_v q'. theta must make M(q) positive "
+      "definite for every q (include/safetwist/model/planar3r_lumped.hpp gives the exact "
+      "condition).";
+  e.schema = ParameterSchema({
+      {.key = "theta", .shape = ParameterShape::kFixedList, .size = 6, .unit = "kg m^2",
+       .text = "th1..th6 of the lumped inertia; th1, th2, th3 > 0"},
+      {.key = "viscous_friction", .shape = ParameterShape::kPerJoint,
+       .presence = ParameterPresence::kDefault, .default_number = 0.0,
+       .range = ParameterRange::nonNegative(), .unit = "N m s/rad", .text = "f_v: F = f_v q'"},
+  });
+  e.dof_source = DofSource::kFixed;
+  e.fixed_dof = 3;
+  e.make = [](const ParameterValues& v, const ModelContext&) -> BuiltModel {
+    const Vector& theta = v.vector("theta");
+    std::array<double, 6> th{};
+    for (int i = 0; i < 6; ++i) {
+      // th1..th3 are sums of inertias; th4..th6 may have any sign (the constructor checks K).
+      if (i < 3 && !(theta[i] > 0.0)) {
+        throw ParameterError("theta", i + 1,
+                             "expected > 0 (th1..th3 are sums of inertias), got " +
+                                 formatNumber(theta[i]));
+      }
+      th[static_cast<std::size_t>(i)] = theta[i];
+    }
+    return {std::make_unique<Planar3rLumped>(th, Eigen::Vector3d(v.vector("viscous_friction"))),
+            "planar3r_lumped"};
+  };
+  return e;
 }
 
 }  // namespace safetwist::model

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "safetwist/common/error.hpp"
+#include "safetwist/model/model_entry.hpp"
 
 namespace safetwist::model {
 namespace {
@@ -281,6 +282,57 @@ PlanarArm PlanarArm::withScaledInertia(double k) const {
   scaled.masses *= k;
   scaled.inertias *= k;
   return PlanarArm(scaled);
+}
+
+/// The most joints a planar_arm of a scenario may have (the length of `masses`): a bound
+/// checked on the list's length before anything is built from it.
+constexpr int kMaxPlanarArmJoints = 64;
+
+ModelEntry planarArmEntry() {
+  ModelEntry e;
+  e.name = "planar_arm";
+  e.summary = "an n-link planar revolute arm from physical link parameters";
+  e.documentation =
+      "An n-link planar revolute arm described by physical parameters; its inverse dynamics "
+      "uses recursive Newton-Euler. n is the length of `masses` (at most " +
+      std::to_string(kMaxPlanarArmJoints) +
+      "). q_i is the angle of link i relative to link i-1; F_i = f_v,i q_i' + f_c,i sgn(q_i'), "
+      "with sgn(0) = 0.";
+  e.schema = ParameterSchema({
+      {.key = "masses", .shape = ParameterShape::kList, .range = ParameterRange::positive(),
+       .size = kMaxPlanarArmJoints, .unit = "kg", .text = "m_i; their number is n"},
+      {.key = "lengths", .shape = ParameterShape::kJointList,
+       .range = ParameterRange::positive(), .unit = "m", .text = "l_i, from joint i to joint i+1"},
+      {.key = "com_distances", .shape = ParameterShape::kJointList, .unit = "m",
+       .text = "lc_i: the centre of mass along link i, measured from joint i"},
+      {.key = "inertias", .shape = ParameterShape::kJointList,
+       .range = ParameterRange::positive(), .unit = "kg m^2",
+       .text = "I_i, about the centre of mass"},
+      {.key = "gravity", .shape = ParameterShape::kFixedList,
+       .presence = ParameterPresence::kDefault, .default_list = Eigen::Vector2d::Zero(),
+       .size = 2, .unit = "m/s^2",
+       .text = "x and y in the arm's plane; [0, -9.81] is a vertical plane with y up"},
+      {.key = "viscous_friction", .shape = ParameterShape::kPerJoint,
+       .presence = ParameterPresence::kDefault, .default_number = 0.0,
+       .range = ParameterRange::nonNegative(), .unit = "N m s/rad", .text = "f_v,i"},
+      {.key = "coulomb_friction", .shape = ParameterShape::kPerJoint,
+       .presence = ParameterPresence::kDefault, .default_number = 0.0,
+       .range = ParameterRange::nonNegative(), .unit = "N m", .text = "f_c,i"},
+  });
+  e.dof_source = DofSource::kListLength;
+  e.dof_key = "masses";
+  e.make = [](const ParameterValues& v, const ModelContext&) -> BuiltModel {
+    PlanarArmParameters p;
+    p.masses = v.vector("masses");
+    p.lengths = v.vector("lengths");
+    p.com_distances = v.vector("com_distances");
+    p.inertias = v.vector("inertias");
+    p.gravity = v.vector("gravity");
+    p.viscous_friction = v.vector("viscous_friction");
+    p.coulomb_friction = v.vector("coulomb_friction");
+    return {std::make_unique<PlanarArm>(p), "planar_arm"};
+  };
+  return e;
 }
 
 }  // namespace safetwist::model

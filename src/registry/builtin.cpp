@@ -4,6 +4,11 @@
 #include "safetwist/control/computed_torque_pd.hpp"
 #include "safetwist/control/shtessel_adaptive_super_twisting.hpp"
 #include "safetwist/control/sliding_mode_controller.hpp"
+#include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/model/planar_arm.hpp"
+#include "safetwist/mujoco/mujoco_model.hpp"
+#include "safetwist/trajectory/csv_trajectory.hpp"
+#include "safetwist/trajectory/paper_trajectory.hpp"
 
 namespace safetwist::registry {
 
@@ -26,6 +31,27 @@ std::vector<const control::LawPreset*> lawPresets() {
     for (const control::LawPreset& p : law.presets) out.push_back(&p);
   }
   return out;
+}
+
+const Registry<model::ModelEntry>& models() {
+  static const Registry<model::ModelEntry> entries = [] {
+    Registry<model::ModelEntry> r("robot type");
+    r.add(model::planar3rLumpedEntry());
+    r.add(model::planarArmEntry());
+    r.add(mujoco::mujocoEntry());
+    return r;
+  }();
+  return entries;
+}
+
+const Registry<trajectory::TrajectoryEntry>& trajectories() {
+  static const Registry<trajectory::TrajectoryEntry> entries = [] {
+    Registry<trajectory::TrajectoryEntry> r("trajectory type");
+    r.add(trajectory::paperTrajectoryEntry());
+    r.add(trajectory::csvTrajectoryEntry());
+    return r;
+  }();
+  return entries;
 }
 
 }  // namespace safetwist::registry

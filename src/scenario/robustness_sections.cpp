@@ -4,6 +4,22 @@
 #include <limits>
 
 namespace safetwist::scenario::detail {
+namespace {
+
+/// A model parameter's name in the spelling of earlier versions, where planar3r_lumped's
+/// were theta1..theta6 and viscous_friction1..viscous_friction3 (also after "bias."): the
+/// name with '_' before its final digits ("theta4" -> "theta_4"), as every name is spelt
+/// now (NAME_i, i the 1-based joint or entry). "" if the name does not end that way.
+std::string currentSpelling(const std::string& name) {
+  const std::size_t digits = name.find_last_not_of("0123456789");
+  if (digits == std::string::npos || digits + 1 == name.size() || name[digits] == '_' ||
+      name[digits] == '.') {
+    return "";
+  }
+  return name.substr(0, digits + 1) + "_" + name.substr(digits + 1);
+}
+
+}  // namespace
 
 void readDisturbance(const Context& ctx, const YAML::Node& node, int n, Scenario& s) {
   s.disturbance_description = "none";
@@ -131,9 +147,14 @@ void readUncertainty(const Context& ctx, const YAML::Node& node,
         ctx.fail(list, "uncertainty.controller_model.parameters",
                  "expected a list of parameter names, got " + describe(list));
       }
+      const auto known = [&](const std::string& name) {
+        return !name.empty() && std::find(names.begin(), names.end(), name) != names.end();
+      };
       for (const auto& item : list) {
-        const std::string name = item.IsScalar() ? item.Scalar() : "";
-        if (std::find(names.begin(), names.end(), name) == names.end()) {
+        std::string name = item.IsScalar() ? item.Scalar() : "";
+        // The earlier spelling (theta1) still reads as the current one (theta_1).
+        if (!known(name) && known(currentSpelling(name))) name = currentSpelling(name);
+        if (!known(name)) {
           ctx.fail(item, "uncertainty.controller_model.parameters",
                    "unknown parameter '" + name + "' of the controller model",
                    "its parameters: " + MapReader::join(names));

@@ -15,15 +15,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include "safetwist/model/constant_inertia_model.hpp"
-#include "safetwist/mujoco/mujoco_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
 #include "safetwist/safety/position_barrier.hpp"
 #include "safetwist/safety/reference_clamp.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
-#include "safetwist/trajectory/paper_trajectory.hpp"
-#include "safetwist/trajectory/tabulated_trajectory.hpp"
-#include "safetwist/trajectory/csv_trajectory.hpp"
 #include "safetwist/common/input_file.hpp"
 #include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/comparison.hpp"
@@ -40,8 +36,6 @@ constexpr long kMaxSubsteps = 10000;
 /// A scenario file is a page of settings (the shipped ones are below 4 KiB): 1 MiB bounds
 /// what is read before anything is checked (the values in it: yaml_reader.hpp kMaxValues).
 constexpr std::uintmax_t kMaxScenarioBytes = std::uintmax_t{1} << 20;
-/// The most joints a planar_arm may have (its length is that of `masses`).
-constexpr std::size_t kMaxJoints = 64;
 
 using detail::Context;
 using detail::MapReader;
@@ -71,77 +65,77 @@ using detail::readUncertainty;
   ctx.fail(node, section, message);
 }
 
+/// A model read from a robot description, and the registered type that built it (null for
+/// the transformations `robot` and `constant_inertia` of controller_model).
 struct BuiltModel {
   std::unique_ptr<model::DynamicsModel> model;
   std::string description;
-  std::string file = {};  ///< the MJCF / URDF file of a mujoco model
+  std::string file = {};  ///< the model file the type read (mujoco: the MJCF / URDF file)
+  const model::ModelEntry* type = nullptr;
 };
 
-BuiltModel buildRobot(MapReader& in, const std::string& type, int expected_dof) {
-  if (type == "mujoco") {
-    // An MJCF or URDF file, relative to the scenario file (issue 6).
-    std::filesystem::path file(in.text("file"));
-    in.finish();
-    if (file.is_relative()) file = std::filesystem::path(in.context().directory) / file;
-    // A FIFO or a device would block or never end in the model parser: refuse it unopened.
-    if (pathKind(file.string()) == PathKind::kOther) {
-      in.context().fail(in.node()["file"], in.key("file"),
-                        file.string() + " is " + describeNonRegular(file.string()) +
-                            ", expected a regular file (MJCF or URDF)");
-    }
-    in.context().files_read->push_back(file.string());
-    auto model = std::make_unique<mujoco::MujocoModel>(file.string());
-    if (expected_dof > 0 && model->dof() != expected_dof) {
-      in.context().fail(in.node()["file"], in.key("file"),
-                        file.string() + " has " + std::to_string(model->dof()) +
-                            " joints, the robot has " + std::to_string(expected_dof));
-    }
-    return {std::move(model), "mujoco " + file.filename().string(), file.string()};
-  }
-  if (type == "planar3r_lumped") {
-    if (expected_dof > 0 && expected_dof != 3) {
-      in.context().fail(in.node(), in.key("type"),
-                        "planar3r_lumped has 3 joints, the robot has " + std::to_string(expected_dof));
-    }
-    const Vector theta = in.vector("theta", 6, false, "th1..th6 of the lumped inertia");
-    const Vector friction = in.vector("viscous_friction", 3, true, "one per joint", Vector::Zero(3));
-    std::array<double, 6> th{};
-    for (int i = 0; i < 6; ++i) th[static_cast<std::size_t>(i)] = theta[i];
-    in.finish();
-    return {std::make_unique<model::Planar3rLumped>(th, Eigen::Vector3d(friction)),
-            "planar3r_lumped"};
-  }
-  // planar_arm: the number of links is the length of `masses`.
-  const Vector masses = in.anyVector("masses", kMaxJoints);
-  const int n = static_cast<int>(masses.size());
-  if (expected_dof > 0 && n != expected_dof) {
-    in.context().fail(in.node()["masses"], in.key("masses"),
-                      "expected " + std::to_string(expected_dof) + " values (one per joint of the robot), got " +
-                          std::to_string(n));
-  }
-  model::PlanarArmParameters p;
-  p.masses = masses;
-  p.lengths = in.vector("lengths", n, false, "one per link");
-  p.com_distances = in.vector("com_distances", n, false, "one per link");
-  p.inertias = in.vector("inertias", n, false, "one per link, about the centre of mass");
-  p.gravity = in.vector("gravity", 2, false, "x and y in the arm's plane", Vector::Zero(2));
-  p.viscous_friction = in.vector("viscous_friction", n, true, "one per joint", Vector::Zero(n));
-  p.coulomb_friction = in.vector("coulomb_friction", n, true, "one per joint", Vector::Zero(n));
-  in.finish();
-  return {std::make_unique<model::PlanarArm>(p), "planar_arm"};
+/// Reports a ParameterError of an entry's factory, whose key is the entry's own (without the
+/// section), at that key inside `in` (failAtParameter).
+[[noreturn]] void failAtEntryParameter(const MapReader& in, const ParameterError& e) {
+  const std::string section = in.key("");  // "robot." or "" at the top level
+  if (section.empty() || e.key().rfind(section, 0) == 0) detail::failAtParameter(in, e);
+  detail::failAtParameter(in, ParameterError(section + e.key(), e.index(), e.message(), e.hint()));
 }
 
-const std::vector<std::string> kRobotTypes = {"planar3r_lumped", "planar_arm", "mujoco"};
+/// The keys of a registered robot type (registry/builtin.hpp) read from `in`, after its
+/// `type`: n found as the entry says (fixed, the length of a list key, or the file's), then
+/// the schema's keys for n joints, then the entry's factory. expected_dof > 0: the model
+/// must have that many joints (a controller model: the robot's).
+BuiltModel buildRobot(MapReader& in, const model::ModelEntry& entry, int expected_dof) {
+  const Context& ctx = in.context();
+  int n = expected_dof;
+  switch (entry.dof_source) {
+    case model::DofSource::kFixed:
+      if (expected_dof > 0 && expected_dof != entry.fixed_dof) {
+        ctx.fail(in.node()["type"], in.key("type"),
+                 entry.name + " has " + std::to_string(entry.fixed_dof) +
+                     " joints, the robot has " + std::to_string(expected_dof));
+      }
+      n = entry.fixed_dof;
+      break;
+    case model::DofSource::kListLength: {
+      // The list's length is n: checked (at most the spec's size) before anything is built.
+      const ParameterSpec* spec = entry.schema.find(entry.dof_key);
+      if (!spec || spec->shape != ParameterShape::kList) {
+        throw ConfigError(entry.name + ": dof_key '" + entry.dof_key + "' is not a list key");
+      }
+      n = static_cast<int>(
+          in.anyVector(entry.dof_key, static_cast<std::size_t>(spec->size)).size());
+      if (expected_dof > 0 && n != expected_dof) {
+        ctx.fail(in.node()[entry.dof_key], in.key(entry.dof_key),
+                 "expected " + std::to_string(expected_dof) +
+                     " values (one per joint of the robot), got " + std::to_string(n));
+      }
+      break;
+    }
+    case model::DofSource::kFile: break;  // the factory checks expected_dof
+  }
+  const ParameterValues values = detail::readParameters(in, entry.schema, n);
+  in.finish();
+  const model::ModelContext context{ctx.directory, ctx.files_read.get(), expected_dof};
+  try {
+    model::BuiltModel built = entry.make(values, context);
+    return {std::move(built.model), std::move(built.description), std::move(built.file), &entry};
+  } catch (const ParameterError& e) {
+    failAtEntryParameter(in, e);
+  }
+}
 
 BuiltModel buildRobotSection(const Context& ctx, const YAML::Node& node, const std::string& path,
                              int expected_dof) {
   MapReader in(ctx, node, path);
-  const std::string type = in.choice("type", kRobotTypes);
+  const Registry<model::ModelEntry>& models = registry::models();
+  const model::ModelEntry& entry = models.at(in.choice("type", models.names()));
   try {
-    return buildRobot(in, type, expected_dof);
+    return buildRobot(in, entry, expected_dof);
   } catch (const ScenarioError&) {
     throw;
-  } catch (const ConfigError& e) {
+  } catch (const ConfigError& e) {  // a model the type's constructor or engine rejects
     ctx.fail(node, path, e.what());
   }
 }
@@ -162,9 +156,11 @@ BuiltModel buildControllerModel(const Context& ctx, const YAML::Node& node,
   if (!node.IsDefined() || node.IsNull()) return {robot.clone(), "same as robot"};
   MapReader in(ctx, node, "controller_model");
   static const std::string kDefault = "robot";
-  const std::string type =
-      in.choice("type", {"robot", "constant_inertia", "planar3r_lumped", "planar_arm", "mujoco"},
-                &kDefault);
+  // robot and constant_inertia transform the robot; every registered robot type is a model
+  // of its own.
+  std::vector<std::string> types = {"robot", "constant_inertia"};
+  for (const std::string& name : registry::models().names()) types.push_back(name);
+  const std::string type = in.choice("type", types, &kDefault);
   try {
     if (type == "robot") {
       const double k = in.number("inertia_scale", 1.0);
@@ -203,7 +199,7 @@ BuiltModel buildControllerModel(const Context& ctx, const YAML::Node& node,
       return {std::make_unique<model::ConstantInertiaModel>(m, std::move(bias.model)),
               "constant inertia M^ with the bias (C v + G + F) of " + bias.description};
     }
-    BuiltModel built = buildRobot(in, type, n);
+    BuiltModel built = buildRobot(in, registry::models().at(type), n);
     built.description = "own " + built.description + " parameters";
     return built;
   } catch (const ScenarioError&) {
@@ -213,41 +209,21 @@ BuiltModel buildControllerModel(const Context& ctx, const YAML::Node& node,
   }
 }
 
-struct BuiltTrajectory {
-  std::unique_ptr<trajectory::Trajectory> trajectory;
-  std::string description;
-};
-
-BuiltTrajectory buildTrajectory(const Context& ctx, const YAML::Node& node, int n) {
+/// Reads `trajectory`: the registered type of `type` (registry/builtin.hpp), its schema's keys
+/// for n joints, then the entry's factory.
+trajectory::BuiltTrajectory buildTrajectory(const Context& ctx, const YAML::Node& node, int n) {
   MapReader in(ctx, node, "trajectory");
-  const std::string type = in.choice("type", {"paper", "csv"});
+  const Registry<trajectory::TrajectoryEntry>& types = registry::trajectories();
+  const trajectory::TrajectoryEntry& entry = types.at(in.choice("type", types.names()));
+  const ParameterValues values = detail::readParameters(in, entry.schema, n);
+  in.finish();
   try {
-    if (type == "paper") {
-      const Vector amplitude = in.vector("amplitude", n, false, "q0, one per joint");
-      const double start = in.number("start", 3.0);
-      const double omega = in.number("omega", M_PI / 8.0);
-      if (!(omega > 0.0)) ctx.fail(node["omega"], "trajectory.omega", "expected a number > 0");
-      const long half_cycles = in.integer("half_cycles", 6);
-      if (half_cycles < 0 || half_cycles > 1000000) {
-        ctx.fail(node["half_cycles"], "trajectory.half_cycles",
-                 "expected a whole number in [0, 1000000], got " + std::to_string(half_cycles));
-      }
-      in.finish();
-      return {std::make_unique<trajectory::PaperTrajectory>(amplitude, start, omega,
-                                                            static_cast<int>(half_cycles)),
-              "paper"};
-    }
-    std::string file = in.text("file");
-    in.finish();
-    std::filesystem::path path(file);
-    if (path.is_relative()) path = std::filesystem::path(ctx.directory) / path;
-    ctx.files_read->push_back(path.string());
-    return {std::make_unique<trajectory::TabulatedTrajectory>(
-                trajectory::loadCsvTrajectory(path.string(), n)),
-            "csv " + file};
+    return entry.make(values, {n, ctx.directory, ctx.files_read.get()});
+  } catch (const ParameterError& e) {
+    failAtEntryParameter(in, e);
   } catch (const ScenarioError&) {
     throw;
-  } catch (const ConfigError& e) {
+  } catch (const ConfigError& e) {  // a table that cannot be read: names its file and line
     ctx.fail(node, "trajectory", e.what());
   }
 }
@@ -583,6 +559,7 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   const int n = robot.model->dof();
   s.robot_description = robot.description;
   s.robot_file = robot.file;
+  s.robot_type = robot.type;
   BuiltModel controller_model = buildControllerModel(ctx, top.optional("controller_model"), *robot.model);
   s.controller_model_description = controller_model.description;
   s.robot = std::move(robot.model);
@@ -611,13 +588,24 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   if (top.has("integrator")) {
     MapReader integrator(ctx, top.optional("integrator"), "integrator");
     static const std::string kRk4 = "rk4";
-    const std::string method = integrator.choice("method", {"rk4", "euler", "mujoco"}, &kRk4);
+    // rk4 and euler integrate any model; a robot type with a plant stepper of its own
+    // (mujoco: MuJoCo's mj_step) is a method too, for a robot of that type.
+    std::vector<std::string> methods = {"rk4", "euler"};
+    for (const model::ModelEntry& m : registry::models().entries()) {
+      if (m.plant_stepper) methods.push_back(m.name);
+    }
+    const std::string method = integrator.choice("method", methods, &kRk4);
     s.settings.integrator = method == "euler" ? sim::Integrator::kEuler : sim::Integrator::kRk4;
-    if (method == "mujoco") {
-      if (s.robot_file.empty()) {
+    if (method != "rk4" && method != "euler") {
+      if (!s.robot_type || s.robot_type->name != method) {
+        std::string keys;  // the stepping type's required keys, for the hint
+        for (const ParameterSpec& spec : registry::models().at(method).schema.specs()) {
+          if (spec.presence == ParameterPresence::kRequired) keys += ", " + spec.key + ": ...";
+        }
         ctx.fail(integrator.node()["method"], "integrator.method",
-                 "mujoco steps a robot of type mujoco, the robot is " + s.robot_description,
-                 "use robot: {type: mujoco, file: ...}, or method rk4");
+                 method + " steps a robot of type " + method + ", the robot is " +
+                     s.robot_description,
+                 "use robot: {type: " + method + keys + "}, or method rk4");
       }
       s.mujoco_plant = true;
     }
@@ -641,7 +629,7 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
     initial.finish();
   }
 
-  BuiltTrajectory trajectory = buildTrajectory(ctx, top.required("trajectory"), n);
+  trajectory::BuiltTrajectory trajectory = buildTrajectory(ctx, top.required("trajectory"), n);
   s.trajectory = std::move(trajectory.trajectory);
   s.trajectory_description = trajectory.description;
 

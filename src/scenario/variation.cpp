@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <random>
 
-#include "safetwist/mujoco/mujoco_plant.hpp"
 #include "safetwist/safety/reference_clamp.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
 #include "safetwist/scenario/scenario.hpp"
@@ -176,7 +175,7 @@ std::unique_ptr<sim::Simulator> Scenario::makeSimulator(const RunVariation& vari
       disturbance_spec.build(n, variation.disturbance_scale,
                              subSeed(variation.seed, SeedStream::kDisturbance)),
       run_settings);
-  if (mujoco_plant) simulator->setPlantStepper(std::make_unique<mujoco::MujocoPlant>(robot_file));
+  if (mujoco_plant) simulator->setPlantStepper(robot_type->plant_stepper(*robot, robot_file));
   return simulator;
 }
 

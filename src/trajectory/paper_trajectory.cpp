@@ -71,4 +71,42 @@ std::unique_ptr<Trajectory> PaperTrajectory::clone() const {
   return std::make_unique<PaperTrajectory>(*this);
 }
 
+TrajectoryEntry paperTrajectoryEntry() {
+  TrajectoryEntry e;
+  e.name = "paper";
+  e.summary = "the paper's trajectory (Sec. 5), generalised: rest, ramp, oscillation, ramp, rest";
+  e.documentation =
+      "The trajectory is q_d = 0 up to t0. It ramps up as (1 - cos(omega (t - t0))) q0 for one "
+      "half period, then oscillates as -2 cos(omega (t - t0)) q0 for `half_cycles` half "
+      "periods. It ramps down the same way and then stays at 0. With the defaults the pieces "
+      "run 3-11 s, 11-59 s, 59-67 s. q_d and q_d' are continuous. q_d'' jumps by omega^2 q0 at "
+      "t = 3, 11, 59 and 67 s.";
+  e.schema = ParameterSchema({
+      {.key = "amplitude", .shape = ParameterShape::kJointList, .unit = "rad",
+       .text = "q0, one per joint"},
+      {.key = "start", .presence = ParameterPresence::kDefault, .default_number = 3.0,
+       .unit = "s", .text = "t0"},
+      {.key = "omega", .presence = ParameterPresence::kDefault,
+       .default_number = std::numbers::pi / 8.0, .range = ParameterRange::positive(),
+       .unit = "rad/s", .text = "the angular frequency; the default is pi/8"},
+      {.key = "half_cycles", .shape = ParameterShape::kWholeNumber,
+       .presence = ParameterPresence::kDefault, .default_number = 6.0,
+       .range = ParameterRange::closed(0.0, 1000000.0),
+       .text = "H, even: the ramp-down must start where the oscillation ends"},
+  });
+  e.make = [](const ParameterValues& v, const TrajectoryContext&) -> BuiltTrajectory {
+    const int half_cycles = static_cast<int>(v.number("half_cycles"));
+    if (half_cycles % 2 != 0) {
+      throw ParameterError("half_cycles", 0,
+                           "expected an even number (so that the ramp-down starts where the "
+                           "oscillation ends, at 2 q0 with zero velocity), got " +
+                               std::to_string(half_cycles));
+    }
+    return {std::make_unique<PaperTrajectory>(v.vector("amplitude"), v.number("start"),
+                                              v.number("omega"), half_cycles),
+            "paper"};
+  };
+  return e;
+}
+
 }  // namespace safetwist::trajectory

@@ -9,7 +9,7 @@
 /// so inverseDynamics(q, v, a) = M0 a + inner.bias(q, v). n = inner.dof().
 ///
 /// Physical parameters (parameterNames()): the entries of M0, then the bias model's
-/// parameters, each prefixed "bias." ("bias.theta1", "bias.mass_2", ...). M0 contributes
+/// parameters, each prefixed "bias." ("bias.theta_1", "bias.mass_2", ...). M0 contributes
 ///   - "inertia_1".."inertia_n" (its diagonal) when M0 was diagonal at construction (every
 ///     off-diagonal entry exactly 0); withParameters() keeps the off-diagonal zeros;
 ///   - otherwise "inertia_i_j" for 1 <= i <= j <= n, row by row ("inertia_1_1",

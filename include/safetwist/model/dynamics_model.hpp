@@ -62,7 +62,7 @@ class DynamicsModel {
 
   /// Names of the model's physical parameters, P of them, in the order of parameters().
   /// Unique, made of lowercase letters, digits, '_' and '.' only, with 1-based indices
-  /// ("theta4", "mass_2", "bias.theta1"), so that they serve as CSV column names and
+  /// ("theta_4", "mass_2", "bias.theta_1"), so that they serve as CSV column names and
   /// scenario keys. Default: none (P = 0).
   virtual std::vector<std::string> parameterNames() const;
 

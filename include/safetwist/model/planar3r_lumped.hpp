@@ -34,8 +34,9 @@
 ///   th3 > 0,  th3 (th2 - th3) - th5^2 > 0,  det K > 0
 /// (which imply th1 > th2 > th3 > 0). The constructor checks exactly this.
 ///
-/// Physical parameters (parameterNames()): theta1..theta6 (= th1..th6) then
-/// viscous_friction1..viscous_friction3.
+/// Physical parameters (parameterNames()): theta_1..theta_6 (= th1..th6) then
+/// viscous_friction_1..viscous_friction_3 (spelt theta1, viscous_friction1 before; a
+/// scenario's uncertainty.controller_model.parameters still accepts those spellings).
 ///
 /// Real-time status: every method except the constructor, withScaledInertia(), clone() and
 /// the parameter interface is allocation-free and noexcept. One instance per thread.
@@ -48,9 +49,13 @@
 #include <Eigen/Core>
 
 #include "safetwist/model/dynamics_model.hpp"
+#include "safetwist/model/model_entry.hpp"
 #include "safetwist/model/planar_arm.hpp"
 
 namespace safetwist::model {
+
+/// The registry entry of `robot.type: planar3r_lumped` (keys theta, viscous_friction).
+ModelEntry planar3rLumpedEntry();
 
 class Planar3rLumped final : public DynamicsModel {
  public:
@@ -91,12 +96,12 @@ class Planar3rLumped final : public DynamicsModel {
 
   std::unique_ptr<DynamicsModel> clone() const override;
 
-  /// "theta1".."theta6", "viscous_friction1".."viscous_friction3" (9). Not real-time.
+  /// "theta_1".."theta_6", "viscous_friction_1".."viscous_friction_3" (9). Not real-time.
   std::vector<std::string> parameterNames() const override;
   /// (th1..th6, f_v1..f_v3), 9 values. Not real-time.
   Vector parameters() const override;
   /// A Planar3rLumped with th = p(0..5) and f_v = p(6..8). Throws ConfigError on a size
-  /// other than 9, a non-finite value, theta1..theta3 <= 0, a viscous friction < 0, or theta
+  /// other than 9, a non-finite value, theta_1..theta_3 <= 0, a viscous friction < 0, or theta
   /// for which M(q) is not positive definite at some q (K not positive definite, file
   /// comment). Not real-time.
   std::unique_ptr<DynamicsModel> withParameters(ConstVectorRef p) const override;

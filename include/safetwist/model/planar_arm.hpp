@@ -31,6 +31,7 @@
 #include <Eigen/Core>
 
 #include "safetwist/model/dynamics_model.hpp"
+#include "safetwist/model/model_entry.hpp"
 
 namespace safetwist::model {
 
@@ -48,6 +49,9 @@ struct PlanarArmParameters {
   Vector viscous_friction;  ///< f_v,i >= 0 [N m s/rad], n values or empty (= zero).
   Vector coulomb_friction;  ///< f_c,i >= 0 [N m], n values or empty (= zero).
 };
+
+/// The registry entry of `robot.type: planar_arm` (n = the length of `masses`, at most 64).
+ModelEntry planarArmEntry();
 
 class PlanarArm final : public DynamicsModel {
  public:

@@ -58,6 +58,7 @@
 #include <string>
 
 #include "safetwist/model/dynamics_model.hpp"
+#include "safetwist/model/model_entry.hpp"
 
 namespace safetwist::mujoco {
 
@@ -70,6 +71,10 @@ struct MjDataDeleter {
 };
 using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+
+/// The registry entry of `robot.type: mujoco` (key file; n = the file's joints), with the
+/// plant stepper MujocoPlant for `integrator: {method: mujoco}` (src/mujoco/mujoco_entry.cpp).
+model::ModelEntry mujocoEntry();
 
 class MujocoModel final : public model::DynamicsModel {
  public:

@@ -8,6 +8,8 @@
 
 #include "safetwist/common/registry.hpp"
 #include "safetwist/control/law_entry.hpp"
+#include "safetwist/model/model_entry.hpp"
+#include "safetwist/trajectory/trajectory_entry.hpp"
 
 namespace safetwist::registry {
 
@@ -17,5 +19,12 @@ const Registry<control::TrackingLawEntry>& trackingLaws();
 
 /// Every comparison preset of every law, in registration order (compare's default order).
 std::vector<const control::LawPreset*> lawPresets();
+
+/// `robot.type` (also `controller_model.type` and `controller_model.bias_model.type` of a
+/// robot type): planar3r_lumped, planar_arm, mujoco.
+const Registry<model::ModelEntry>& models();
+
+/// `trajectory.type`: paper, csv.
+const Registry<trajectory::TrajectoryEntry>& trajectories();
 
 }  // namespace safetwist::registry

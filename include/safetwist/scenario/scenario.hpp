@@ -21,6 +21,7 @@
 #include "safetwist/control/law_entry.hpp"
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/model/dynamics_model.hpp"
+#include "safetwist/model/model_entry.hpp"
 #include "safetwist/safety/cbf_qp_filter.hpp"
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/reference_governor.hpp"
@@ -139,8 +140,11 @@ struct Scenario {
   std::unique_ptr<model::DynamicsModel> robot;             ///< the plant
   std::unique_ptr<model::DynamicsModel> controller_model;  ///< (M^, C^, G^, F^)
   std::string robot_description;             ///< e.g. "planar3r_lumped"
-  std::string robot_file;  ///< the robot's MJCF / URDF file when its type is mujoco
-  /// `integrator.method: mujoco`: the plant is stepped by MuJoCo (mj_step) from robot_file.
+  std::string robot_file;  ///< the robot's model file when its type reads one (mujoco)
+  /// The robot's registered type (registry::models(): `robot.type`).
+  const model::ModelEntry* robot_type = nullptr;
+  /// `integrator.method` names the robot's type (`mujoco`): the plant steps itself, by
+  /// robot_type->plant_stepper (MuJoCo's mj_step from robot_file).
   bool mujoco_plant = false;
   std::string controller_model_description;  ///< e.g. "constant_inertia(diag) + robot bias"
   std::unique_ptr<trajectory::Trajectory> trajectory;

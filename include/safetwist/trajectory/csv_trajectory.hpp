@@ -40,8 +40,12 @@
 #include <string>
 
 #include "safetwist/trajectory/tabulated_trajectory.hpp"
+#include "safetwist/trajectory/trajectory_entry.hpp"
 
 namespace safetwist::trajectory {
+
+/// The registry entry of `trajectory.type: csv` (key file, relative to the scenario).
+TrajectoryEntry csvTrajectoryEntry();
 
 /// The largest CSV trajectory file loadCsvTrajectory reads.
 constexpr std::uintmax_t kMaxCsvTrajectoryBytes = std::uintmax_t{256} << 20;

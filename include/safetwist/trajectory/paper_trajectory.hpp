@@ -44,8 +44,12 @@
 #include <numbers>
 
 #include "safetwist/trajectory/trajectory.hpp"
+#include "safetwist/trajectory/trajectory_entry.hpp"
 
 namespace safetwist::trajectory {
+
+/// The registry entry of `trajectory.type: paper` (keys amplitude, start, omega, half_cycles).
+TrajectoryEntry paperTrajectoryEntry();
 
 class PaperTrajectory final : public Trajectory {
  public:

@@ -1,0 +1,54 @@
+// The registry entry of `robot.type: mujoco` (registry/builtin.hpp): an MJCF or URDF file
+// read by MuJoCo, and the plant MuJoCo steps itself for `integrator: {method: mujoco}`.
+
+#include <filesystem>
+
+#include "safetwist/common/input_file.hpp"
+#include "safetwist/mujoco/mujoco_model.hpp"
+#include "safetwist/mujoco/mujoco_plant.hpp"
+
+namespace safetwist::mujoco {
+
+model::ModelEntry mujocoEntry() {
+  model::ModelEntry e;
+  e.name = "mujoco";
+  e.summary = "any chain of hinge and slide joints from an MJCF or URDF file, computed by MuJoCo";
+  e.documentation =
+      "Any chain of hinge and slide joints described by an MJCF or URDF file, with its "
+      "dynamics computed by MuJoCo 2.2.2 (include/safetwist/mujoco/mujoco_model.hpp): M = "
+      "MuJoCo's mass matrix (with armature), bias = qfrc_bias - qfrc_passive (joint damping is "
+      "the viscous friction), inverse dynamics M a + bias. Contacts, joint limits and friction "
+      "loss are not part of the model. As the robot, it is integrated by the simulator's "
+      "integrator, or stepped by MuJoCo itself with `integrator: {method: mujoco}`. n is the "
+      "file's number of joints.";
+  e.schema = ParameterSchema({
+      {.key = "file", .shape = ParameterShape::kText,
+       .text = "the model file (MJCF or URDF), relative to the scenario file; "
+               "`models/planar3r_paper.xml` is the paper's arm, `models/panda.xml` and "
+               "`models/panda.urdf` a 7-DoF Franka Panda (models/README.md)"},
+  });
+  e.dof_source = model::DofSource::kFile;
+  e.make = [](const ParameterValues& v, const model::ModelContext& context) -> model::BuiltModel {
+    std::filesystem::path file(v.word("file"));
+    if (file.is_relative()) file = std::filesystem::path(context.directory) / file;
+    // A FIFO or a device would block or never end in the model parser: refuse it unopened.
+    if (pathKind(file.string()) == PathKind::kOther) {
+      throw ParameterError("file", 0,
+                           file.string() + " is " + describeNonRegular(file.string()) +
+                               ", expected a regular file (MJCF or URDF)");
+    }
+    if (context.files_read) context.files_read->push_back(file.string());
+    auto model = std::make_unique<MujocoModel>(file.string());
+    if (context.expected_dof > 0 && model->dof() != context.expected_dof) {
+      throw ParameterError("file", 0,
+                           file.string() + " has " + std::to_string(model->dof()) +
+                               " joints, the robot has " + std::to_string(context.expected_dof));
+    }
+    return {std::move(model), "mujoco " + file.filename().string(), file.string()};
+  };
+  e.plant_stepper = [](const model::DynamicsModel&, const std::string& file)
+      -> std::unique_ptr<model::PlantStepper> { return std::make_unique<MujocoPlant>(file); };
+  return e;
+}
+
+}  // namespace safetwist::mujoco
