@@ -53,6 +53,12 @@ ParameterError::ParameterError(std::string key, int index, std::string message, 
       message_(std::move(message)),
       hint_(std::move(hint)) {}
 
+/// A bound as a message prints it: a whole number in full (1000000, not 1e+06).
+static std::string boundText(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+  return formatNumber(v);
+}
+
 bool ParameterRange::contains(double v) const noexcept {
   if (std::isnan(v)) return false;
   const bool above = min_open ? v > min : v >= min;
@@ -62,11 +68,11 @@ bool ParameterRange::contains(double v) const noexcept {
 
 std::string ParameterRange::describe() const {
   const bool low = std::isfinite(min), high = std::isfinite(max);
-  if (low && !high) return (min_open ? "> " : ">= ") + formatNumber(min);
-  if (!low && high) return (max_open ? "< " : "<= ") + formatNumber(max);
+  if (low && !high) return (min_open ? "> " : ">= ") + boundText(min);
+  if (!low && high) return (max_open ? "< " : "<= ") + boundText(max);
   if (low && high) {
-    return std::string("in ") + (min_open ? "(" : "[") + formatNumber(min) + ", " +
-           formatNumber(max) + (max_open ? ")" : "]");
+    return std::string("in ") + (min_open ? "(" : "[") + boundText(min) + ", " +
+           boundText(max) + (max_open ? ")" : "]");
   }
   return "";
 }

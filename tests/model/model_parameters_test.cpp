@@ -119,15 +119,15 @@ TEST(ModelParameters, NamesAreUniqueSimpleAndMatchTheValues) {
 
 TEST(ModelParameters, NamesAndValuesPerModel) {
   const Planar3rLumped lumped = Planar3rLumped::paper();
-  const std::vector<std::string> lumped_names = {"theta1",
-                                                 "theta2",
-                                                 "theta3",
-                                                 "theta4",
-                                                 "theta5",
-                                                 "theta6",
-                                                 "viscous_friction1",
-                                                 "viscous_friction2",
-                                                 "viscous_friction3"};
+  const std::vector<std::string> lumped_names = {"theta_1",
+                                                 "theta_2",
+                                                 "theta_3",
+                                                 "theta_4",
+                                                 "theta_5",
+                                                 "theta_6",
+                                                 "viscous_friction_1",
+                                                 "viscous_friction_2",
+                                                 "viscous_friction_3"};
   EXPECT_EQ(lumped.parameterNames(), lumped_names);
   Vector lumped_values(9);
   lumped_values << 1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047, 2.6e-4, 2.6e-4, 2.6e-4;
@@ -242,7 +242,7 @@ TEST(ModelParameters, ScaledLumpedThetaScalesMassAndCoriolis) {
 TEST(ModelParameters, LumpedFrictionParametersChangeOnlyTheFriction) {
   const Planar3rLumped model = Planar3rLumped::paper();
   Vector p = model.parameters();
-  p[7] = 0.5;  // viscous_friction2
+  p[7] = 0.5;  // viscous_friction_2
   std::unique_ptr<DynamicsModel> changed = model.withParameters(p);
   Planar3rLumped reference = model;
   const Vector q = Eigen::Vector3d(0.1, 0.7, -0.4), v = Eigen::Vector3d(0.3, -1.2, 0.8);
@@ -372,12 +372,12 @@ struct BadValue {
 
 TEST(ModelParameters, InvalidValuesAreRejectedWithTheParameterNamed) {
   const std::vector<BadValue> cases = {
-      {"lumped", "theta1", 0.0, "planar3r_lumped.theta1: expected a finite value > 0, got 0"},
-      {"lumped", "theta3", -0.1, "planar3r_lumped.theta3: expected a finite value > 0, got -0.1"},
-      {"lumped", "theta5", NAN, "planar3r_lumped.theta5: expected a finite value, got nan"},
-      {"lumped", "viscous_friction2", -1e-3,
-       "planar3r_lumped.viscous_friction2: expected a finite value >= 0, got -0.001"},
-      {"lumped", "theta4", 10.0, "det K > 0"},
+      {"lumped", "theta_1", 0.0, "planar3r_lumped.theta_1: expected a finite value > 0, got 0"},
+      {"lumped", "theta_3", -0.1, "planar3r_lumped.theta_3: expected a finite value > 0, got -0.1"},
+      {"lumped", "theta_5", NAN, "planar3r_lumped.theta_5: expected a finite value, got nan"},
+      {"lumped", "viscous_friction_2", -1e-3,
+       "planar3r_lumped.viscous_friction_2: expected a finite value >= 0, got -0.001"},
+      {"lumped", "theta_4", 10.0, "det K > 0"},
       {"arm", "mass_2", -0.1, "planar_arm.mass_2: expected a finite value > 0, got -0.1"},
       {"arm", "inertia_3", 0.0, "planar_arm.inertia_3: expected a finite value > 0, got 0"},
       {"arm", "com_distance_1", INFINITY,
@@ -388,8 +388,8 @@ TEST(ModelParameters, InvalidValuesAreRejectedWithTheParameterNamed) {
        "planar_arm.viscous_friction_3: expected a finite value >= 0, got nan"},
       {"constant_diagonal_lumped", "inertia_2", -1.0,
        "constant_inertia.inertia_2: expected a finite value > 0, got -1"},
-      {"constant_diagonal_lumped", "bias.theta3", 0.0,
-       "constant_inertia.bias: planar3r_lumped.theta3: expected a finite value > 0, got 0"},
+      {"constant_diagonal_lumped", "bias.theta_3", 0.0,
+       "constant_inertia.bias: planar3r_lumped.theta_3: expected a finite value > 0, got 0"},
       {"constant_full_arm", "inertia_1_2", 5.0,
        "constant_inertia.inertia_1_1..inertia_3_3: expected a positive definite matrix"},
       {"constant_full_arm", "inertia_2_3", NAN,
