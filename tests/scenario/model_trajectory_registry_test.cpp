@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -129,6 +130,40 @@ TEST(ModelRegistry, EveryEntryIsDocumentedAndHasAMinimalBlock) {
     EXPECT_FALSE(entry.documentation.empty());
     for (const ParameterSpec& spec : entry.schema.specs()) {
       EXPECT_FALSE(spec.text.empty()) << spec.key;
+    }
+  }
+}
+
+/// The quoted entries of a libFuzzer dictionary ("WORD" per line; # comments).
+std::set<std::string> dictionaryWords(const std::string& name) {
+  std::ifstream in(std::string(SAFETWIST_SOURCE_DIR) + "/fuzz/" + name);
+  EXPECT_TRUE(in) << name;
+  std::set<std::string> words;
+  for (std::string line; std::getline(in, line);) {
+    if (line.size() >= 2 && line.front() == '"' && line.back() == '"') {
+      words.insert(line.substr(1, line.size() - 2));
+    }
+  }
+  return words;
+}
+
+/// Every type name and key of every model and trajectory type is a word of the fuzz
+/// dictionaries, so that a new type cannot be left out of the fuzzing unnoticed.
+TEST(ModelRegistry, EveryWordOfEveryModelAndTrajectoryIsInTheFuzzDictionaries) {
+  const std::set<std::string> loader = dictionaryWords("scenario_loader.dict");
+  const std::set<std::string> set_override = dictionaryWords("set_override.dict");
+  std::vector<std::pair<std::string, const ParameterSchema*>> types;
+  for (const model::ModelEntry& e : registry::models().entries()) types.emplace_back(e.name, &e.schema);
+  for (const trajectory::TrajectoryEntry& e : registry::trajectories().entries()) {
+    types.emplace_back(e.name, &e.schema);
+  }
+  for (const auto& [name, schema] : types) {
+    std::vector<std::string> words = {name};
+    for (const ParameterSpec& spec : schema->specs()) words.push_back(spec.key);
+    for (const std::string& word : words) {
+      EXPECT_TRUE(loader.contains(word + ": ")) << name << ": '" << word << ": '";
+      EXPECT_TRUE(set_override.contains(word + "=")) << name << ": '" << word << "='";
+      EXPECT_TRUE(set_override.contains(word + ".")) << name << ": '" << word << ".'";
     }
   }
 }
