@@ -342,6 +342,7 @@ ModelEntry planar3rLumpedEntry() {
   });
   e.dof_source = DofSource::kFixed;
   e.fixed_dof = 3;
+  e.example.setVector("theta", Eigen::Map<const Vector>(Planar3rLumped::kPaperTheta.data(), 6));
   e.make = [](const ParameterValues& v, const ModelContext&) -> BuiltModel {
     const Vector& theta = v.vector("theta");
     std::array<double, 6> th{};

@@ -321,6 +321,10 @@ ModelEntry planarArmEntry() {
   });
   e.dof_source = DofSource::kListLength;
   e.dof_key = "masses";
+  e.example.setVector("masses", Vector::Constant(3, 1.0));
+  e.example.setVector("lengths", Vector::Constant(3, 0.5));
+  e.example.setVector("com_distances", Vector::Constant(3, 0.25));
+  e.example.setVector("inertias", Vector::Constant(3, 0.02));
   e.make = [](const ParameterValues& v, const ModelContext&) -> BuiltModel {
     PlanarArmParameters p;
     p.masses = v.vector("masses");

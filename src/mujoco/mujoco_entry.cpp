@@ -28,6 +28,7 @@ model::ModelEntry mujocoEntry() {
                "`models/panda.urdf` a 7-DoF Franka Panda (models/README.md)"},
   });
   e.dof_source = model::DofSource::kFile;
+  e.example.setWord("file", "models/planar3r_paper.xml");
   e.make = [](const ParameterValues& v, const model::ModelContext& context) -> model::BuiltModel {
     std::filesystem::path file(v.word("file"));
     if (file.is_relative()) file = std::filesystem::path(context.directory) / file;

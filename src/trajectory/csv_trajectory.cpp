@@ -246,6 +246,8 @@ TrajectoryEntry csvTrajectoryEntry() {
       {.key = "file", .shape = ParameterShape::kText,
        .text = "the CSV file, relative to the scenario file"},
   });
+  e.example.setWord("file", "scenarios/data/panda_trajectory.csv");
+  e.example_dof = 7;
   e.make = [](const ParameterValues& v, const TrajectoryContext& context) -> BuiltTrajectory {
     const std::string& file = v.word("file");
     std::filesystem::path path(file);

@@ -94,6 +94,7 @@ TrajectoryEntry paperTrajectoryEntry() {
        .range = ParameterRange::closed(0.0, 1000000.0),
        .text = "H, even: the ramp-down must start where the oscillation ends"},
   });
+  e.example.setVector("amplitude", (Vector(3) << 1.5, 0.6, 0.9).finished());
   e.make = [](const ParameterValues& v, const TrajectoryContext&) -> BuiltTrajectory {
     const int half_cycles = static_cast<int>(v.number("half_cycles"));
     if (half_cycles % 2 != 0) {

@@ -1,5 +1,5 @@
 // The registries of robot model types and trajectory types (registry/builtin.hpp) as the
-// scenario loader uses them: every registered entry builds from a minimal valid block, its
+// scenario loader uses them: every registered entry builds from its example, its
 // schema's errors land at the key's file:line:column, a fixed or file-given number of joints
 // is checked against the robot's, and the earlier spelling of planar3r_lumped's parameter
 // names still reads in uncertainty.controller_model.parameters.
@@ -34,27 +34,90 @@ std::string csvTable() {
   return path.string();
 }
 
-/// The smallest valid block of every registered model type with 3 joints (type excluded).
-/// A new model type must add its own here (ModelsHaveAMinimalBlock).
-std::map<std::string, Block> minimalModels() {
-  return {
-      {"planar3r_lumped", kLumped},
-      {"planar_arm",
-       {{"masses", "[1, 1, 1]"},
-        {"lengths", "[0.5, 0.5, 0.5]"},
-        {"com_distances", "[0.25, 0.25, 0.25]"},
-        {"inertias", "[0.02, 0.02, 0.02]"}}},
-      {"mujoco", {{"file", kModelFile}}},
-  };
+/// "[x, x, ...]" with n entries.
+std::string listOf(int n, const std::string& x) {
+  std::string out = "[";
+  for (int i = 0; i < n; ++i) out += (i ? ", " : "") + x;
+  return out + "]";
 }
 
-/// The same for the trajectory types (n = 3).
-std::map<std::string, Block> minimalTrajectories() {
-  return {
-      {"paper", {{"amplitude", "[1.5, 0.6, 0.9]"}}},
-      {"csv", {{"file", csvTable()}}},
-  };
+/// A planar_arm block with n links.
+Block armBlock(int n) {
+  return {{"masses", listOf(n, "1")},
+          {"lengths", listOf(n, "0.5")},
+          {"com_distances", listOf(n, "0.25")},
+          {"inertias", listOf(n, "0.02")}};
 }
+
+/// An entry's example as a scenario writes it: one number for a scalar, a list otherwise, a
+/// word (a file named relative to the repository's root) as an absolute path.
+Block exampleBlock(const ParameterSchema& schema, const ParameterValues& example) {
+  Block block;
+  for (const auto& [key, value] : example.entries()) {
+    const ParameterSpec* spec = schema.find(key);
+    EXPECT_NE(spec, nullptr) << key;
+    if (!spec) continue;
+    if (!spec->isNumeric()) {
+      const bool relative = std::filesystem::path(value.word).is_relative();
+      block.emplace_back(key, relative && spec->shape == ParameterShape::kText
+                                  ? std::string(SAFETWIST_SOURCE_DIR) + "/" + value.word
+                                  : value.word);
+    } else if (spec->shape == ParameterShape::kScalar ||
+               spec->shape == ParameterShape::kWholeNumber) {
+      block.emplace_back(key, formatNumber(value.numbers[0]));
+    } else {
+      std::string list = "[";
+      for (Eigen::Index i = 0; i < value.numbers.size(); ++i) {
+        list += (i ? ", " : "") + formatNumber(value.numbers[i]);
+      }
+      block.emplace_back(key, list + "]");
+    }
+  }
+  return block;
+}
+
+/// The number of joints of a model type's example: fixed, the length of its list key, or
+/// the file's (the model built through the entry).
+int exampleDof(const model::ModelEntry& entry) {
+  switch (entry.dof_source) {
+    case model::DofSource::kFixed: return entry.fixed_dof;
+    case model::DofSource::kListLength:
+      return static_cast<int>(entry.example.vector(entry.dof_key).size());
+    case model::DofSource::kFile: break;
+  }
+  ParameterValues v;
+  for (const auto& [key, value] : entry.example.entries()) {
+    const ParameterSpec* spec = entry.schema.find(key);
+    ParameterValue absolute = value;
+    if (spec && spec->shape == ParameterShape::kText &&
+        std::filesystem::path(value.word).is_relative()) {
+      absolute.word = std::string(SAFETWIST_SOURCE_DIR) + "/" + value.word;
+    }
+    v.set(key, absolute);
+  }
+  return entry.make(entry.schema.complete(v, 0, ""), {}).model->dof();
+}
+
+/// Every registered model type's example block (type excluded), with its n.
+std::map<std::string, std::pair<Block, int>> minimalModels() {
+  std::map<std::string, std::pair<Block, int>> out;
+  for (const model::ModelEntry& entry : registry::models().entries()) {
+    out[entry.name] = {exampleBlock(entry.schema, entry.example), exampleDof(entry)};
+  }
+  return out;
+}
+
+/// The same for the trajectory types.
+std::map<std::string, std::pair<Block, int>> minimalTrajectories() {
+  std::map<std::string, std::pair<Block, int>> out;
+  for (const trajectory::TrajectoryEntry& entry : registry::trajectories().entries()) {
+    out[entry.name] = {exampleBlock(entry.schema, entry.example), entry.example_dof};
+  }
+  return out;
+}
+
+/// A paper trajectory of n joints.
+Block paperBlock(int n) { return {{"amplitude", listOf(n, "0.1")}}; }
 
 /// A scenario text with `section` written in block style, one key a line, so that the line
 /// and column of each key are known: line of key k (0-based) = first_line + 1 + k.
@@ -102,11 +165,14 @@ std::string at(const Text& t, const std::string& dotted, int extra_column = 0) {
          std::to_string(2 + static_cast<int>(key.size()) + 2 + 1 + extra_column) + ": ";
 }
 
-TEST(ModelRegistry, EveryEntryIsDocumentedAndHasAMinimalBlock) {
-  const auto blocks = minimalModels();
+TEST(ModelRegistry, EveryEntryIsDocumentedAndHasAnExample) {
   for (const model::ModelEntry& entry : registry::models().entries()) {
     SCOPED_TRACE(entry.name);
-    EXPECT_EQ(blocks.count(entry.name), 1u) << "no minimal block for a registered model type";
+    for (const ParameterSpec& spec : entry.schema.specs()) {
+      if (spec.presence == ParameterPresence::kRequired) {
+        EXPECT_TRUE(entry.example.has(spec.key)) << spec.key;
+      }
+    }
     EXPECT_FALSE(entry.summary.empty());
     EXPECT_FALSE(entry.documentation.empty());
     EXPECT_TRUE(entry.make);
@@ -122,10 +188,14 @@ TEST(ModelRegistry, EveryEntryIsDocumentedAndHasAMinimalBlock) {
       EXPECT_EQ(spec->shape, ParameterShape::kList);
     }
   }
-  const auto trajectories = minimalTrajectories();
   for (const trajectory::TrajectoryEntry& entry : registry::trajectories().entries()) {
     SCOPED_TRACE(entry.name);
-    EXPECT_EQ(trajectories.count(entry.name), 1u) << "no minimal block for a registered type";
+    EXPECT_GT(entry.example_dof, 0);
+    for (const ParameterSpec& spec : entry.schema.specs()) {
+      if (spec.presence == ParameterPresence::kRequired) {
+        EXPECT_TRUE(entry.example.has(spec.key)) << spec.key;
+      }
+    }
     EXPECT_FALSE(entry.summary.empty());
     EXPECT_FALSE(entry.documentation.empty());
     for (const ParameterSpec& spec : entry.schema.specs()) {
@@ -169,33 +239,33 @@ TEST(ModelRegistry, EveryWordOfEveryModelAndTrajectoryIsInTheFuzzDictionaries) {
 }
 
 TEST(ModelRegistry, EveryModelBuildsFromAMinimalBlockAsRobotAndAsControllerModel) {
-  for (const auto& [type, block] : minimalModels()) {
+  for (const auto& [type, example] : minimalModels()) {
     SCOPED_TRACE(type);
-    const Text t = scenarioText(type, block, "paper", minimalTrajectories().at("paper"));
+    const auto& [block, n] = example;
+    const Text t = scenarioText(type, block, "paper", paperBlock(n));
     const Scenario s = loadScenarioFromString(t.yaml, "t.yaml");
     ASSERT_NE(s.robot_type, nullptr);
     EXPECT_EQ(s.robot_type->name, type);
-    EXPECT_EQ(s.robot->dof(), 3);
+    EXPECT_EQ(s.robot->dof(), n);
     EXPECT_EQ(s.robot_description.rfind(type, 0), 0u) << s.robot_description;
     // The same block as the controller's own model, on that robot.
     std::string flow = "{type: " + type;
     for (const auto& [key, value] : block) flow += ", " + key + ": " + value;
     const Scenario c = loadScenarioFromString(t.yaml, "t.yaml", {"controller_model=" + flow + "}"});
-    EXPECT_EQ(c.controller_model->dof(), 3);
+    EXPECT_EQ(c.controller_model->dof(), n);
     EXPECT_EQ(c.controller_model_description, "own " + s.robot_description + " parameters");
     // And the run starts: the simulator is made from the registered type.
     EXPECT_NE(s.makeSimulator(), nullptr);
   }
   // The model file is recorded as an input of the scenario.
-  const Text t = scenarioText("mujoco", minimalModels().at("mujoco"), "paper",
-                              minimalTrajectories().at("paper"));
+  const Text t = scenarioText("mujoco", {{"file", kModelFile}}, "paper", paperBlock(3));
   EXPECT_EQ(loadScenarioFromString(t.yaml, "t.yaml").input_files,
             std::vector<std::string>{kModelFile});
 }
 
 TEST(ModelRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
   for (const model::ModelEntry& entry : registry::models().entries()) {
-    const Block block = minimalModels().at(entry.name);
+    const auto [block, n] = minimalModels().at(entry.name);
     for (const ParameterSpec& spec : entry.schema.specs()) {
       if (!spec.isNumeric() || !std::isfinite(spec.range.min)) continue;
       SCOPED_TRACE(entry.name + "." + spec.key);
@@ -204,18 +274,21 @@ TEST(ModelRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
       const bool list = spec.shape != ParameterShape::kScalar &&
                         spec.shape != ParameterShape::kPerJoint &&
                         spec.shape != ParameterShape::kWholeNumber;
+      const int count = spec.shape == ParameterShape::kFixedList ? spec.size : n;
+      const std::string bad_list = "[" + bad + (count > 1 ? ", " : "") +
+                                   (count > 1 ? listOf(count - 1, "1").substr(1) : "]");
       Block changed;
       bool replaced = false;
       for (const auto& [key, value] : block) {
         if (key == spec.key) {
-          changed.emplace_back(key, list ? "[" + bad + ", 1, 1]" : bad);
+          changed.emplace_back(key, list ? bad_list : bad);
           replaced = true;
         } else {
           changed.emplace_back(key, value);
         }
       }
-      if (!replaced) changed.emplace_back(spec.key, list ? "[" + bad + ", 1, 1]" : bad);
-      const Text t = scenarioText(entry.name, changed, "paper", minimalTrajectories().at("paper"));
+      if (!replaced) changed.emplace_back(spec.key, list ? bad_list : bad);
+      const Text t = scenarioText(entry.name, changed, "paper", paperBlock(n));
       const std::string message = loadError(t.yaml);
       const std::string where = at(t, "robot." + spec.key, list ? 1 : 0) + "robot." + spec.key +
                                 (list ? "[1]" : "") + ": expected " + spec.range.describe();
@@ -225,7 +298,7 @@ TEST(ModelRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
     SCOPED_TRACE(entry.name);
     Block unknown = block;
     unknown.emplace_back("nope", "1");
-    const Text u = scenarioText(entry.name, unknown, "paper", minimalTrajectories().at("paper"));
+    const Text u = scenarioText(entry.name, unknown, "paper", paperBlock(n));
     EXPECT_NE(loadError(u.yaml).find("t.yaml:" + std::to_string(u.line.at("robot.nope")) +
                                      ":3: robot.nope: unknown key"),
               std::string::npos)
@@ -236,7 +309,7 @@ TEST(ModelRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
       for (const auto& kv : block) {
         if (kv.first != spec.key) without.push_back(kv);
       }
-      const Text m = scenarioText(entry.name, without, "paper", minimalTrajectories().at("paper"));
+      const Text m = scenarioText(entry.name, without, "paper", paperBlock(n));
       EXPECT_NE(loadError(m.yaml).find("robot." + spec.key + ": required key is missing"),
                 std::string::npos)
           << loadError(m.yaml);
@@ -247,7 +320,7 @@ TEST(ModelRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
 TEST(ModelRegistry, LumpedThetaSumsOfInertiasArePositiveAtTheirEntry) {
   const Text t = scenarioText(
       "planar3r_lumped", {{"theta", "[1.0425, 0, 0.1788, 0.1742, 0.02809, 0.04047]"}}, "paper",
-      minimalTrajectories().at("paper"));
+      paperBlock(3));
   const std::string message = loadError(t.yaml);
   // Entry 2 of the flow list "[1.0425, 0, ...": 9 characters after the '['.
   EXPECT_NE(message.find(at(t, "robot.theta", 9) + "robot.theta[2]: expected > 0"),
@@ -270,16 +343,17 @@ TEST(ModelRegistry, AFixedOrFileGivenJointCountOtherThanTheRobotsIsRefused) {
                                    "robot has 2"),
             std::string::npos)
       << loadError(t.yaml);
-  // The same for every registered type with a fixed n, as a --set.
+  // The same for every registered type with a fixed n, as a --set, on an arm of n + 1 links.
   for (const model::ModelEntry& entry : registry::models().entries()) {
     if (entry.dof_source != model::DofSource::kFixed) continue;
     std::string flow = "{type: " + entry.name;
-    const Block block = minimalModels().at(entry.name);
+    const Block block = minimalModels().at(entry.name).first;
     for (const auto& [key, value] : block) flow += ", " + key + ": " + value;
-    const Text plain = scenarioText("planar_arm", arm2, "paper", {{"amplitude", "[0.1, 0.1]"}});
+    const int other = entry.fixed_dof + 1;
+    const Text plain = scenarioText("planar_arm", armBlock(other), "paper", paperBlock(other));
     EXPECT_NE(loadError(plain.yaml, {"controller_model=" + flow + "}"})
                   .find(entry.name + " has " + std::to_string(entry.fixed_dof) +
-                        " joints, the robot has 2"),
+                        " joints, the robot has " + std::to_string(other)),
               std::string::npos)
         << entry.name;
   }
@@ -309,29 +383,30 @@ TEST(ModelRegistry, AStepperMethodNeedsARobotOfItsType) {
                                    "file: ...}, or method rk4)"),
             std::string::npos)
       << loadError(t.yaml);
-  const Text m = scenarioText("mujoco", minimalModels().at("mujoco"), "paper",
-                              {{"amplitude", "[1, 1, 1]"}}, "integrator: {method: mujoco}\n");
+  const Text m = scenarioText("mujoco", {{"file", kModelFile}}, "paper", paperBlock(3),
+                              "integrator: {method: mujoco}\n");
   const Scenario s = loadScenarioFromString(m.yaml, "t.yaml");
   EXPECT_TRUE(s.mujoco_plant);
   EXPECT_NE(s.makeSimulator(), nullptr);
 }
 
 TEST(TrajectoryRegistry, EveryTrajectoryBuildsFromAMinimalBlock) {
-  for (const auto& [type, block] : minimalTrajectories()) {
+  for (const auto& [type, example] : minimalTrajectories()) {
     SCOPED_TRACE(type);
-    const Text t = scenarioText("planar3r_lumped", kLumped, type, block);
+    const auto& [block, n] = example;
+    const Text t = scenarioText("planar_arm", armBlock(n), type, block);
     const Scenario s = loadScenarioFromString(t.yaml, "t.yaml");
-    EXPECT_EQ(s.trajectory->dof(), 3);
+    EXPECT_EQ(s.trajectory->dof(), n);
     EXPECT_EQ(s.trajectory_description.rfind(type, 0), 0u) << s.trajectory_description;
   }
-  const Text csv = scenarioText("planar3r_lumped", kLumped, "csv", minimalTrajectories().at("csv"));
+  const Text csv = scenarioText("planar3r_lumped", kLumped, "csv", {{"file", csvTable()}});
   const Scenario s = loadScenarioFromString(csv.yaml, "t.yaml");
   EXPECT_EQ(s.trajectory_description, "csv " + csvTable());
   EXPECT_EQ(s.input_files, std::vector<std::string>{csvTable()});
 }
 
 TEST(TrajectoryRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
-  const Block paper = minimalTrajectories().at("paper");
+  const Block paper = paperBlock(3);
   const auto with = [&](const std::string& key, const std::string& value) {
     Block b = paper;
     b.emplace_back(key, value);
@@ -374,9 +449,11 @@ TEST(TrajectoryRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
 }
 
 TEST(ModelParameterNames, EveryModelSpellsThemNameUnderscoreIndex) {
-  for (const auto& [type, block] : minimalModels()) {
-    const Text t = scenarioText(type, block, "paper", minimalTrajectories().at("paper"),
-                                "controller_model: {type: constant_inertia, inertia: [1, 1, 1]}\n");
+  for (const auto& [type, example] : minimalModels()) {
+    const auto& [block, n] = example;
+    const Text t = scenarioText(type, block, "paper", paperBlock(n),
+                                "controller_model: {type: constant_inertia, inertia: " +
+                                    listOf(n, "1") + "}\n");
     const Scenario s = loadScenarioFromString(t.yaml, "t.yaml");
     for (const model::DynamicsModel* m : {s.robot.get(), s.controller_model.get()}) {
       for (const std::string& name : m->parameterNames()) {
@@ -392,7 +469,7 @@ TEST(ModelParameterNames, EveryModelSpellsThemNameUnderscoreIndex) {
 }
 
 TEST(ModelParameterNames, TheEarlierSpellingStillReadsInUncertainty) {
-  const Text t = scenarioText("planar3r_lumped", kLumped, "paper", minimalTrajectories().at("paper"),
+  const Text t = scenarioText("planar3r_lumped", kLumped, "paper", paperBlock(3),
                               "controller_model: {type: constant_inertia, inertia: [1, 1, 1]}\n");
   const Scenario s = loadScenarioFromString(
       t.yaml, "t.yaml",

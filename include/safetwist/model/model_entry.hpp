@@ -5,7 +5,9 @@
 /// `integrator: {method: TYPE}` uses, and its documentation. The scenario loader reads
 /// `robot`, `controller_model` of a robot type and `controller_model.bias_model` through
 /// these entries only. Adding a model type is its own header and source (the class and an
-/// entry function) plus one line in src/registry/builtin.cpp. Not real-time.
+/// entry function) plus one line in src/registry/builtin.cpp (and its words in the fuzz
+/// dictionaries and its section in docs/scenario.md, which tests/scenario check). Not
+/// real-time.
 
 #include <functional>
 #include <memory>
@@ -58,6 +60,11 @@ struct ModelEntry {
   /// schema cannot check (e.g. a file that is not a regular file, a joint count other than
   /// context.expected_dof), ConfigError for the rest (a file the engine rejects, naming it).
   std::function<BuiltModel(const ParameterValues&, const ModelContext&)> make;
+  /// Valid values of the required keys (the rest take their defaults), a file named
+  /// relative to the repository's root: every registered type is loaded from its example in
+  /// the tests, so that a new type needs no edit of them. For kListLength, the dof_key list
+  /// gives n.
+  ParameterValues example = {};
   /// Optional: a plant that steps itself (PlantStepper) for a robot make() built (its model
   /// and BuiltModel::file), used by `integrator: {method: NAME}`; empty when the type has
   /// none. Called once per simulator. Throws ConfigError.

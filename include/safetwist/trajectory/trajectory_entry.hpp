@@ -3,8 +3,8 @@
 /// What a trajectory type registers (registry/builtin.hpp): its `trajectory.type`, its
 /// parameter schema, a factory and its documentation. The scenario loader reads
 /// `trajectory` through these entries only. Adding a trajectory type is its own header and
-/// source (the class and an entry function) plus one line in src/registry/builtin.cpp.
-/// Not real-time.
+/// source (the class and an entry function) plus one line in src/registry/builtin.cpp (and
+/// its words in the fuzz dictionaries, which tests/scenario check). Not real-time.
 
 #include <functional>
 #include <memory>
@@ -42,6 +42,10 @@ struct TrajectoryEntry {
   /// (e.g. an odd half_cycles), ConfigError for the rest (a table that cannot be read,
   /// naming its file and line).
   std::function<BuiltTrajectory(const ParameterValues&, const TrajectoryContext&)> make;
+  /// Valid values of the required keys for example_dof joints, a file named relative to the
+  /// repository's root: every registered type is loaded from its example in the tests.
+  ParameterValues example = {};
+  int example_dof = 3;
 };
 
 }  // namespace safetwist::trajectory
