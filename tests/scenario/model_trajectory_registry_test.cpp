@@ -223,7 +223,9 @@ TEST(ModelRegistry, EveryWordOfEveryModelAndTrajectoryIsInTheFuzzDictionaries) {
   const std::set<std::string> loader = dictionaryWords("scenario_loader.dict");
   const std::set<std::string> set_override = dictionaryWords("set_override.dict");
   std::vector<std::pair<std::string, const ParameterSchema*>> types;
-  for (const model::ModelEntry& e : registry::models().entries()) types.emplace_back(e.name, &e.schema);
+  for (const model::ModelEntry& e : registry::models().entries()) {
+    types.emplace_back(e.name, &e.schema);
+  }
   for (const trajectory::TrajectoryEntry& e : registry::trajectories().entries()) {
     types.emplace_back(e.name, &e.schema);
   }
@@ -368,7 +370,8 @@ TEST(ModelRegistry, AFixedOrFileGivenJointCountOtherThanTheRobotsIsRefused) {
   // A list's length (planar_arm's masses): at the list.
   const Text l = scenarioText("planar3r_lumped", kLumped, "paper", {{"amplitude", "[1, 1, 1]"}},
                               "controller_model:\n  type: planar_arm\n  masses: [1, 1]\n");
-  EXPECT_NE(loadError(l.yaml).find("t.yaml:" + std::to_string(l.line.at("trajectory.amplitude") + 3) +
+  const int masses_line = l.line.at("trajectory.amplitude") + 3;
+  EXPECT_NE(loadError(l.yaml).find("t.yaml:" + std::to_string(masses_line) +
                                    ":11: controller_model.masses: expected 3 values (one per "
                                    "joint of the robot), got 2"),
             std::string::npos)
