@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <string>
@@ -236,6 +237,28 @@ TEST(ModelRegistry, EveryWordOfEveryModelAndTrajectoryIsInTheFuzzDictionaries) {
       EXPECT_TRUE(loader.contains(word + ": ")) << name << ": '" << word << ": '";
       EXPECT_TRUE(set_override.contains(word + "=")) << name << ": '" << word << "='";
       EXPECT_TRUE(set_override.contains(word + ".")) << name << ": '" << word << ".'";
+    }
+  }
+}
+
+/// docs/scenario.md describes every model and trajectory type (`type: NAME`) and its keys.
+TEST(ModelRegistry, EveryModelAndTrajectoryIsInTheKeyReference) {
+  std::ifstream in(std::string(SAFETWIST_SOURCE_DIR) + "/docs/scenario.md");
+  ASSERT_TRUE(in);
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::pair<std::string, const ParameterSchema*>> types;
+  for (const model::ModelEntry& e : registry::models().entries()) {
+    types.emplace_back(e.name, &e.schema);
+  }
+  for (const trajectory::TrajectoryEntry& e : registry::trajectories().entries()) {
+    types.emplace_back(e.name, &e.schema);
+  }
+  for (const auto& [name, schema] : types) {
+    EXPECT_NE(docs.find("`type: " + name + "`"), std::string::npos) << name;
+    for (const ParameterSpec& spec : schema->specs()) {
+      EXPECT_TRUE(docs.find("`" + spec.key + "`") != std::string::npos ||
+                  docs.find("`" + spec.key + ":`") != std::string::npos)
+          << name << "." << spec.key;
     }
   }
 }
