@@ -45,7 +45,7 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   j.key("duration").value(s.settings.duration);
   j.key("control_rate").value(s.settings.control_rate);
   j.key("integrator")
-      .value(s.mujoco_plant ? "mujoco"
+      .value(s.mujoco_plant ? s.robot_type->name
                             : s.settings.integrator == sim::Integrator::kRk4 ? "rk4" : "euler");
   j.key("substeps").value(s.settings.substeps);
   // MuJoCo's warnings over the run (contact or constraint buffer full, ...): MuJoCo plant only.
