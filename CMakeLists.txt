@@ -17,6 +17,12 @@ option(SAFETWIST_WERROR "Treat compiler warnings in safetwist's own code as erro
 # The Python package (bindings/python; pybind11-dev, python3-dev). Off in the sanitizer and
 # fuzzing builds: an ASan-instrumented extension cannot load into an uninstrumented python3.
 option(SAFETWIST_BUILD_PYTHON "Build the Python package safetwist (pybind11)" ON)
+# MuJoCo (libmujoco-dev): the `mujoco` robot and controller-model type and the MuJoCo plant
+# (integrator.method: mujoco), src/mujoco. OFF: the libraries and the CLI need Eigen and
+# yaml-cpp only (CLI11 for the CLI); a scenario naming MuJoCo is then refused (exit 2), the
+# tests, benchmarks and fuzzers that need MuJoCo are not built and the installed package
+# does not look for it. `make nomujoco` builds and tests that variant.
+option(SAFETWIST_WITH_MUJOCO "Build the MuJoCo model type and plant (libmujoco-dev)" ON)
 
 # Warnings for the project's own code: the libraries, the CLI, the tests and the benchmarks
 # (README "Engineering checks"). Third-party headers (Eigen, yaml-cpp, MuJoCo, gtest, ...)
@@ -53,7 +59,9 @@ find_package(Threads REQUIRED)
 # MuJoCo (Debian 12: libmujoco-dev 2.2.2, whose mujocoConfig.cmake defines mujoco::mujoco;
 # its include path names /usr/include/libqhull_r, hence libqhull-dev, and it looks for
 # OpenGL through find_dependency).
-find_package(mujoco REQUIRED)
+if(SAFETWIST_WITH_MUJOCO)
+  find_package(mujoco REQUIRED)
+endif()
 
 # One library per part of the architecture; `safetwist::safetwist` links them all.
 #   common -> model -> control ; model -> safety ; trajectory -> sim -> scenario
@@ -78,19 +86,31 @@ safetwist_area(control DEPENDS safetwist_model)
 safetwist_area(safety DEPENDS safetwist_model)
 safetwist_area(trajectory DEPENDS safetwist_common)
 safetwist_area(sim DEPENDS safetwist_control safetwist_safety safetwist_trajectory)
-safetwist_area(mujoco DEPENDS safetwist_model mujoco::mujoco)
+set(SAFETWIST_MUJOCO_LIBRARY)  # safetwist_mujoco, or nothing without MuJoCo
+if(SAFETWIST_WITH_MUJOCO)
+  safetwist_area(mujoco DEPENDS safetwist_model mujoco::mujoco)
+  set(SAFETWIST_MUJOCO_LIBRARY safetwist_mujoco)
+endif()
 # The registries of every built-in law, stage, model and trajectory (registry/builtin.hpp).
 safetwist_area(registry DEPENDS safetwist_control safetwist_safety safetwist_trajectory
-               safetwist_mujoco)
-safetwist_area(scenario DEPENDS safetwist_sim safetwist_registry safetwist_mujoco Threads::Threads
-               PRIVATE yaml-cpp)
+               ${SAFETWIST_MUJOCO_LIBRARY})
+# SAFETWIST_WITH_MUJOCO (1 or 0) for the code that registers or names the MuJoCo types, and
+# for whatever links the registry (the scenario library, the tests, the bindings, a program
+# using the installed package).
+if(SAFETWIST_WITH_MUJOCO)
+  target_compile_definitions(safetwist_registry PUBLIC SAFETWIST_WITH_MUJOCO=1)
+else()
+  target_compile_definitions(safetwist_registry PUBLIC SAFETWIST_WITH_MUJOCO=0)
+endif()
+safetwist_area(scenario DEPENDS safetwist_sim safetwist_registry ${SAFETWIST_MUJOCO_LIBRARY}
+               Threads::Threads PRIVATE yaml-cpp)
 
 add_library(safetwist INTERFACE)
 add_library(safetwist::safetwist ALIAS safetwist)
 set_target_properties(safetwist PROPERTIES EXPORT_NAME safetwist)
 target_link_libraries(safetwist INTERFACE safetwist_common safetwist_model safetwist_control
                       safetwist_safety safetwist_trajectory safetwist_sim safetwist_registry
-                      safetwist_scenario safetwist_mujoco)
+                      safetwist_scenario ${SAFETWIST_MUJOCO_LIBRARY})
 
 if(SAFETWIST_BUILD_APPS)
   add_subdirectory(apps/safetwist)
@@ -111,10 +131,15 @@ endif()
 
 # ---- install and CMake package -------------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(SAFETWIST_WITH_MUJOCO)
+  install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+else()  # no headers of a library that is not built
+  install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+          PATTERN mujoco EXCLUDE)
+endif()
 install(TARGETS safetwist safetwist_common safetwist_model safetwist_control safetwist_safety
                 safetwist_trajectory safetwist_sim safetwist_registry safetwist_scenario
-                safetwist_mujoco
+                ${SAFETWIST_MUJOCO_LIBRARY}
         EXPORT safetwistTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -137,6 +137,49 @@ tidy: tidy-deps
 	  || { echo "make tidy: clang-tidy found problems (above)"; exit 1; }
 	@echo "make tidy: clean"
 
+# `make nomujoco`: the build without MuJoCo (SAFETWIST_WITH_MUJOCO=OFF; README "Build") in
+# NOMUJOCO_BUILD_DIR, with MuJoCo's CMake package made unfindable so that any use of it
+# fails the configure, then its ctest (the tests that need MuJoCo are not built or are
+# skipped). The benchmarks are left out: they are only built, never run, by ctest.
+NOMUJOCO_BUILD_DIR ?= build-nomujoco
+
+.PHONY: nomujoco
+
+nomujoco: deps
+	cmake -S . -B $(NOMUJOCO_BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DSAFETWIST_WITH_MUJOCO=OFF \
+	  -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON -DSAFETWIST_BUILD_BENCHMARKS=OFF
+	cmake --build $(NOMUJOCO_BUILD_DIR) -j $(JOBS)
+	ctest --test-dir $(NOMUJOCO_BUILD_DIR) --output-on-failure -j $(JOBS)
+
+# `make format` rewrites the project's C++ files (FORMAT_FILES: the .cpp and .hpp files of
+# the directories below; the fuzz corpora hold none) with Debian's clang-format 14 and the
+# committed .clang-format; `make format-check` changes nothing and fails, listing the files
+# that `make format` would change.
+FORMAT_PACKAGES := clang-format
+CLANG_FORMAT := clang-format-14
+FORMAT_DIRS := apps benchmarks bindings fuzz include src tests
+FORMAT_FILES = $(shell find $(FORMAT_DIRS) -type f \( -name '*.cpp' -o -name '*.hpp' \) \
+                 -not -path 'fuzz/corpus/*' -not -path 'fuzz/known-crashes/*' | LC_ALL=C sort)
+
+.PHONY: format format-check format-deps
+
+format-deps:
+	@$(MAKE) --no-print-directory deps DEBIAN_PACKAGES="$(DEBIAN_PACKAGES) $(FORMAT_PACKAGES)"
+
+format: format-deps
+	$(CLANG_FORMAT) -i --style=file $(FORMAT_FILES)
+
+format-check: format-deps
+	@changed=""; for f in $(FORMAT_FILES); do \
+	  $(CLANG_FORMAT) --style=file "$$f" | cmp -s - "$$f" || changed="$$changed $$f"; \
+	done; \
+	if [ -n "$$changed" ]; then \
+	  echo "make format-check: $(CLANG_FORMAT) (.clang-format) would change:"; \
+	  for f in $$changed; do echo "  $$f"; done; \
+	  echo "make format-check: run 'make format'"; exit 1; \
+	fi; \
+	echo "make format-check: $(words $(FORMAT_FILES)) files formatted"
+
 # ---- fuzzing (fuzz/README.md) ----------------------------------------------------------
 # `make fuzz` builds the libFuzzer targets with clang (ASan + UBSan; the library is
 # instrumented too) in FUZZ_BUILD_DIR and runs each for FUZZ_SECONDS on its committed corpus

@@ -1,5 +1,8 @@
 find_package(benchmark REQUIRED)
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+if(NOT SAFETWIST_WITH_MUJOCO)  # performance_benchmark times MuJoCo's own calls (below)
+  list(FILTER sources EXCLUDE REGEX "/performance_benchmark[.]cpp$")
+endif()
 foreach(src ${sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

@@ -11,8 +11,10 @@
 # SAFETWIST_BUILD_TESTS=ON (any compiler): <target>_replay, the same file with
 # replay_main.cpp instead of libFuzzer, run by ctest on the committed corpus
 # fuzz/corpus/<target>/, so that every corpus entry is a regression test.
-set(SAFETWIST_FUZZ_TARGETS scenario_loader projection csv_trajectory set_override merge_readers
-                           model_loader)
+set(SAFETWIST_FUZZ_TARGETS scenario_loader projection csv_trajectory set_override merge_readers)
+if(SAFETWIST_WITH_MUJOCO)
+  list(APPEND SAFETWIST_FUZZ_TARGETS model_loader)  # MuJoCo's model parser
+endif()
 set(scenario_loader_libraries safetwist_scenario)
 set(projection_libraries safetwist_safety)
 set(csv_trajectory_libraries safetwist_trajectory)

@@ -24,7 +24,11 @@ function(safetwist_area_tests area)
   gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
 endfunction()
 
-foreach(area model control safety trajectory sim scenario mujoco)
+set(areas model control safety trajectory sim scenario)
+if(SAFETWIST_WITH_MUJOCO)
+  list(APPEND areas mujoco)
+endif()
+foreach(area IN LISTS areas)
   safetwist_area_tests(${area})
 endforeach()
 
@@ -58,7 +62,11 @@ endif()
 # README promises of the CLI that cli_test.sh does not check (cli/promises_test.sh, one case
 # each; exit 77: the case cannot be checked in this build, e.g. under AddressSanitizer).
 if(TARGET safetwist_cli)
-  foreach(case unexpected_exception_exits_1)
+  set(cases unexpected_exception_exits_1)
+  if(NOT SAFETWIST_WITH_MUJOCO)
+    list(APPEND cases mujoco_scenario_without_mujoco_exits_2)
+  endif()
+  foreach(case IN LISTS cases)
     add_test(NAME cli.promises.${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/promises_test.sh ${case}
                      $<TARGET_FILE:safetwist_cli> ${PROJECT_SOURCE_DIR})

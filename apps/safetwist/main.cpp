@@ -56,6 +56,11 @@ namespace {
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 
+/// Every error the program reports: "safetwist: error: MESSAGE" on stderr.
+void printError(const std::string& message) {
+  std::cerr << "safetwist: error: " << message << "\n";
+}
+
 /// --seed: digits only, below 2^64 (CLI11 would otherwise wrap -1 to 2^64 - 1).
 const CLI::Validator kSeedValidator(
     [](std::string& text) -> std::string {
@@ -152,7 +157,7 @@ bool validOutput(const std::string& out_dir, bool force,
                  const std::vector<std::string>& inputs = {}) {
   const std::string problem = OutputDirectory::check(out_dir, force, inputs);
   if (problem.empty()) return true;
-  std::cerr << "safetwist: error: " << problem << "\n";
+  printError(problem);
   return false;
 }
 
@@ -187,7 +192,7 @@ bool drawFigures(const fs::path& dir, const fs::path& figures, const char* compl
 /// A command that could not finish: its partial output moves to DIR.failed, with the reason
 /// in DIR.failed/FAILED.txt, and DIR is left as it was.
 int failOutput(OutputDirectory& output, const std::string& reason) {
-  std::cerr << "safetwist: error: " << reason << "\n";
+  printError(reason);
   const fs::path kept = output.fail(reason);
   if (!kept.empty()) {
     std::cerr << "safetwist: the partial output is in " << kept.string() << "/ (reason in "
@@ -201,18 +206,31 @@ int failOutput(OutputDirectory& output, const std::string& reason) {
   return kExitRunFailed;
 }
 
+/// Runs a command's write phase `write` (output.begin() ... output.commit(); true if it
+/// committed) and returns what it returns. Bad input found only then (a ConfigError, e.g. a
+/// model drawn by a sweep) removes the temporary directory and goes on to main (exit 2,
+/// nothing written); any other exception moves the partial output to DIR.failed: false, with
+/// exit_code = 1.
+template <class Write>
+bool writeOrFail(OutputDirectory& output, int& exit_code, Write&& write) {
+  try {
+    return write();
+  } catch (const safetwist::ConfigError&) {
+    output.discard();
+    throw;
+  } catch (const std::exception& e) {
+    exit_code = failOutput(output, e.what());
+    return false;
+  }
+}
+
 int commandRun(const std::string& scenario_path, const std::string& out_dir, bool force,
                const std::vector<std::string>& overrides, bool figures, bool quiet) {
-  // 1. Load and validate everything before anything is written.
-  safetwist::scenario::Scenario scenario;
-  std::unique_ptr<safetwist::sim::Simulator> simulator;
-  try {
-    scenario = safetwist::scenario::loadScenario(scenario_path, overrides);
-    simulator = scenario.makeSimulator();
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  // 1. Load and validate everything before anything is written (a ConfigError goes to
+  // main: exit 2).
+  const safetwist::scenario::Scenario scenario =
+      safetwist::scenario::loadScenario(scenario_path, overrides);
+  const std::unique_ptr<safetwist::sim::Simulator> simulator = scenario.makeSimulator();
   const std::vector<std::string> inputs = inputsOf(scenario);
   if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
   OutputDirectory output(out_dir, force, inputs);
@@ -233,14 +251,17 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
   // 3. Write into a temporary directory beside DIR, then move it into place; a run that
   // stopped early goes to DIR.failed instead, with the log up to the stop.
   int exit_code = 0;
-  try {
+  const bool written = writeOrFail(output, exit_code, [&] {
     const fs::path& temporary = output.begin();
     log.writeCsv((temporary / "log.csv").string());
     writeFile(temporary / "summary.json",
               safetwist::scenario::summaryJson(scenario, metrics, status, stopped_at,
                                                simulator->stopDescription(),
                                                simulator->engineWarnings()));
-    if (!stop_reason.empty()) return failOutput(output, stop_reason);
+    if (!stop_reason.empty()) {
+      exit_code = failOutput(output, stop_reason);
+      return false;
+    }
     if (figures) {
       fs::create_directories(temporary / "figures");
       if (!drawFigures(temporary, temporary / "figures", "log.csv and summary.json")) {
@@ -248,9 +269,9 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
       }
     }
     output.commit();
-  } catch (const std::exception& e) {
-    return failOutput(output, e.what());
-  }
+    return true;
+  });
+  if (!written) return exit_code;
   if (!quiet) {
     std::cout << safetwist::scenario::summaryText(scenario, metrics, status)
               << "  output                 " << output.path().string() << "/\n";
@@ -318,17 +339,12 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
   std::vector<sc::ComparisonSweepRow> rows;
   // Every method's bounds and identity (its resolved scenario and input files) before any run.
   std::vector<sc::SweepIdentity> ids;
-  try {
-    for (const auto& [method, scenario] : prepared) {
-      sc::checkSweepOptions(options, scenario);
-      ids.push_back(sc::sweepIdentity(scenario, options));
-    }
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
+  for (const auto& [method, scenario] : prepared) {
+    sc::checkSweepOptions(options, scenario);
+    ids.push_back(sc::sweepIdentity(scenario, options));
   }
   int exit_code = 0;
-  try {
+  const bool written = writeOrFail(output, exit_code, [&] {
     const fs::path& temporary = output.begin();
     for (std::size_t k = 0; k < prepared.size(); ++k) {
       const auto& [method, scenario] = prepared[k];
@@ -345,13 +361,9 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
       exit_code = kExitRunFailed;
     }
     output.commit();
-  } catch (const safetwist::ConfigError& e) {  // a drawn model was invalid: bad input
-    output.discard();
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    return failOutput(output, e.what());
-  }
+    return true;
+  });
+  if (!written) return exit_code;
   if (!quiet) {
     std::cout << sc::comparisonSweepMarkdown(rows, base, options.seed) << "  output: "
               << output.path().string() << "/\n";
@@ -364,27 +376,16 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
                    bool logs, bool figures, bool quiet, const safetwist::scenario::SweepOptions& sweep) {
   namespace sc = safetwist::scenario;
   // 1. Load and validate every method before anything runs or is written.
-  std::vector<std::pair<sc::ComparisonMethod, sc::Scenario>> prepared;
-  sc::Scenario base;
-  try {
-    base = sc::loadScenario(scenario_path, overrides);
-    std::vector<std::string> names;
-    std::stringstream in(method_list);
-    for (std::string name; std::getline(in, name, ',');) names.push_back(name);
-    prepared = sc::prepareComparison(
-        base,
-        [&](const std::vector<std::string>& all) { return sc::loadScenario(scenario_path, all); },
-        overrides, names);
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  try {
-    sc::checkSweepOptions(sweep);
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  const sc::Scenario base = sc::loadScenario(scenario_path, overrides);
+  std::vector<std::string> names;
+  std::stringstream in(method_list);
+  for (std::string name; std::getline(in, name, ',');) names.push_back(name);
+  const std::vector<std::pair<sc::ComparisonMethod, sc::Scenario>> prepared =
+      sc::prepareComparison(
+          base,
+          [&](const std::vector<std::string>& all) { return sc::loadScenario(scenario_path, all); },
+          overrides, names);
+  sc::checkSweepOptions(sweep);
   std::vector<std::string> inputs = inputsOf(base);
   for (const auto& [method, scenario] : prepared) {
     for (const std::string& file : inputsOf(scenario)) inputs.push_back(file);
@@ -396,7 +397,7 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
   // 2. Run each method, writing its outputs into the temporary directory as it finishes.
   std::vector<sc::ComparisonRow> rows;
   int exit_code = 0;
-  try {
+  const bool written = writeOrFail(output, exit_code, [&] {
     const fs::path& temporary = output.begin();
     for (auto& [method, scenario] : prepared) {
       std::unique_ptr<safetwist::sim::Simulator> simulator;
@@ -427,9 +428,9 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
       exit_code = kExitRunFailed;
     }
     output.commit();
-  } catch (const std::exception& e) {
-    return failOutput(output, e.what());
-  }
+    return true;
+  });
+  if (!written) return exit_code;
   if (!quiet) {
     std::cout << sc::comparisonMarkdown(rows, base) << "  output: " << output.path().string()
               << "/\n";
@@ -502,25 +503,13 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
   options.seed = seed;
   options.jobs = jobs;
   if (!shard.empty() && !parseShard(shard, options.shard_index, options.shard_count)) {
-    std::cerr << "safetwist: error: --shard: expected K/M (e.g. 3/8), got '" << shard << "'\n";
+    printError("--shard: expected K/M (e.g. 3/8), got '" + shard + "'");
     return kExitBadInput;
   }
-  try {
-    sc::checkSweepOptions(options);
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  sc::Scenario scenario;
-  sc::SweepIdentity id;
-  try {
-    scenario = sc::loadScenario(scenario_path, overrides);
-    sc::checkSweepOptions(options, scenario);  // runs x ticks, before any run
-    id = sc::sweepIdentity(scenario, options);
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  sc::checkSweepOptions(options);
+  const sc::Scenario scenario = sc::loadScenario(scenario_path, overrides);
+  sc::checkSweepOptions(options, scenario);  // runs x ticks, before any run
+  const sc::SweepIdentity id = sc::sweepIdentity(scenario, options);
   const std::vector<std::string> inputs = inputsOf(scenario);
   if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
   OutputDirectory output(out_dir, force, inputs);
@@ -532,20 +521,15 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
                 << done << "/" << total << (done == total ? "\n" : "") << std::flush;
     };
   }
-  std::vector<sc::SweepRun> results;
-  try {
-    results = sc::runSweep(scenario, options);
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  // A ConfigError (a drawn model that is invalid) is bad input: main, exit 2.
+  const std::vector<sc::SweepRun> results = sc::runSweep(scenario, options);
   int exit_code = 0;
-  try {
+  const bool written = writeOrFail(output, exit_code, [&] {
     exit_code = writeSweep(output.begin(), id, sc::runsCsv(results), figures);
     output.commit();
-  } catch (const std::exception& e) {
-    return failOutput(output, e.what());
-  }
+    return true;
+  });
+  if (!written) return exit_code;
   if (!quiet) {
     long held = 0;
     for (const auto& r : results) held += r.metrics.max_constraint_value <= 0.0;
@@ -567,28 +551,22 @@ int commandMerge(const std::vector<std::string>& inputs, const std::string& out_
   namespace sc = safetwist::scenario;
   if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
   OutputDirectory output(out_dir, force, inputs);
-  sc::SweepIdentity merged;
-  sc::RunsTable table;
-  try {
-    std::vector<sc::SweepIdentity> ids;
-    std::vector<sc::RunsTable> tables;
-    for (const std::string& dir : inputs) {
-      const fs::path identity = fs::path(dir) / "sweep.txt", runs = fs::path(dir) / "runs.csv";
-      ids.push_back(sc::parseIdentity(readFile(identity, kMaxIdentityBytes), identity.string()));
-      tables.push_back(sc::parseRunsCsv(readFile(runs, kMaxRunsCsvBytes), runs.string()));
-    }
-    table = sc::mergeShards(ids, tables, merged, inputs);
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
+  std::vector<sc::SweepIdentity> ids;
+  std::vector<sc::RunsTable> tables;
+  for (const std::string& dir : inputs) {
+    const fs::path identity = fs::path(dir) / "sweep.txt", runs = fs::path(dir) / "runs.csv";
+    ids.push_back(sc::parseIdentity(readFile(identity, kMaxIdentityBytes), identity.string()));
+    tables.push_back(sc::parseRunsCsv(readFile(runs, kMaxRunsCsvBytes), runs.string()));
   }
+  sc::SweepIdentity merged;
+  const sc::RunsTable table = sc::mergeShards(ids, tables, merged, inputs);
   int exit_code = 0;
-  try {
+  const bool written = writeOrFail(output, exit_code, [&] {
     exit_code = writeSweep(output.begin(), merged, table.text(), figures);
     output.commit();
-  } catch (const std::exception& e) {
-    return failOutput(output, e.what());
-  }
+    return true;
+  });
+  if (!written) return exit_code;
   if (!quiet) {
     std::cout << "merged " << inputs.size() << " shards: " << table.rows.size() << " runs\n"
               << "  output " << output.path().string() << "/\n";
@@ -600,25 +578,14 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir, 
                   const std::vector<std::string>& overrides,
                   const safetwist::scenario::MarginOptions& options, bool quiet) {
   namespace sc = safetwist::scenario;
-  try {
-    sc::checkSweepOptions(options.sweep);
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  sc::Scenario scenario;
-  sc::MarginResult result;
-  try {
-    scenario = sc::loadScenario(scenario_path, overrides);
-    sc::checkSweepOptions(options.sweep, scenario);
-    if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
-    result = sc::findMargin(scenario, options);
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  sc::checkSweepOptions(options.sweep);
+  const sc::Scenario scenario = sc::loadScenario(scenario_path, overrides);
+  sc::checkSweepOptions(options.sweep, scenario);
+  if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
+  const sc::MarginResult result = sc::findMargin(scenario, options);
   OutputDirectory output(out_dir, force, inputsOf(scenario));
-  try {
+  int exit_code = 0;
+  const bool written = writeOrFail(output, exit_code, [&] {
     const fs::path& temporary = output.begin();
     writeFile(temporary / "margin.csv", sc::marginCsv(result));
     writeFile(temporary / "summary.json", sc::marginSummaryJson(scenario, options, result));
@@ -630,9 +597,9 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir, 
       writeFile(dir / "runs.csv", sc::runsCsv(result.steps[k].runs));
     }
     output.commit();
-  } catch (const std::exception& e) {
-    return failOutput(output, e.what());
-  }
+    return true;
+  });
+  if (!written) return exit_code;
   if (!quiet) {
     std::cout << "margin " << scenario.name << " (" << sc::toString(scenario.safety) << ", "
               << options.sweep.runs << " runs per delta): ";
@@ -650,29 +617,29 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir, 
 }
 
 int commandCheck(const std::string& scenario_path, const std::vector<std::string>& overrides) {
-  try {
-    const auto scenario = safetwist::scenario::loadScenario(scenario_path, overrides);
-    auto simulator = scenario.makeSimulator();
-    // The compare block as `compare` would use it: each listed method and named block.
-    safetwist::scenario::validateComparison(
-        scenario,
-        [&](const std::vector<std::string>& all) {
-          return safetwist::scenario::loadScenario(scenario_path, all);
-        },
-        overrides);
-    std::cout << scenario_path << ": ok (" << scenario.name << ", " << scenario.robot->dof()
-              << " joints, " << simulator->tickCount() << " ticks)\n";
-    return 0;
-  } catch (const safetwist::ConfigError& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  const auto scenario = safetwist::scenario::loadScenario(scenario_path, overrides);
+  auto simulator = scenario.makeSimulator();
+  // The compare block as `compare` would use it: each listed method and named block.
+  safetwist::scenario::validateComparison(
+      scenario,
+      [&](const std::vector<std::string>& all) {
+        return safetwist::scenario::loadScenario(scenario_path, all);
+      },
+      overrides);
+  std::cout << scenario_path << ": ok (" << scenario.name << ", " << scenario.robot->dof()
+            << " joints, " << simulator->tickCount() << " ticks)\n";
+  return 0;
 }
 
 }  // namespace
 
-// An exception other than ConfigError and CLI11's (std::bad_alloc,
-// std::filesystem::filesystem_error, ...) ends in std::terminate (SIGABRT).
+// Errors: each command returns its exit status, and whatever it throws reaches the catch
+// blocks at the end of main, the one place that reports it: a ConfigError (bad input, also
+// one found late, e.g. a model drawn by a sweep) exits 2, any other exception (out of memory,
+// a filesystem error outside a command's write phase) exits 1, both with "safetwist: error:"
+// and without aborting (tests/cli/promises_test.sh unexpected_exception_exits_1). Only an
+// exception while the options below are declared, before the try (out of memory at start),
+// would still end in std::terminate.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"safetwist: safe adaptive super-twisting tracking control of Euler-Lagrange "
@@ -787,9 +754,8 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   }
-  // Each command reports its own errors (bad input: 2; a run or a write that failed: 1, with
-  // the partial output in DIR.failed). Whatever still escapes (out of memory, a filesystem
-  // error outside a command's write phase) is reported with exit status 1, not left to abort.
+  // A run or a write that failed: the command reports it (exit 1, the partial output in
+  // DIR.failed). Bad input and whatever else a command throws: the catch blocks below.
   try {
     if (*run) return commandRun(scenario_path, out_dir, force, overrides, !no_figures, quiet);
     if (*sweep) {
@@ -809,11 +775,14 @@ int main(int argc, char** argv) {
                             quiet, options);
     }
     return commandCheck(scenario_path, overrides);
-  } catch (const safetwist::ConfigError& e) {  // bad input found late (e.g. a drawn model)
-    std::cerr << "safetwist: error: " << e.what() << "\n";
+  } catch (const safetwist::ConfigError& e) {  // bad input: nothing was written
+    printError(e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "safetwist: error: " << e.what() << "\n";
+    printError(e.what());
+    return kExitRunFailed;
+  } catch (...) {
+    printError("an unknown exception");
     return kExitRunFailed;
   }
 }

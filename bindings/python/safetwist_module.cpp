@@ -21,7 +21,9 @@
 #include "safetwist/model/dynamics_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+#if SAFETWIST_WITH_MUJOCO
 #include "safetwist/mujoco/mujoco_model.hpp"
+#endif
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
 #include "safetwist/scenario/comparison.hpp"
@@ -250,9 +252,11 @@ PYBIND11_MODULE(_safetwist, m) {
            "masses [kg], lengths [m], com_distances [m], inertias about the COM [kg m^2]: (n,) "
            "each; gravity (2,) in the arm's plane [m/s^2]; frictions (n,) or empty.");
 
+#if SAFETWIST_WITH_MUJOCO  // a build without MuJoCo has no safetwist.MujocoModel
   py::class_<safetwist::mujoco::MujocoModel, model::DynamicsModel>(
       m, "MujocoModel", "A DynamicsModel computed by MuJoCo from an MJCF or URDF file.")
       .def(py::init<const std::string&>(), py::arg("file"));
+#endif
 
   // ---- controller -----------------------------------------------------------------------
   py::class_<control::AdaptiveSuperTwistingGains>(m, "AdaptiveSuperTwistingGains")

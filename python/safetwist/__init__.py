@@ -34,7 +34,10 @@ except ImportError as _error:
     _safetwist = None
     _missing = str(_error)
 else:
-    globals().update({_name: getattr(_safetwist, _name) for _name in _EXPORTED})
+    # MujocoModel only in a build with MuJoCo (SAFETWIST_WITH_MUJOCO).
+    globals().update(
+        {_name: getattr(_safetwist, _name) for _name in _EXPORTED if hasattr(_safetwist, _name)}
+    )
 
 
 def _extension(name):

@@ -7,6 +7,25 @@
 
 namespace safetwist::registry {
 
+// SAFETWIST_WITH_MUJOCO (1 or 0, CMakeLists.txt): whether src/mujoco is built. Whatever
+// names it (its headers, the registration of the MuJoCo model type) sits inside
+// `#if SAFETWIST_WITH_MUJOCO`.
+bool withMujoco() noexcept {
+#if SAFETWIST_WITH_MUJOCO
+  return true;
+#else
+  return false;
+#endif
+}
+
+std::string missingFromBuild(std::string_view name) {
+  if (name == "mujoco" && !withMujoco()) {
+    return "'mujoco' needs MuJoCo, and this safetwist was built without it "
+           "(SAFETWIST_WITH_MUJOCO=OFF)";
+  }
+  return "";
+}
+
 const Registry<control::TrackingLawEntry>& trackingLaws() {
   static const Registry<control::TrackingLawEntry> laws = [] {
     Registry<control::TrackingLawEntry> r("controller type");

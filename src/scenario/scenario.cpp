@@ -15,7 +15,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "safetwist/model/constant_inertia_model.hpp"
+#if SAFETWIST_WITH_MUJOCO
 #include "safetwist/mujoco/mujoco_model.hpp"
+#endif
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
 #include "safetwist/safety/position_barrier.hpp"
@@ -78,8 +80,13 @@ struct BuiltModel {
 };
 
 BuiltModel buildRobot(MapReader& in, const std::string& type, int expected_dof) {
+  if (type == "mujoco" && !registry::withMujoco()) {
+    in.context().fail(in.node()["type"], in.key("type"), registry::missingFromBuild(type),
+                      detail::kMissingFromBuildHint);
+  }
+#if SAFETWIST_WITH_MUJOCO
   if (type == "mujoco") {
-    // An MJCF or URDF file, relative to the scenario file (issue 6).
+    // An MJCF or URDF file, relative to the scenario file.
     std::filesystem::path file(in.text("file"));
     in.finish();
     if (file.is_relative()) file = std::filesystem::path(in.context().directory) / file;
@@ -98,6 +105,7 @@ BuiltModel buildRobot(MapReader& in, const std::string& type, int expected_dof) 
     }
     return {std::move(model), "mujoco " + file.filename().string(), file.string()};
   }
+#endif
   if (type == "planar3r_lumped") {
     if (expected_dof > 0 && expected_dof != 3) {
       in.context().fail(in.node(), in.key("type"),

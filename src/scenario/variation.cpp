@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <random>
 
+#if SAFETWIST_WITH_MUJOCO
 #include "safetwist/mujoco/mujoco_plant.hpp"
+#endif
 #include "safetwist/safety/reference_clamp.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
 #include "safetwist/scenario/scenario.hpp"
@@ -176,7 +178,9 @@ std::unique_ptr<sim::Simulator> Scenario::makeSimulator(const RunVariation& vari
       disturbance_spec.build(n, variation.disturbance_scale,
                              subSeed(variation.seed, SeedStream::kDisturbance)),
       run_settings);
+#if SAFETWIST_WITH_MUJOCO  // without MuJoCo the loader refuses a mujoco robot (no plant)
   if (mujoco_plant) simulator->setPlantStepper(std::make_unique<mujoco::MujocoPlant>(robot_file));
+#endif
   return simulator;
 }
 

@@ -19,6 +19,7 @@
 #include "safetwist/common/error.hpp"
 #include "safetwist/common/parameters.hpp"
 #include "safetwist/common/types.hpp"
+#include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "text_checks.hpp"
 
@@ -67,6 +68,9 @@ constexpr long kMaxNodes = 1000000;
 /// which spends ~600 bytes and ~5 us on each: 1e5 values parse in ~0.5 s within ~60 MB. A
 /// scenario's lists have one entry per joint; the shipped files hold fewer than 300.
 constexpr long kMaxValues = 100000;
+/// The hint of a type that this build leaves out (registry::missingFromBuild).
+constexpr const char* kMissingFromBuildHint =
+    "rebuild with cmake -DSAFETWIST_WITH_MUJOCO=ON, which needs libmujoco-dev";
 
 /// One --set assignment as the loader applied it.
 struct Override {
@@ -476,6 +480,10 @@ class MapReader {
     if (fallback && !has(name)) return *fallback;
     std::string v = text(name);  // not const: returned by move
     if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      // A type that this build leaves out (mujoco without MuJoCo) is not called unknown.
+      if (const std::string missing = registry::missingFromBuild(v); !missing.empty()) {
+        context_.fail(node_[name], key(name), missing, kMissingFromBuildHint);
+      }
       context_.fail(node_[name], key(name), "expected one of " + join(allowed) + ", got '" + v + "'",
                     closest(v, allowed));
     }

@@ -203,11 +203,11 @@ Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
   }
   if (!(settings_.duration > 0.0) || !std::isfinite(settings_.duration)) {
     throw ConfigError("duration: expected a finite number > 0, got " +
-                      std::to_string(settings_.duration));
+                      formatNumber(settings_.duration));
   }
   if (!(settings_.control_rate > 0.0) || !std::isfinite(settings_.control_rate)) {
     throw ConfigError("control_rate: expected a finite number > 0, got " +
-                      std::to_string(settings_.control_rate));
+                      formatNumber(settings_.control_rate));
   }
   if (settings_.substeps < 1) {
     throw ConfigError("integrator.substeps: expected >= 1, got " +

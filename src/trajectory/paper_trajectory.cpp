@@ -18,16 +18,16 @@ PaperTrajectory::PaperTrajectory(Vector amplitude, double start, double omega, i
   for (Eigen::Index i = 0; i < amplitude_.size(); ++i) {
     if (!std::isfinite(amplitude_[i])) {
       throw ConfigError(where + "amplitude q0: expected finite values, entry " +
-                        std::to_string(i + 1) + " is " + std::to_string(amplitude_[i]));
+                        std::to_string(i + 1) + " is " + formatNumber(amplitude_[i]));
     }
   }
   if (!std::isfinite(start_)) {
     throw ConfigError(where + "start time t0: expected a finite value, got " +
-                      std::to_string(start_));
+                      formatNumber(start_));
   }
   if (!std::isfinite(omega_) || !(omega_ > 0.0)) {
     throw ConfigError(where + "omega: expected a finite value > 0 (rad/s), got " +
-                      std::to_string(omega_));
+                      formatNumber(omega_));
   }
   if (half_cycles_ < 0 || half_cycles_ % 2 != 0) {
     throw ConfigError(where +

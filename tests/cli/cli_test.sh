@@ -183,14 +183,16 @@ case $case_name in
     [ $rc -eq 2 ] || fail "bad method block: exit $rc, expected 2"
     grep -q "method 'bad+none'" <<<"$err" || fail "message does not name the method: $err"
     grep -q "kp" <<<"$err" || fail "message does not name the gain: $err"
-    # MuJoCo robots: a missing file and a wrong joint count name the file, exit 2.
-    run run "$src/scenarios/paper-mujoco.yaml" --out "$work/c6" --set 'robot={type: mujoco, file: nosuch.xml}'
-    [ $rc -eq 2 ] || fail "missing MJCF: exit $rc, expected 2"
-    grep -q "nosuch.xml" <<<"$err" || fail "missing MJCF: message does not name the file: $err"
-    run run "$src/scenarios/paper-mujoco.yaml" --out "$work/c7" \
-      --set "controller_model={type: mujoco, file: $src/models/panda.xml}"
-    [ $rc -eq 2 ] || fail "7-joint model for a 3-joint robot: exit $rc, expected 2"
-    grep -q "7 joints" <<<"$err" || fail "joint count: message: $err"
+    if mujoco_built; then
+      # MuJoCo robots: a missing file and a wrong joint count name the file, exit 2.
+      run run "$src/scenarios/paper-mujoco.yaml" --out "$work/c6" --set 'robot={type: mujoco, file: nosuch.xml}'
+      [ $rc -eq 2 ] || fail "missing MJCF: exit $rc, expected 2"
+      grep -q "nosuch.xml" <<<"$err" || fail "missing MJCF: message does not name the file: $err"
+      run run "$src/scenarios/paper-mujoco.yaml" --out "$work/c7" \
+        --set "controller_model={type: mujoco, file: $src/models/panda.xml}"
+      [ $rc -eq 2 ] || fail "7-joint model for a 3-joint robot: exit $rc, expected 2"
+      grep -q "7 joints" <<<"$err" || fail "joint count: message: $err"
+    fi
     for d in c1 c2 c3 c4 c5 c6 c7; do [ ! -e "$work/$d" ] || fail "$d written on bad input"; done
     [ -z "$(ls -A "$work" | grep partial)" ] || fail "temporary directory left: $(ls -A "$work")"
     ;;

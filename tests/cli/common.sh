@@ -1,7 +1,7 @@
 # Sourced by the end-to-end CLI scripts (cli_test.sh, output_test.sh, merge_test.sh):
 #   source "$(dirname "$0")/common.sh" CASE SAFETWIST_BINARY SOURCE_DIR
 # sets case_name, bin, src and a temporary work directory removed on exit, and defines
-# fail, run and short_scenario.
+# fail, run, mujoco_built and short_scenario.
 set -u
 case_name=$1
 bin=$2
@@ -16,6 +16,12 @@ run() {
   rc=$?
   out=$(cat "$work/stdout")
   err=$(cat "$work/stderr")
+}
+
+# mujoco_built: false if the binary was built without MuJoCo (SAFETWIST_WITH_MUJOCO=OFF; it
+# then refuses a mujoco robot saying so), in which case the steps that need MuJoCo are skipped.
+mujoco_built() {
+  ! "$bin" check "$src/scenarios/paper-mujoco.yaml" 2>&1 | grep -q "SAFETWIST_WITH_MUJOCO=OFF"
 }
 
 # short_scenario [SECONDS]: the paper scenario cut to SECONDS (default 2) in $work/short.yaml.

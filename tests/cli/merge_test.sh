@@ -90,21 +90,23 @@ case $case_name in
     [ $rc -eq 0 ] || fail "shard 2 other file: exit $rc: $err"
     run merge "$work/s1" "$work/s2file" --out "$work/m2" --no-figures
     refused "another scenario file" "s2file is from another sweep than .*s1: the scenario as run" "$work/m2"
-    # Shard 2 with another CSV trajectory of the same path and the same scenario text.
-    mkdir "$work/panda"
-    sed -e "s|file: ../models/panda.xml|file: $src/models/panda.xml|" \
-      -e 's/^duration: 20.0/duration: 0.02/' "$src/scenarios/panda-limits.yaml" >"$work/panda/p.yaml"
-    mkdir "$work/panda/data"
-    cp "$src/scenarios/data/panda_trajectory.csv" "$work/panda/data/"
-    run sweep "$work/panda/p.yaml" --runs 2 --shard 1/2 --out "$work/p1" -q --no-figures
-    [ $rc -eq 0 ] || fail "panda shard 1: exit $rc: $err"
-    grep -q "^input=[0-9a-f]\{64\} .*panda_trajectory.csv$" "$work/p1/sweep.txt" ||
-      fail "sweep.txt does not list the trajectory file: $(cat "$work/p1/sweep.txt")"
-    echo >>"$work/panda/data/panda_trajectory.csv"  # the same trajectory, another file
-    run sweep "$work/panda/p.yaml" --runs 2 --shard 2/2 --out "$work/p2" -q --no-figures
-    [ $rc -eq 0 ] || fail "panda shard 2: exit $rc: $err"
-    run merge "$work/p1" "$work/p2" --out "$work/m3" --no-figures
-    refused "another input file" "p2 is from another sweep than .*p1: input file [0-9]+, .*panda_trajectory.csv, differs" "$work/m3"
+    if mujoco_built; then  # the Panda scenario
+      # Shard 2 with another CSV trajectory of the same path and the same scenario text.
+      mkdir "$work/panda"
+      sed -e "s|file: ../models/panda.xml|file: $src/models/panda.xml|" \
+        -e 's/^duration: 20.0/duration: 0.02/' "$src/scenarios/panda-limits.yaml" >"$work/panda/p.yaml"
+      mkdir "$work/panda/data"
+      cp "$src/scenarios/data/panda_trajectory.csv" "$work/panda/data/"
+      run sweep "$work/panda/p.yaml" --runs 2 --shard 1/2 --out "$work/p1" -q --no-figures
+      [ $rc -eq 0 ] || fail "panda shard 1: exit $rc: $err"
+      grep -q "^input=[0-9a-f]\{64\} .*panda_trajectory.csv$" "$work/p1/sweep.txt" ||
+        fail "sweep.txt does not list the trajectory file: $(cat "$work/p1/sweep.txt")"
+      echo >>"$work/panda/data/panda_trajectory.csv"  # the same trajectory, another file
+      run sweep "$work/panda/p.yaml" --runs 2 --shard 2/2 --out "$work/p2" -q --no-figures
+      [ $rc -eq 0 ] || fail "panda shard 2: exit $rc: $err"
+      run merge "$work/p1" "$work/p2" --out "$work/m3" --no-figures
+      refused "another input file" "p2 is from another sweep than .*p1: input file [0-9]+, .*panda_trajectory.csv, differs" "$work/m3"
+    fi
     # The shards of one sweep still merge.
     run sweep "$work/short.yaml" --runs 2 --shard 2/2 --out "$work/s2" -q --no-figures
     run merge "$work/s2" "$work/s1" --out "$work/m4" --no-figures -q

@@ -106,17 +106,19 @@ case $case_name in
     grep -q "which this command reads" <<<"$err" || fail "through a link: message: $err"
     cd "$work" || fail "cd"
     [ "$(fingerprint "$work/proj")" = "$before" ] || fail "the scenario's directory changed"
-    # The files the scenario reads: a MuJoCo model in a directory of its own.
-    mkdir "$work/scen" "$work/models"
-    sed -e 's/^duration: .*/duration: 0.2/' "$src/scenarios/paper-mujoco.yaml" \
-      >"$work/scen/m.yaml"
-    cp "$src/models/planar3r_paper.xml" "$work/models/"
-    echo '{}' >"$work/models/summary.json"
-    before=$(fingerprint "$work/models")
-    run run "$work/scen/m.yaml" --out "$work/models" --force --no-figures
-    [ $rc -eq 2 ] || fail "--out the model's directory: exit $rc, expected 2: $err"
-    grep -q "planar3r_paper.xml" <<<"$err" || fail "model: message does not name it: $err"
-    [ "$(fingerprint "$work/models")" = "$before" ] || fail "the model's directory changed"
+    if mujoco_built; then
+      # The files the scenario reads: a MuJoCo model in a directory of its own.
+      mkdir "$work/scen" "$work/models"
+      sed -e 's/^duration: .*/duration: 0.2/' "$src/scenarios/paper-mujoco.yaml" \
+        >"$work/scen/m.yaml"
+      cp "$src/models/planar3r_paper.xml" "$work/models/"
+      echo '{}' >"$work/models/summary.json"
+      before=$(fingerprint "$work/models")
+      run run "$work/scen/m.yaml" --out "$work/models" --force --no-figures
+      [ $rc -eq 2 ] || fail "--out the model's directory: exit $rc, expected 2: $err"
+      grep -q "planar3r_paper.xml" <<<"$err" || fail "model: message does not name it: $err"
+      [ "$(fingerprint "$work/models")" = "$before" ] || fail "the model's directory changed"
+    fi
     # merge: its shard directories (earlier outputs) are inputs too.
     sed -e 's/^duration: 70.0 .*/duration: 0.2/' "$src/scenarios/paper.yaml" >"$work/t.yaml"
     for k in 1 2; do

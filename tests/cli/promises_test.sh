@@ -55,6 +55,28 @@ case $case_name in
     rc=$?
     [ $rc -eq 0 ] || fail "check with 256 MB more: exit $rc: $(cat "$work/stderr")"
     ;;
+  mujoco_scenario_without_mujoco_exits_2)
+    # README, Build: without MuJoCo (SAFETWIST_WITH_MUJOCO=OFF) a scenario naming a MuJoCo
+    # robot or controller model is bad input: exit 2, the message at the type's line and
+    # column says the build has no MuJoCo, nothing is written. (Registered by ctest only in
+    # such a build.)
+    cd "$work" || fail "cd $work"
+    "$bin" run "$src/scenarios/paper-mujoco.yaml" --out out --no-figures >stdout 2>stderr
+    rc=$?
+    err=$(cat stderr)
+    [ $rc -eq 2 ] || fail "run: exit $rc, expected 2: $err"
+    grep -q "paper-mujoco.yaml:12:9: robot.type: .mujoco. needs MuJoCo, and this safetwist was built without it" <<<"$err" ||
+      fail "run: message: $err"
+    [ ! -e out ] && [ ! -e out.failed ] || fail "output written: $(ls -A)"
+    "$bin" check "$src/scenarios/paper.yaml" \
+      --set "controller_model={type: mujoco, file: $src/models/planar3r_paper.xml}" \
+      >stdout 2>stderr
+    rc=$?
+    err=$(cat stderr)
+    [ $rc -eq 2 ] || fail "check: exit $rc, expected 2: $err"
+    grep -q "controller_model.type: .mujoco. needs MuJoCo" <<<"$err" ||
+      fail "check: message: $err"
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -12,8 +12,13 @@ import safetwist
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DATA = ROOT / "tests" / "mujoco" / "data"
 PAPER = str(ROOT / "scenarios" / "paper.yaml")
+# A build without MuJoCo (SAFETWIST_WITH_MUJOCO=OFF) has no MujocoModel and refuses these
+# scenarios.
+needs_mujoco = pytest.mark.skipif(not hasattr(safetwist, "MujocoModel"),
+                                  reason="safetwist was built without MuJoCo")
 
 
+@needs_mujoco
 def test_a_mujoco_error_is_an_exception_and_the_interpreter_goes_on(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # MuJoCo's own handler would write MUJOCO_LOG.TXT here
     scenario = safetwist.load_scenario(str(DATA / "stack_overflow.yaml"))
@@ -30,6 +35,7 @@ def test_a_mujoco_error_is_an_exception_and_the_interpreter_goes_on(tmp_path, mo
     assert result["methods"]["adaptive_super_twisting+none"]["status"] == "engine_error"
 
 
+@needs_mujoco
 def test_mujoco_warnings_are_in_the_summary_of_mujoco_runs_only(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     result = safetwist.run(safetwist.load_scenario(str(DATA / "contact_full.yaml")))

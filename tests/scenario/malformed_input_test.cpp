@@ -26,6 +26,7 @@
 #include <gtest/gtest.h>
 
 #include "safetwist/scenario/scenario.hpp"
+#include "support/mujoco.hpp"
 
 namespace safetwist::scenario {
 namespace {
@@ -212,7 +213,9 @@ const std::vector<MalformedCase>& catalogue() {
       {"files", kPaper, "type: paper\n  amplitude: [1.5, 0.6, 0.9]      # q0\n  start: 3.0                      # s\n  omega: 0.39269908169872414      # pi/8 rad/s",
        "type: csv\n  file: no_such.csv", {"trajectory", "no_such.csv", "not found"}},
       {"files", kPaper, "type: planar3r_lumped\n  theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]\n  viscous_friction: 2.6e-4",
-       "type: mujoco\n  file: no_such.xml", {"robot", "no_such.xml"}},
+       "type: mujoco\n  file: no_such.xml",
+       SAFETWIST_WITH_MUJOCO ? std::vector<std::string>{"robot", "no_such.xml"}
+                             : std::vector<std::string>{"robot.type", "needs MuJoCo", "SAFETWIST_WITH_MUJOCO=OFF"}},
       // YAML tags: a scenario is plain data, never an object to construct
       {"tags", kPaper, "duration: 70.0", "duration: !!str 70.0", {"duration", "YAML tags"}},
       {"tags", kPaper, "duration: 70.0", "duration: !!python/object:os.system 70.0",

@@ -16,6 +16,7 @@
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
+#include "support/mujoco.hpp"
 
 namespace safetwist::scenario {
 namespace {
@@ -467,7 +468,7 @@ TEST(ScenarioLoaderResources, AFifoIsRefusedUnopenedAsScenarioTrajectoryOrModel)
               std::string::npos)
         << message;
   }
-  {
+  if (SAFETWIST_WITH_MUJOCO) {  // a model file: only a build with MuJoCo reads one
     Fifo fifo("arm.xml");
     const std::string yaml = replace(
         kBase,
@@ -600,6 +601,7 @@ TEST(ScenarioLoaderCompare, CheckValidatesTheCompareBlockAtItsLines) {
 }
 
 TEST(ScenarioLoaderMujoco, TheMujocoPaperArmRunsThePaperScenarioToRounding) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
   // scenarios/paper-mujoco.yaml with the simulator's RK4 on the dynamics of
   // models/planar3r_paper.xml: its run equals paper.yaml's to rounding.
   const std::string dir = std::string(SAFETWIST_SOURCE_DIR) + "/scenarios/";
@@ -618,6 +620,7 @@ TEST(ScenarioLoaderMujoco, TheMujocoPaperArmRunsThePaperScenarioToRounding) {
 }
 
 TEST(ScenarioLoaderMujoco, TheMujocoPlantStepsThePaperArm) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
   // integrator.method: mujoco: the plant is stepped by mj_step (RK4 in the file), the
   // disturbance held over each step. With the guarded law the run matches the simulator's
   // RK4 to 1e-3 relative (measured -0.02117 vs -0.02113, rms 0.01131 both); the law as
@@ -642,6 +645,7 @@ TEST(ScenarioLoaderMujoco, TheMujocoPlantStepsThePaperArm) {
 }
 
 TEST(ScenarioLoaderMujoco, ThePandaKeepsItsJointLimitsAndTheCoupledConstraint) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
   // scenarios/panda-limits.yaml: 7 joints, 15 linear constraints, q_d crosses joint 7's
   // upper limit and q2 + q4 <= -2. With the paper's shaper every constraint holds and the
   // arm tracks (measured max phi -0.019, rms 0.0093 rad); without it they break (+1.1).
@@ -669,6 +673,7 @@ TEST(ScenarioLoaderMujoco, ThePandaKeepsItsJointLimitsAndTheCoupledConstraint) {
 }
 
 TEST(ScenarioLoaderMujoco, LoadingErrorsNameTheFile) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
   expectError(replace(kBase, "robot:\n  type: planar3r_lumped\n  theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]\n  viscous_friction: 2.6e-4\n",
                       "robot: {type: mujoco, file: nosuch.xml}\n"),
               {"nosuch.xml", "cannot load"});

@@ -25,6 +25,7 @@
 #include "safetwist/scenario/sweep.hpp"
 #include "safetwist/sim/metrics.hpp"
 #include "safetwist/sim/sha256.hpp"
+#include "support/mujoco.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define SAFETWIST_SANITIZED 1
@@ -277,6 +278,7 @@ TEST(MergeIdentity, ShardsOfAnotherSetOrAnotherInputFileAreRefusedSayingWhatDiff
   EXPECT_TRUE(contains(message, "the scenario as run (its text after every --set) differs"))
       << message;
 
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();  // the rest runs the Panda scenario
   // Another input file of the same name: a CSV trajectory whose contents changed.
   const auto dir = std::filesystem::temp_directory_path() /
                    ("safetwist-identity-" + std::to_string(::getpid()));

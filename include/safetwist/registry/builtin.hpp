@@ -6,10 +6,22 @@
 /// src/registry/builtin.cpp, one registration line per entry; read-only afterwards.
 /// Not real-time.
 
+#include <string>
+#include <string_view>
+
 #include "safetwist/common/registry.hpp"
 #include "safetwist/control/law_entry.hpp"
 
 namespace safetwist::registry {
+
+/// True if this build has MuJoCo (CMake option SAFETWIST_WITH_MUJOCO, default ON): the
+/// `mujoco` robot and controller-model type and `integrator.method: mujoco`. Without it
+/// src/mujoco is not built, the type is not registered and a scenario naming it is refused
+/// with missingFromBuild("mujoco").
+bool withMujoco() noexcept;
+/// If `name` is a type this build leaves out ("mujoco" without MuJoCo), why, for the loader's
+/// message in place of "expected one of ..."; else "".
+std::string missingFromBuild(std::string_view name);
 
 /// `controller.type`: adaptive_super_twisting, super_twisting,
 /// shtessel_adaptive_super_twisting, sliding_mode, pd.
