@@ -454,19 +454,19 @@ void runStage(safety::ReferenceStage& stage, const Matrix& w, const Vector& c_ti
   Vector qr(n), qr_dot(n), qr_ddot(n);
   for (const Vector& q : qd) {
     const Status status = stage.shape(q, qd_dot, qd_ddot, qr, qr_dot, qr_ddot);
-    SAFETWIST_FUZZ_CHECK(isStageStatus(status), "%s: undocumented status %s", stage.methodName(),
+    SAFETWIST_FUZZ_CHECK(isStageStatus(status), "%s: undocumented status %s", stage.typeName(),
                          name(status));
     SAFETWIST_FUZZ_CHECK(allFinite(qr) && allFinite(qr_dot) && allFinite(qr_ddot),
-                         "%s: status %s, non-finite output", stage.methodName(), name(status));
+                         "%s: status %s, non-finite output", stage.typeName(), name(status));
     if (check_feasible && status == Status::kOk) {
       int worst = -1;
       SAFETWIST_FUZZ_CHECK(
           !wellScaled(w, c_tightened, q) || feasible(w, c_tightened, qr, q, &worst),
-          "%s: kOk but row %d violated", stage.methodName(), worst);
+          "%s: kOk but row %d violated", stage.typeName(), worst);
     }
     if (status == Status::kNonFiniteInput) {
       SAFETWIST_FUZZ_CHECK(!allFinite(q) || !allFinite(qd_dot) || !allFinite(qd_ddot),
-                           "%s: kNonFiniteInput for finite inputs", stage.methodName());
+                           "%s: kNonFiniteInput for finite inputs", stage.typeName());
     }
   }
 }

@@ -47,14 +47,6 @@ namespace {
 
 std::string statusName(Status s) { return std::string(safetwist::toString(s)); }
 
-/// Throws ConfigError "<what>: expected n entries, got m" (as the C++ loaders word it).
-void requireSize(const char* what, const Vector& v, int n) {
-  if (v.size() != n) {
-    throw safetwist::ConfigError(std::string(what) + ": expected " + std::to_string(n) +
-                                 " entries, got " + std::to_string(v.size()));
-  }
-}
-
 /// The log's columns: name -> (ticks,) array of the values log.csv holds, bit for bit.
 py::dict logColumns(const sim::SimulationLog& log) {
   py::dict columns;
@@ -172,9 +164,9 @@ PYBIND11_MODULE(_safetwist, m) {
           "inverse_dynamics",
           [](model::DynamicsModel& self, const Vector& q, const Vector& v, const Vector& a) {
             const int n = self.dof();
-            requireSize("q", q, n);
-            requireSize("v", v, n);
-            requireSize("a", a, n);
+            safetwist::checkSize("q", q.size(), n);
+            safetwist::checkSize("v", v.size(), n);
+            safetwist::checkSize("a", a.size(), n);
             Vector tau(n);
             self.inverseDynamics(q, v, a, tau);
             return tau;
@@ -184,7 +176,7 @@ PYBIND11_MODULE(_safetwist, m) {
       .def(
           "mass_matrix",
           [](model::DynamicsModel& self, const Vector& q) {
-            requireSize("q", q, self.dof());
+            safetwist::checkSize("q", q.size(), self.dof());
             Matrix mass(self.dof(), self.dof());
             self.massMatrix(q, mass);
             return mass;
@@ -193,8 +185,8 @@ PYBIND11_MODULE(_safetwist, m) {
       .def(
           "bias",
           [](model::DynamicsModel& self, const Vector& q, const Vector& v) {
-            requireSize("q", q, self.dof());
-            requireSize("v", v, self.dof());
+            safetwist::checkSize("q", q.size(), self.dof());
+            safetwist::checkSize("v", v.size(), self.dof());
             Vector b(self.dof());
             self.bias(q, v, b);
             return b;
@@ -204,9 +196,9 @@ PYBIND11_MODULE(_safetwist, m) {
           "forward_dynamics",
           [](model::DynamicsModel& self, const Vector& q, const Vector& v, const Vector& tau) {
             const int n = self.dof();
-            requireSize("q", q, n);
-            requireSize("v", v, n);
-            requireSize("tau", tau, n);
+            safetwist::checkSize("q", q.size(), n);
+            safetwist::checkSize("v", v.size(), n);
+            safetwist::checkSize("tau", tau.size(), n);
             Vector a(n);
             const Status status = self.forwardDynamics(q, v, tau, a);
             return py::make_tuple(a, statusName(status));
@@ -219,10 +211,7 @@ PYBIND11_MODULE(_safetwist, m) {
   py::class_<model::Planar3rLumped, model::DynamicsModel>(
       m, "Planar3rLumped", "The paper's planar 3R arm in lumped parameters th1..th6 (n = 3).")
       .def(py::init([](const std::vector<double>& theta, const Eigen::Vector3d& friction) {
-             if (theta.size() != 6) {
-               throw safetwist::ConfigError("planar3r_lumped.theta: expected 6 entries, got " +
-                                            std::to_string(theta.size()));
-             }
+             safetwist::checkSize("planar3r_lumped.theta", static_cast<long>(theta.size()), 6);
              std::array<double, 6> th{};
              std::copy(theta.begin(), theta.end(), th.begin());
              return model::Planar3rLumped(th, friction);
@@ -281,11 +270,11 @@ PYBIND11_MODULE(_safetwist, m) {
           [](control::TrackingController& self, const Vector& q, const Vector& q_dot,
              const Vector& qr, const Vector& qr_dot, const Vector& qr_ddot, double dt) {
             const int n = self.dof();
-            requireSize("q", q, n);
-            requireSize("q_dot", q_dot, n);
-            requireSize("qr", qr, n);
-            requireSize("qr_dot", qr_dot, n);
-            requireSize("qr_ddot", qr_ddot, n);
+            safetwist::checkSize("q", q.size(), n);
+            safetwist::checkSize("q_dot", q_dot.size(), n);
+            safetwist::checkSize("qr", qr.size(), n);
+            safetwist::checkSize("qr_dot", qr_dot.size(), n);
+            safetwist::checkSize("qr_ddot", qr_ddot.size(), n);
             Vector tau = Vector::Zero(n);
             const Status status = self.step({q, q_dot, qr, qr_dot, qr_ddot}, dt, tau);
             return py::make_tuple(tau, statusName(status));
@@ -350,9 +339,9 @@ PYBIND11_MODULE(_safetwist, m) {
           [](safety::ReferenceShaper& self, const Vector& qd, const Vector& qd_dot,
              const Vector& qd_ddot) {
             const int n = self.dof();
-            requireSize("qd", qd, n);
-            requireSize("qd_dot", qd_dot, n);
-            requireSize("qd_ddot", qd_ddot, n);
+            safetwist::checkSize("qd", qd.size(), n);
+            safetwist::checkSize("qd_dot", qd_dot.size(), n);
+            safetwist::checkSize("qd_ddot", qd_ddot.size(), n);
             Vector qr(n), qr_dot(n), qr_ddot(n);
             const Status status = self.shape(qd, qd_dot, qd_ddot, qr, qr_dot, qr_ddot);
             return py::make_tuple(qr, qr_dot, qr_ddot, statusName(status));

@@ -6,9 +6,10 @@
 
 namespace safetwist {
 
-void checkSize(const std::string& what, long got, long expected) {
+void checkSize(const std::string& what, long got, long expected, const char* each) {
   if (got != expected) {
-    throw ConfigError(what + ": expected " + std::to_string(expected) + " values, got " +
+    throw ConfigError(what + ": expected " + std::to_string(expected) + " values" +
+                      (each ? std::string(" (") + each + ")" : std::string()) + ", got " +
                       std::to_string(got));
   }
 }

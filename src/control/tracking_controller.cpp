@@ -36,7 +36,7 @@ ComputedTorqueController::ComputedTorqueController(const ComputedTorqueControlle
 
 void ComputedTorqueController::setSurfaceSlope(const Vector& c) {
   // The laws' schemas have checked their gains; c of PD is kp / kd, which may still overflow.
-  checkSize("controller.c (one per joint)", c.size(), dof());
+  checkSize("controller.c", c.size(), dof(), "one per joint");
   for (Eigen::Index i = 0; i < c.size(); ++i) {
     if (!(std::isfinite(c[i]) && c[i] > 0.0)) {
       throw ParameterError("controller.c", static_cast<int>(i + 1),

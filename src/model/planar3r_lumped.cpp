@@ -16,14 +16,14 @@ Planar3rLumped::Planar3rLumped(const std::array<double, 6>& theta,
   for (int i = 0; i < 6; ++i) {
     const bool must_be_positive = i < 3;  // th1..th3 are sums of inertias
     if (!std::isfinite(theta[i]) || (must_be_positive && theta[i] <= 0.0)) {
-      throw ConfigError("planar3r_lumped.theta[" + std::to_string(i) + "] (th" +
+      throw ConfigError("planar3r_lumped.theta[" + std::to_string(i + 1) + "] (th" +
                         std::to_string(i + 1) + "): expected a finite value" +
                         (must_be_positive ? " > 0" : "") + ", got " + formatNumber(theta[i]));
     }
   }
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(viscous_friction[i]) || viscous_friction[i] < 0.0) {
-      throw ConfigError("planar3r_lumped.viscous_friction[" + std::to_string(i) +
+      throw ConfigError("planar3r_lumped.viscous_friction[" + std::to_string(i + 1) +
                         "]: expected a finite value >= 0, got " + formatNumber(viscous_friction[i]));
     }
   }
@@ -280,7 +280,7 @@ PlanarArmParameters planarArmFromLumped(const std::array<double, 6>& theta,
   }
   for (int i = 0; i < 3; ++i) {
     require(std::isfinite(choices.masses[i]) && choices.masses[i] > 0.0,
-            "expected choices.masses[" + std::to_string(i) + "] finite and > 0", choices.masses[i],
+            "expected choices.masses[" + std::to_string(i + 1) + "] finite and > 0", choices.masses[i],
             "");
   }
   require(std::isfinite(choices.length2) && choices.length2 > 0.0,

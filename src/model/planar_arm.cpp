@@ -20,10 +20,7 @@ inline Eigen::Vector2d perpendicular(const Eigen::Vector2d& e) noexcept { return
 
 
 void checkLinkVector(const std::string& what, const Vector& values, long n) {
-  if (values.size() != n) {
-    throw ConfigError("planar_arm." + what + ": expected " + std::to_string(n) +
-                      " values (one per link), got " + std::to_string(values.size()));
-  }
+  checkSize("planar_arm." + what, values.size(), n, "one per link");
 }
 
 enum class Sign { kPositive, kNonNegative, kAny };
@@ -38,7 +35,7 @@ void checkEntries(const std::string& what, const Vector& values, Sign sign) {
       const char* expected = sign == Sign::kPositive      ? "a finite value > 0"
                              : sign == Sign::kNonNegative ? "a finite value >= 0"
                                                           : "a finite value";
-      throw ConfigError("planar_arm." + what + "[" + std::to_string(i) + "]: expected " + expected +
+      throw ConfigError("planar_arm." + what + "[" + std::to_string(i + 1) + "]: expected " + expected +
                         ", got " + formatNumber(x));
     }
   }

@@ -30,10 +30,7 @@ std::string formatIndexList(std::span<const int> indices) {
 
 void validateConstraint(int i, int dof, const LinearConstraint& constraint) {
   const std::string prefix = constraintPrefix(i);
-  if (constraint.w.size() != dof) {
-    throw ConfigError(prefix + ": w: expected " + std::to_string(dof) +
-                      " values (one per joint), got " + std::to_string(constraint.w.size()));
-  }
+  checkSize(prefix + ": w", constraint.w.size(), dof, "one per joint");
   for (int j = 0; j < dof; ++j) {
     if (!std::isfinite(constraint.w(j))) {
       throw ConfigError(prefix + ": w[" + std::to_string(j + 1) +

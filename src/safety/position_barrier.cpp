@@ -16,7 +16,7 @@ PlanarTipHalfPlaneBarrier::PlanarTipHalfPlaneBarrier(Vector lengths, const Eigen
   bool any_positive = false;
   for (Eigen::Index i = 0; i < lengths_.size(); ++i) {
     if (!std::isfinite(lengths_(i)) || lengths_(i) < 0.0) {
-      throw ConfigError(what + "link length " + std::to_string(i) +
+      throw ConfigError(what + "link length " + std::to_string(i + 1) +
                         ": expected a finite value >= 0, got " + formatNumber(lengths_(i)));
     }
     any_positive = any_positive || lengths_(i) > 0.0;

@@ -16,9 +16,9 @@ SineDisturbance::SineDisturbance(int dof, std::vector<SineTerm> terms)
     const std::string where = "disturbance.sines[" + std::to_string(k + 1) + "]";
     SineTerm& term = terms_[k];
     if (term.phase.size() == 0) term.phase = Vector::Zero(dof);
-    checkSize(where + ".amplitude (one per joint)", term.amplitude.size(), dof);
-    checkSize(where + ".omega (one per joint)", term.omega.size(), dof);
-    checkSize(where + ".phase (one per joint)", term.phase.size(), dof);
+    checkSize(where + ".amplitude", term.amplitude.size(), dof, "one per joint");
+    checkSize(where + ".omega", term.omega.size(), dof, "one per joint");
+    checkSize(where + ".phase", term.phase.size(), dof, "one per joint");
     if (!term.amplitude.allFinite() || !term.omega.allFinite() || !term.phase.allFinite()) {
       throw ConfigError(where + ": expected finite numbers");
     }
@@ -44,7 +44,7 @@ StepDisturbance::StepDisturbance(int dof, std::vector<StepTerm> terms)
     : dof_(dof), terms_(std::move(terms)) {
   for (std::size_t k = 0; k < terms_.size(); ++k) {
     const std::string where = "disturbance.steps[" + std::to_string(k + 1) + "]";
-    checkSize(where + ".amplitude (one per joint)", terms_[k].amplitude.size(), dof);
+    checkSize(where + ".amplitude", terms_[k].amplitude.size(), dof, "one per joint");
     if (!terms_[k].amplitude.allFinite()) {
       throw ConfigError(where + ".amplitude: expected finite numbers");
     }
@@ -72,7 +72,7 @@ RandomTorqueDisturbance::RandomTorqueDisturbance(int dof, Vector rms, double ban
                                                  std::uint64_t seed, int components)
     : dof_(dof), rms_(std::move(rms)), bandwidth_(bandwidth_hz), seed_(seed),
       components_(components) {
-  checkSize("disturbance.random.rms (one per joint)", rms_.size(), dof);
+  checkSize("disturbance.random.rms", rms_.size(), dof, "one per joint");
   if (!rms_.allFinite() || (rms_.array() < 0.0).any()) {
     throw ConfigError("disturbance.random.rms: expected finite numbers >= 0");
   }

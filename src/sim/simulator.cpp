@@ -157,7 +157,7 @@ namespace {
 /// A per-joint setting that is empty (off: zeros) or n finite values >= 0.
 Vector nonNegativePerJoint(const std::string& what, const Vector& given, int n) {
   if (given.size() == 0) return Vector::Zero(n);
-  checkSize(what + " (one per joint)", given.size(), n);
+  checkSize(what, given.size(), n, "one per joint");
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(given[i]) || given[i] < 0.0) {
       throw ConfigError(what + ": expected finite numbers >= 0, got " + formatNumber(given[i]) +
@@ -228,7 +228,7 @@ Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
   const ActuationSettings& a = settings_.actuation;
   torque_limit_ = Vector::Constant(n_, std::numeric_limits<double>::infinity());
   if (a.torque_limit.size() != 0) {
-    checkSize("actuation.torque_limit (one per joint)", a.torque_limit.size(), n_);
+    checkSize("actuation.torque_limit", a.torque_limit.size(), n_, "one per joint");
     for (int i = 0; i < n_; ++i) {
       if (!(a.torque_limit[i] > 0.0)) {
         throw ConfigError("actuation.torque_limit: expected numbers > 0 (.inf = no limit), got " +
@@ -431,7 +431,7 @@ Status Simulator::step() noexcept {
     if (isWarning(status)) {
       ++safety_warnings_;
     } else if (status != Status::kOk) {
-      return stop(LoopPart::kReferenceStage, status, k_, t, safety_.reference->methodName());
+      return stop(LoopPart::kReferenceStage, status, k_, t, safety_.reference->typeName());
     }
   } else {
     qr_ = qd_;
@@ -458,7 +458,7 @@ Status Simulator::step() noexcept {
       ++safety_warnings_;
       if (status == Status::kOk) status = filter_status;
     } else if (filter_status != Status::kOk) {
-      return stop(LoopPart::kTorqueStage, filter_status, k_, t, safety_.torque->methodName());
+      return stop(LoopPart::kTorqueStage, filter_status, k_, t, safety_.torque->typeName());
     }
   } else {
     tau_ = tau_nominal_;

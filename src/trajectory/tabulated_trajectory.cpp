@@ -24,7 +24,7 @@ void checkTable(const std::string& name, const Matrix& table, Eigen::Index rows,
   for (Eigen::Index k = 0; k < table.rows(); ++k) {
     for (Eigen::Index j = 0; j < table.cols(); ++j) {
       if (!std::isfinite(table(k, j))) {
-        throw ConfigError(kWhere + name + ": expected finite values, sample " + std::to_string(k) +
+        throw ConfigError(kWhere + name + ": expected finite values, sample " + std::to_string(k + 1) +
                           " joint " + std::to_string(j + 1) + " is " + formatNumber(table(k, j)));
       }
     }
@@ -58,13 +58,13 @@ TabulatedTrajectory::TabulatedTrajectory(Vector times, Matrix positions,
   }
   for (Eigen::Index k = 0; k < sample_count; ++k) {
     if (!std::isfinite(times_[k])) {
-      throw ConfigError(kWhere + "times: expected finite values, sample " + std::to_string(k) +
+      throw ConfigError(kWhere + "times: expected finite values, sample " + std::to_string(k + 1) +
                         " is " + formatNumber(times_[k]));
     }
     if (k > 0 && !(times_[k] > times_[k - 1])) {
       throw ConfigError(kWhere + "times: expected strictly increasing values, sample " +
-                        std::to_string(k) + " (t = " + formatNumber(times_[k]) +
-                        ") is not greater than sample " + std::to_string(k - 1) +
+                        std::to_string(k + 1) + " (t = " + formatNumber(times_[k]) +
+                        ") is not greater than sample " + std::to_string(k) +
                         " (t = " + formatNumber(times_[k - 1]) + ")");
     }
   }
@@ -89,8 +89,8 @@ TabulatedTrajectory::TabulatedTrajectory(Vector times, Matrix positions,
   for (Eigen::Index k = 0; k + 1 < sample_count; ++k) {
     const double step = times_[k + 1] - times_[k];
     if (!(step > 0.0) || !std::isfinite(1.0 / step)) {
-      throw ConfigError(kWhere + "times: samples " + std::to_string(k) + " and " +
-                        std::to_string(k + 1) + " are too close (t = " + formatNumber(times_[k]) +
+      throw ConfigError(kWhere + "times: samples " + std::to_string(k + 1) + " and " +
+                        std::to_string(k + 2) + " are too close (t = " + formatNumber(times_[k]) +
                         ", " + formatNumber(times_[k + 1]) + ")");
     }
     inverse_step_[k] = 1.0 / step;

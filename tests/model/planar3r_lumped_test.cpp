@@ -225,7 +225,7 @@ TEST(Planar3rLumped, RejectsInvalidParameters) {
     Planar3rLumped bad(theta, f);
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("planar3r_lumped.theta[1] (th2)"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("planar3r_lumped.theta[2] (th2)"), std::string::npos)
         << e.what();
   }
 }

@@ -373,19 +373,19 @@ TEST(PlanarArm, ConstructorRejectsInvalidParameters) {
   expectConfigError(p, "planar_arm.inertias: expected 3 values (one per link), got 4");
   p = validThreeLink();
   p.masses[1] = -1.0;
-  expectConfigError(p, "planar_arm.masses[1]: expected a finite value > 0, got -1");
+  expectConfigError(p, "planar_arm.masses[2]: expected a finite value > 0, got -1");
   p = validThreeLink();
   p.masses[0] = 0.0;
-  expectConfigError(p, "planar_arm.masses[0]");
+  expectConfigError(p, "planar_arm.masses[1]: expected a finite value > 0, got 0");
   p = validThreeLink();
   p.lengths[2] = 0.0;
-  expectConfigError(p, "planar_arm.lengths[2]");
+  expectConfigError(p, "planar_arm.lengths[3]:");
   p = validThreeLink();
   p.com_distances[0] = NAN;
-  expectConfigError(p, "planar_arm.com_distances[0]");
+  expectConfigError(p, "planar_arm.com_distances[1]:");
   p = validThreeLink();
   p.inertias[1] = 0.0;
-  expectConfigError(p, "planar_arm.inertias[1]");
+  expectConfigError(p, "planar_arm.inertias[2]:");
   p = validThreeLink();
   p.gravity.x() = INFINITY;
   expectConfigError(p, "planar_arm.gravity");
@@ -394,7 +394,7 @@ TEST(PlanarArm, ConstructorRejectsInvalidParameters) {
   expectConfigError(p, "planar_arm.viscous_friction: expected 3 values (one per link), got 2");
   p = validThreeLink();
   p.coulomb_friction = Eigen::Vector3d(0.1, -0.1, 0.1);
-  expectConfigError(p, "planar_arm.coulomb_friction[1]: expected a finite value >= 0");
+  expectConfigError(p, "planar_arm.coulomb_friction[2]: expected a finite value >= 0");
   // A counterweighted link (COM behind the joint) is allowed.
   p = validThreeLink();
   p.com_distances[0] = -0.1;

@@ -73,11 +73,11 @@ def test_errors_arrive_with_the_cpp_message():
     assert cli.returncode == 2
     assert str(python_error.value) in cli.stderr
     assert isinstance(python_error.value, ValueError)
-    with pytest.raises(safetwist.ConfigError, match="expected 3 entries, got 2"):
+    with pytest.raises(safetwist.ConfigError, match="expected 3 values, got 2"):
         safetwist.Planar3rLumped.paper().mass_matrix(np.zeros(2))
     controller = safetwist.AdaptiveSuperTwisting(safetwist.Planar3rLumped.paper(),
                                                  safetwist.AdaptiveSuperTwistingGains.defaults(3))
-    with pytest.raises(safetwist.ConfigError, match="qr_dot: expected 3 entries, got 4"):
+    with pytest.raises(safetwist.ConfigError, match="qr_dot: expected 3 values, got 4"):
         controller.step(np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(4), np.zeros(3), 1e-3)
     # a non-finite input is not an error but the documented safe torque and a status
     tau, status = controller.step(np.full(3, np.nan), np.zeros(3), np.zeros(3), np.zeros(3),

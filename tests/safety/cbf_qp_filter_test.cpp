@@ -87,7 +87,7 @@ TEST(CbfQpFilterSettings, DefaultsAndValidation) {
 
 TEST(CbfQpFilter, InactiveConditionsLeaveTheTorqueUnchangedBitForBit) {
   CbfQpFilter filter(paperConstraints(), paperModel());
-  EXPECT_STREQ(filter.methodName(), "cbf_qp");
+  EXPECT_STREQ(filter.typeName(), "cbf_qp");
   EXPECT_EQ(filter.dof(), 3);
   const Vector q = Vector3d(0.3, -0.2, 0.4), v = Vector3d(0.5, 0.1, -0.3);
   const Vector tau_nom = Vector3d(0.123456789, -1.0 / 3.0, 2.0e-3);
@@ -268,7 +268,7 @@ TEST(CbfQpFilter, CloneIsIndependentAndUsableThroughTheInterface) {
                          Vector::Constant(1, 100.0), tau),
             Status::kOk);
   EXPECT_NEAR(tau(0), 40.5, 1e-13);  // M = 2 in the copy
-  EXPECT_STREQ(copy->methodName(), "cbf_qp");
+  EXPECT_STREQ(copy->typeName(), "cbf_qp");
   EXPECT_EQ(copy->activeCount(), 1);
 }
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "safetwist/common/error.hpp"
 #include "safetwist/safety/reference_constraint_set.hpp"
@@ -105,6 +106,15 @@ TEST(PlanarTipHalfPlaneBarrier, RejectsInvalidConfiguration) {
   EXPECT_THROW(PlanarTipHalfPlaneBarrier(Vector2d(1, 1), Vector2d(nan, 1), 1.0), ConfigError);
   EXPECT_THROW(PlanarTipHalfPlaneBarrier(Vector2d(1, 1), Vector2d(1, 0), nan), ConfigError);
   EXPECT_THROW(PlanarTipHalfPlaneBarrier(Vector2d(1, 1), Vector2d(1, 0), 1.0, -0.1), ConfigError);
+  // The bad link is named 1-based, as in the scenario file's lengths.
+  try {
+    PlanarTipHalfPlaneBarrier(Vector2d(1, -1), Vector2d(1, 0), 1.0);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("link length 2: expected a finite value >= 0, got -1"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PlanarTipHalfPlaneBarrier, CloneIsIndependentCopy) {

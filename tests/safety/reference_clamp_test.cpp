@@ -26,8 +26,8 @@ using Eigen::Vector3d;
 TEST(ReferenceClamp, PositionIsTheProjectionAndDerivativesPassThrough) {
   ReferenceClamp clamp(paperConstraints());
   ReferenceShaper shaper(paperConstraints());
-  EXPECT_STREQ(clamp.methodName(), "clamp");
-  EXPECT_STREQ(shaper.methodName(), "reference_shaping");
+  EXPECT_STREQ(clamp.typeName(), "clamp");
+  EXPECT_STREQ(shaper.typeName(), "reference_shaping");
   std::mt19937 rng(99);
   int active = 0;
   for (int k = 0; k < 500; ++k) {
@@ -107,7 +107,7 @@ TEST(ReferenceStages, BothWorkThroughTheInterfaceAndClone) {
                                                std::make_unique<ReferenceClamp>(paperConstraints())};
   for (const auto& stage : stages) {
     const std::unique_ptr<ReferenceStage> copy = stage->clone();
-    EXPECT_STREQ(copy->methodName(), stage->methodName());
+    EXPECT_STREQ(copy->typeName(), stage->typeName());
     EXPECT_EQ(copy->dof(), 3);
     Vector a(3), a_dot(3), a_ddot(3), b(3), b_dot(3), b_ddot(3);
     const Vector qd = Vector3d(-3, -1, 0), v = Vector3d(0.5, 0.5, 0.5), acc = Vector3d(0, 0, 1);

@@ -466,7 +466,7 @@ TEST(ReferenceGovernor, InitialVelocityOutOfAnActiveConstraintIsStopped) {
 TEST(ReferenceGovernor, ResetCloneAndName) {
   ReferenceGovernor governor(ReferenceConstraintSet(testing::paperConstraints()),
                              settingsWithPeriod(kDt));
-  EXPECT_STREQ(governor.methodName(), "reference_governor");
+  EXPECT_STREQ(governor.typeName(), "reference_governor");
   EXPECT_EQ(governor.dof(), 3);
   Vector qr(3), vr(3), ar(3);
   governor.shape(Vector3d(0.1, 0, 0), Vector3d(1, 0, 0), Vector3d::Zero(), qr, vr, ar);

@@ -194,7 +194,7 @@ TEST(ScenarioLoader, SafetyMethodsAndTheirKeys) {
   ASSERT_NE(sim->torqueStage(), nullptr);
   EXPECT_EQ(sim->referenceStage(), nullptr);
   const Scenario clamp = loadScenarioFromString(kBase, "test.yaml", {"safety.method=clamp"});
-  EXPECT_EQ(clamp.makeSimulator()->referenceStage()->methodName(), std::string("clamp"));
+  EXPECT_EQ(clamp.makeSimulator()->referenceStage()->typeName(), std::string("clamp"));
   // k1^2 >= 4 k0 is checked at load, at the key.
   expectError(replace(kBase, "  method: reference_shaping\n", "  method: cbf_qp\n  k1: 1\n"),
               {"test.yaml:", "safety.k1", "k1^2 >= 4 k0"});
@@ -218,7 +218,7 @@ TEST(ScenarioLoader, ReferenceGovernorKeys) {
   EXPECT_EQ(g.reference_velocity_limit, Vector::Constant(3, 0.5));
   auto sim = g.makeSimulator();
   ASSERT_NE(sim->referenceStage(), nullptr);
-  EXPECT_EQ(sim->referenceStage()->methodName(), std::string("reference_governor"));
+  EXPECT_EQ(sim->referenceStage()->typeName(), std::string("reference_governor"));
   // Limits alone are enough without constraints; a bad setting is named.
   const std::string no_constraints =
       replace(kBase, "constraints:\n  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n", "");

@@ -80,7 +80,7 @@ TEST(Simulator, ATorqueStageFiltersTheControllerTorqueAndKeepsTheConstraint) {
   setup.cbf = true;
   setup.disturbed = false;
   auto sim = makeSimulator(setup);
-  ASSERT_EQ(sim.torqueStage()->methodName(), std::string("cbf_qp"));
+  ASSERT_EQ(sim.torqueStage()->typeName(), std::string("cbf_qp"));
   ASSERT_EQ(sim.referenceStage(), nullptr);
   ASSERT_EQ(sim.run(), Status::kOk);
   const auto& log = sim.log();
@@ -171,6 +171,11 @@ TEST(Simulator, RejectsBadSettings) {
   };
   expectThrow([](SimulationSettings& s) { s.duration = 0.0; }, "duration");
   expectThrow([](SimulationSettings& s) { s.control_rate = -1.0; }, "control_rate");
+  // The numbers as given (formatNumber), not rounded to 6 decimals ("-0.000000").
+  expectThrow([](SimulationSettings& s) { s.duration = -2.5e-7; },
+              "duration: expected a finite number > 0, got -2.5e-07");
+  expectThrow([](SimulationSettings& s) { s.control_rate = -1e-300; },
+              "control_rate: expected a finite number > 0, got -1e-300");
   expectThrow([](SimulationSettings& s) { s.substeps = 0; }, "substeps");
   expectThrow([](SimulationSettings& s) { s.q0 = Vector::Zero(3); }, "initial_state.q");
   expectThrow([](SimulationSettings& s) { s.q_dot0 = Vector::Zero(1); }, "initial_state.qdot");
@@ -178,7 +183,7 @@ TEST(Simulator, RejectsBadSettings) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   expectThrow([](SimulationSettings& s) { s.measurement.position_noise = Vector::Zero(3); },
-              "measurement.position_noise (one per joint): expected 2 values, got 3");
+              "measurement.position_noise: expected 2 values (one per joint), got 3");
   expectThrow(
       [](SimulationSettings& s) { s.measurement.position_noise = Eigen::Vector2d(0.1, -1e-3); },
       "measurement.position_noise: expected finite numbers >= 0");
@@ -186,20 +191,20 @@ TEST(Simulator, RejectsBadSettings) {
       [&](SimulationSettings& s) { s.measurement.velocity_noise = Eigen::Vector2d(inf, 0.0); },
       "measurement.velocity_noise: expected finite numbers >= 0");
   expectThrow([](SimulationSettings& s) { s.measurement.velocity_noise = Vector::Zero(1); },
-              "measurement.velocity_noise (one per joint)");
+              "measurement.velocity_noise: expected 2 values (one per joint), got 1");
   expectThrow(
       [&](SimulationSettings& s) {
         s.measurement.position_resolution = Eigen::Vector2d(nan, 1e-3);
       },
       "measurement.position_resolution: expected finite numbers >= 0");
   expectThrow([](SimulationSettings& s) { s.measurement.position_resolution = Vector::Zero(3); },
-              "measurement.position_resolution (one per joint)");
+              "measurement.position_resolution: expected 2 values (one per joint)");
   expectThrow([](SimulationSettings& s) { s.actuation.torque_limit = Eigen::Vector2d(1.0, 0.0); },
               "actuation.torque_limit: expected numbers > 0");
   expectThrow([&](SimulationSettings& s) { s.actuation.torque_limit = Eigen::Vector2d(nan, 1.0); },
               "actuation.torque_limit: expected numbers > 0");
   expectThrow([](SimulationSettings& s) { s.actuation.torque_limit = Vector::Ones(1); },
-              "actuation.torque_limit (one per joint)");
+              "actuation.torque_limit: expected 2 values (one per joint)");
   expectThrow([](SimulationSettings& s) { s.actuation.delay_ticks = -1; },
               "actuation.delay_ticks: expected >= 0, got -1");
 }

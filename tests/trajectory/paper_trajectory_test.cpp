@@ -238,6 +238,9 @@ TEST(PaperTrajectory, RejectsBadParameters) {
               "entry 2");
   expectError([] { (void)PaperTrajectory(paperAmplitude(), 3.0, 0.0); }, "omega");
   expectError([] { (void)PaperTrajectory(paperAmplitude(), 3.0, -1.0); }, "omega");
+  // The number as given (formatNumber), not rounded to 6 decimals ("-0.000000").
+  expectError([] { (void)PaperTrajectory(paperAmplitude(), 3.0, -1e-9); },
+              "omega: expected a finite value > 0 (rad/s), got -1e-09");
   expectError([] { (void)PaperTrajectory(paperAmplitude(), std::nan("")); }, "start time");
   expectError([] { (void)PaperTrajectory(paperAmplitude(), 3.0, kOmega, 5); }, "even");
   expectError([] { (void)PaperTrajectory(paperAmplitude(), 3.0, kOmega, -2); }, "even");

@@ -399,10 +399,10 @@ TEST(TabulatedTrajectory, RejectsBadTables) {
       "sample 2 (t = 1) is not greater than sample 1 (t = 1)");
   expectConfigError(
       [&] { (void)TabulatedTrajectory((Vector(3) << 0.0, 2.0, 1.0).finished(), positions); },
-      "strictly increasing");
+      "strictly increasing values, sample 3 (t = 1) is not greater than sample 2 (t = 2)");
   expectConfigError(
       [&] { (void)TabulatedTrajectory((Vector(3) << 0.0, NAN, 2.0).finished(), positions); },
-      "sample 1 is nan");
+      "sample 2 is nan");
   expectConfigError([&] { (void)TabulatedTrajectory(times, Matrix::Zero(4, 2)); },
                     "expected 3 rows");
   expectConfigError([&] { (void)TabulatedTrajectory(times, Matrix::Zero(3, 0)); },
@@ -410,7 +410,7 @@ TEST(TabulatedTrajectory, RejectsBadTables) {
   Matrix bad_positions = positions;
   bad_positions(1, 1) = INFINITY;
   expectConfigError([&] { (void)TabulatedTrajectory(times, bad_positions); },
-                    "positions: expected finite values, sample 1 joint 2 is inf");
+                    "positions: expected finite values, sample 2 joint 2 is inf");
   expectConfigError([&] { (void)TabulatedTrajectory(times, positions, Matrix::Zero(3, 3)); },
                     "velocities: expected 3 x 2");
   expectConfigError(

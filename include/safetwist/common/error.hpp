@@ -14,8 +14,11 @@ class ConfigError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// Throws ConfigError("<what>: expected <expected> values, got <got>") unless got == expected.
-void checkSize(const std::string& what, long got, long expected);
+/// The one size check of the library, the bindings and the CLI: throws
+/// ConfigError("<what>: expected <expected> values, got <got>"), or with `each`
+/// "<what>: expected <expected> values (<each>), got <got>" (e.g. "one per joint"), unless
+/// got == expected.
+void checkSize(const std::string& what, long got, long expected, const char* each = nullptr);
 
 /// A number as it reads in messages: the shortest text that reads back as the same double
 /// ("0.25", "1e-09", "1.0000000001"); "nan", "inf", "-inf".

@@ -164,7 +164,7 @@ class CbfQpFilter final : public TorqueStage {
 
   int dof() const noexcept override { return constraints_.dof(); }
   /// "cbf_qp".
-  const char* methodName() const noexcept override { return "cbf_qp"; }
+  const char* typeName() const noexcept override { return "cbf_qp"; }
   /// Conditions (3) tight at the last solution (of (5) when relaxed); 0 when tau = tau_nom.
   int activeCount() const noexcept override { return qp_.activeCount(); }
   /// filter() calls that returned kNonFiniteInput or kNonFiniteOutput since construction.

@@ -46,7 +46,7 @@ class ReferenceClamp final : public ReferenceStage {
 
   int dof() const noexcept override { return shaper_.dof(); }
   /// "clamp".
-  const char* methodName() const noexcept override { return "clamp"; }
+  const char* typeName() const noexcept override { return "clamp"; }
   /// Constraints tight at q_r in the last shape() (0 when q_d was in S).
   int activeCount() const noexcept override { return shaper_.activeCount(); }
   /// shape() calls that returned kNonFiniteInput or kNonFiniteOutput since construction.

@@ -123,7 +123,7 @@
 /// then follows q_d again by (G2) and, once within the tolerances, snaps back onto it (G6)
 /// exactly; the tests check both.
 ///
-/// As a ReferenceStage (safety_stage.hpp) its methodName() is "reference_governor".
+/// As a ReferenceStage (safety_stage.hpp) its typeName() is "reference_governor".
 ///
 /// Real-time status: the constructor, clone() and the copy allocate and may throw
 /// ConfigError; shape(), reset() and every accessor are noexcept and allocation-free
@@ -183,7 +183,7 @@ class ReferenceGovernor final : public ReferenceStage {
 
   int dof() const noexcept override { return constraints_.dof(); }
   /// "reference_governor".
-  const char* methodName() const noexcept override { return "reference_governor"; }
+  const char* typeName() const noexcept override { return "reference_governor"; }
   /// Rows of (G3)-(G5) tight at a_r in the last shape() (0 while following q_d freely).
   int activeCount() const noexcept override { return active_count_; }
   /// shape() calls that returned kNonFiniteInput or kNonFiniteOutput since the last reset()

@@ -39,7 +39,7 @@
 /// the held reference, so the first valid call after a failure gives exactly what a fresh
 /// shaper gives for the same input.
 ///
-/// As a ReferenceStage (safety_stage.hpp) its methodName() is "reference_shaping".
+/// As a ReferenceStage (safety_stage.hpp) its typeName() is "reference_shaping".
 ///
 /// Real-time status: the constructor and clone() allocate; shape(), project() and every
 /// accessor are noexcept and allocation-free. One instance must not be used from two
@@ -102,7 +102,7 @@ class ReferenceShaper final : public ReferenceStage {
   const PolyhedralProjector& projector() const noexcept { return projector_; }
   int dof() const noexcept override { return constraints_.dof(); }
   /// "reference_shaping".
-  const char* methodName() const noexcept override { return "reference_shaping"; }
+  const char* typeName() const noexcept override { return "reference_shaping"; }
   /// An independent copy (same constraints, held reference and last results). Allocates.
   std::unique_ptr<ReferenceStage> clone() const override;
 

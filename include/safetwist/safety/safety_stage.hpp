@@ -38,7 +38,7 @@ class ReferenceStage {
   virtual ~ReferenceStage() = default;
   virtual int dof() const noexcept = 0;
   /// The scenario file's `safety.method`, e.g. "reference_shaping".
-  virtual const char* methodName() const noexcept = 0;
+  virtual const char* typeName() const noexcept = 0;
   /// (q_d, q_d', q_d'') -> (q_r, q_r', q_r''), all n entries; outputs may alias inputs.
   /// kOk, or a warning (kIterationLimit, kInfeasible) with finite outputs, or an error
   /// (kSizeMismatch, kNonFiniteInput, kNonFiniteOutput) with a held safe reference.
@@ -57,7 +57,7 @@ class TorqueStage {
   virtual ~TorqueStage() = default;
   virtual int dof() const noexcept = 0;
   /// The scenario file's `safety.method`, e.g. "cbf_qp".
-  virtual const char* methodName() const noexcept = 0;
+  virtual const char* typeName() const noexcept = 0;
   /// Measured state (q, q') and the controller's torque tau_nominal -> tau (all n; tau may
   /// alias tau_nominal). kOk; kInfeasible when the safety conditions cannot all be met (tau
   /// is then the documented fallback, finite); kIterationLimit (tau finite, may violate a

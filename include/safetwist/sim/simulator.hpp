@@ -137,7 +137,7 @@ struct StopReason {
   Status status = Status::kOk;
   long tick = -1;     ///< the tick at which it happened
   double time = 0.0;  ///< t of that tick [s]
-  /// The stage's methodName() or the controller's typeName() (a static string), or null.
+  /// The stage's or the controller's typeName() (a static string), or null.
   const char* component = nullptr;
   /// The first non-finite entry the simulator found in the vectors it checked for that
   /// part (its input, or for the trajectory, the measurement and the plant their output):
