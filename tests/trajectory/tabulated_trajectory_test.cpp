@@ -396,7 +396,7 @@ TEST(TabulatedTrajectory, RejectsBadTables) {
                     "at least 2 samples");
   expectConfigError(
       [&] { (void)TabulatedTrajectory((Vector(3) << 0.0, 1.0, 1.0).finished(), positions); },
-      "sample 2 (t = 1) is not greater than sample 1 (t = 1)");
+      "sample 3 (t = 1) is not greater than sample 2 (t = 1)");
   expectConfigError(
       [&] { (void)TabulatedTrajectory((Vector(3) << 0.0, 2.0, 1.0).finished(), positions); },
       "strictly increasing values, sample 3 (t = 1) is not greater than sample 2 (t = 2)");
