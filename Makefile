@@ -139,8 +139,10 @@ tidy: tidy-deps
 
 # `make nomujoco`: the build without MuJoCo (SAFETWIST_WITH_MUJOCO=OFF; README "Build") in
 # NOMUJOCO_BUILD_DIR, with MuJoCo's CMake package made unfindable so that any use of it
-# fails the configure, then its ctest (the tests that need MuJoCo are not built or are
-# skipped). The benchmarks are left out: they are only built, never run, by ctest.
+# fails the configure (CMake's warning that CMAKE_DISABLE_FIND_PACKAGE_mujoco was not used
+# says that nothing looked for it), then its ctest (the tests that need MuJoCo are not built
+# or are skipped). The benchmarks are left out: they are only built, never run, by ctest.
+# About 10 min from an empty directory on 2 cores.
 NOMUJOCO_BUILD_DIR ?= build-nomujoco
 
 .PHONY: nomujoco
