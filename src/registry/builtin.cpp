@@ -13,11 +13,32 @@
 #include "safetwist/safety/reference_shaper.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+#if SAFETWIST_WITH_MUJOCO
 #include "safetwist/mujoco/mujoco_model.hpp"
+#endif
 #include "safetwist/trajectory/csv_trajectory.hpp"
 #include "safetwist/trajectory/paper_trajectory.hpp"
 
 namespace safetwist::registry {
+
+// SAFETWIST_WITH_MUJOCO (1 or 0, CMakeLists.txt): whether src/mujoco is built. Whatever
+// names it (its headers, the registration of the MuJoCo model type) sits inside
+// `#if SAFETWIST_WITH_MUJOCO`.
+bool withMujoco() noexcept {
+#if SAFETWIST_WITH_MUJOCO
+  return true;
+#else
+  return false;
+#endif
+}
+
+std::string missingFromBuild(std::string_view name) {
+  if (name == "mujoco" && !withMujoco()) {
+    return "'mujoco' needs MuJoCo, and this safetwist was built without it "
+           "(SAFETWIST_WITH_MUJOCO=OFF)";
+  }
+  return "";
+}
 
 const Registry<control::TrackingLawEntry>& trackingLaws() {
   static const Registry<control::TrackingLawEntry> laws = [] {
@@ -79,7 +100,9 @@ const Registry<model::ModelEntry>& models() {
     Registry<model::ModelEntry> r("robot type");
     r.add(model::planar3rLumpedEntry());
     r.add(model::planarArmEntry());
+#if SAFETWIST_WITH_MUJOCO
     r.add(mujoco::mujocoEntry());
+#endif
     return r;
   }();
   return entries;

@@ -165,13 +165,13 @@ TEST(SafetyStagesRealTime, EveryRegisteredStageBuildsFromItsDefaultsAndNeverAllo
       case StageKind::kReference:
         ASSERT_NE(built.reference, nullptr);
         EXPECT_EQ(built.torque, nullptr);
-        EXPECT_EQ(built.reference->methodName(), entry.name);
+        EXPECT_EQ(built.reference->typeName(), entry.name);
         EXPECT_EQ(built.reference->dof(), 3);
         break;
       case StageKind::kTorque:
         ASSERT_NE(built.torque, nullptr);
         EXPECT_EQ(built.reference, nullptr);
-        EXPECT_EQ(built.torque->methodName(), entry.name);
+        EXPECT_EQ(built.torque->typeName(), entry.name);
         EXPECT_EQ(built.torque->dof(), 3);
         break;
     }

@@ -17,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/mujoco.hpp"
+
 #include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/scenario.hpp"
 
@@ -283,9 +285,11 @@ TEST(ModelRegistry, EveryModelBuildsFromAMinimalBlockAsRobotAndAsControllerModel
     EXPECT_NE(s.makeSimulator(), nullptr);
   }
   // The model file is recorded as an input of the scenario.
-  const Text t = scenarioText("mujoco", {{"file", kModelFile}}, "paper", paperBlock(3));
-  EXPECT_EQ(loadScenarioFromString(t.yaml, "t.yaml").input_files,
-            std::vector<std::string>{kModelFile});
+  if (SAFETWIST_WITH_MUJOCO) {
+    const Text t = scenarioText("mujoco", {{"file", kModelFile}}, "paper", paperBlock(3));
+    EXPECT_EQ(loadScenarioFromString(t.yaml, "t.yaml").input_files,
+              std::vector<std::string>{kModelFile});
+  }
 }
 
 TEST(ModelRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
@@ -382,14 +386,16 @@ TEST(ModelRegistry, AFixedOrFileGivenJointCountOtherThanTheRobotsIsRefused) {
               std::string::npos)
         << entry.name;
   }
-  // A file's joint count: at the file key.
-  const Text f = scenarioText("planar_arm", arm2, "paper", {{"amplitude", "[0.1, 0.1]"}},
-                              "controller_model:\n  type: mujoco\n  file: " + kModelFile + "\n");
-  EXPECT_NE(loadError(f.yaml).find("t.yaml:" + std::to_string(line + 1) +
-                                   ":9: controller_model.file: " + kModelFile +
-                                   " has 3 joints, the robot has 2"),
-            std::string::npos)
-      << loadError(f.yaml);
+  if (SAFETWIST_WITH_MUJOCO) {
+    // A file's joint count: at the file key.
+    const Text f = scenarioText("planar_arm", arm2, "paper", {{"amplitude", "[0.1, 0.1]"}},
+                                "controller_model:\n  type: mujoco\n  file: " + kModelFile + "\n");
+    EXPECT_NE(loadError(f.yaml).find("t.yaml:" + std::to_string(line + 1) +
+                                     ":9: controller_model.file: " + kModelFile +
+                                     " has 3 joints, the robot has 2"),
+              std::string::npos)
+        << loadError(f.yaml);
+  }
   // A list's length (planar_arm's masses): at the list.
   const Text l = scenarioText("planar3r_lumped", kLumped, "paper", {{"amplitude", "[1, 1, 1]"}},
                               "controller_model:\n  type: planar_arm\n  masses: [1, 1]\n");
@@ -409,6 +415,7 @@ TEST(ModelRegistry, AStepperMethodNeedsARobotOfItsType) {
                                    "file: ...}, or method rk4)"),
             std::string::npos)
       << loadError(t.yaml);
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();  // the rest needs the mujoco type
   const Text m = scenarioText("mujoco", {{"file", kModelFile}}, "paper", paperBlock(3),
                               "integrator: {method: mujoco}\n");
   const Scenario s = loadScenarioFromString(m.yaml, "t.yaml");

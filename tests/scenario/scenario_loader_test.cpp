@@ -18,6 +18,7 @@
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
+#include "support/mujoco.hpp"
 
 namespace safetwist::scenario {
 namespace {
@@ -209,7 +210,7 @@ TEST(ScenarioLoader, SafetyMethodsAndTheirKeys) {
   EXPECT_EQ(filter->settings().k1, 10.0);
   EXPECT_EQ(filter->settings().metric, safety::CbfQpMetric::kAcceleration);
   const Scenario clamp = loadScenarioFromString(kBase, "test.yaml", {"safety.method=clamp"});
-  EXPECT_EQ(clamp.makeSimulator()->referenceStage()->methodName(), std::string("clamp"));
+  EXPECT_EQ(clamp.makeSimulator()->referenceStage()->typeName(), std::string("clamp"));
   // k1^2 >= 4 k0 is checked at load, at the key.
   expectError(replace(kBase, "  method: reference_shaping\n", "  method: cbf_qp\n  k1: 1\n"),
               {"test.yaml:", "safety.k1", "k1^2 >= 4 k0"});
@@ -260,7 +261,7 @@ TEST(ScenarioLoader, ReferenceGovernorKeys) {
   EXPECT_EQ(g.safety.parameters.vector("velocity_limit"), Vector::Constant(3, 0.5));
   auto sim = g.makeSimulator();
   ASSERT_NE(sim->referenceStage(), nullptr);
-  EXPECT_EQ(sim->referenceStage()->methodName(), std::string("reference_governor"));
+  EXPECT_EQ(sim->referenceStage()->typeName(), std::string("reference_governor"));
   const auto* governor = dynamic_cast<const safety::ReferenceGovernor*>(sim->referenceStage());
   ASSERT_NE(governor, nullptr);
   EXPECT_EQ(governor->settings().control_period, 1e-3);  // from control_rate
@@ -518,7 +519,7 @@ TEST(ScenarioLoaderResources, AFifoIsRefusedUnopenedAsScenarioTrajectoryOrModel)
               std::string::npos)
         << message;
   }
-  {
+  if (SAFETWIST_WITH_MUJOCO) {  // a model file: only a build with MuJoCo reads one
     Fifo fifo("arm.xml");
     const std::string yaml = replace(
         kBase,
@@ -651,6 +652,7 @@ TEST(ScenarioLoaderCompare, CheckValidatesTheCompareBlockAtItsLines) {
 }
 
 TEST(ScenarioLoaderMujoco, TheMujocoPaperArmRunsThePaperScenarioToRounding) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
   // scenarios/paper-mujoco.yaml with the simulator's RK4 on the dynamics of
   // models/planar3r_paper.xml: its run equals paper.yaml's to rounding.
   const std::string dir = std::string(SAFETWIST_SOURCE_DIR) + "/scenarios/";
@@ -669,6 +671,7 @@ TEST(ScenarioLoaderMujoco, TheMujocoPaperArmRunsThePaperScenarioToRounding) {
 }
 
 TEST(ScenarioLoaderMujoco, TheMujocoPlantStepsThePaperArm) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
   // integrator.method: mujoco: the plant is stepped by mj_step (RK4 in the file), the
   // disturbance held over each step. With the guarded law the run matches the simulator's
   // RK4 to 1e-3 relative (measured -0.02117 vs -0.02113, rms 0.01131 both); the law as
@@ -693,6 +696,7 @@ TEST(ScenarioLoaderMujoco, TheMujocoPlantStepsThePaperArm) {
 }
 
 TEST(ScenarioLoaderMujoco, ThePandaKeepsItsJointLimitsAndTheCoupledConstraint) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
   // scenarios/panda-limits.yaml: 7 joints, 15 linear constraints, q_d crosses joint 7's
   // upper limit and q2 + q4 <= -2. With the paper's shaper every constraint holds and the
   // arm tracks (measured max phi -0.019, rms 0.0093 rad); without it they break (+1.1).
@@ -720,6 +724,7 @@ TEST(ScenarioLoaderMujoco, ThePandaKeepsItsJointLimitsAndTheCoupledConstraint) {
 }
 
 TEST(ScenarioLoaderMujoco, LoadingErrorsNameTheFile) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
   expectError(replace(kBase, "robot:\n  type: planar3r_lumped\n  theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]\n  viscous_friction: 2.6e-4\n",
                       "robot: {type: mujoco, file: nosuch.xml}\n"),
               {"nosuch.xml", "cannot load"});
