@@ -13,7 +13,7 @@ find_package(pybind11 CONFIG REQUIRED)
 set(SAFETWIST_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 # NO_EXTRAS: no LTO (its -fno-fat-lto-objects stops clang-tidy, and the libraries are not
 # LTO objects anyway) and no stripping.
-pybind11_add_module(_safetwist NO_EXTRAS safetwist_module.cpp)
+pybind11_add_module(_safetwist NO_EXTRAS safetwist_module.cpp registry_bindings.cpp)
 target_link_libraries(_safetwist PRIVATE safetwist::safetwist)
 safetwist_warnings(_safetwist)
 set_target_properties(_safetwist PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SAFETWIST_PYTHON_DIR}/safetwist)

@@ -31,6 +31,8 @@
 #include "safetwist/sim/metrics.hpp"
 #include "safetwist/sim/simulator.hpp"
 
+#include "registry_bindings.hpp"
+
 namespace py = pybind11;
 using safetwist::Matrix;
 using safetwist::Status;
@@ -157,7 +159,8 @@ PYBIND11_MODULE(_safetwist, m) {
   m.doc() = "safetwist: safe adaptive super-twisting tracking control (C++ bindings)";
 
   // ConfigError (and ScenarioError, derived from it) -> safetwist.ConfigError(message).
-  py::register_exception<safetwist::ConfigError>(m, "ConfigError", PyExc_ValueError);
+  const auto& config_error =
+      py::register_exception<safetwist::ConfigError>(m, "ConfigError", PyExc_ValueError);
   // A MuJoCo error inside run() (Status::kEngineError) -> safetwist.EngineError(message).
   py::register_exception<EngineError>(m, "EngineError", PyExc_RuntimeError);
 
@@ -356,6 +359,9 @@ PYBIND11_MODULE(_safetwist, m) {
           py::arg("qd"), py::arg("qd_dot"), py::arg("qd_ddot"),
           "(q_r, q_r', q_r'', status), each (n,), from q_d, q_d', q_d'' (n,).");
 
+  // ---- registries: every law (and its parameters) by name ------------------------------------
+  safetwist::python::bindRegistries(m, config_error);
+
   // ---- scenarios ------------------------------------------------------------------------
   py::class_<scenario::Scenario>(m, "Scenario", "A validated scenario (see docs/scenario.md).")
       .def_readonly("name", &scenario::Scenario::name)
@@ -364,6 +370,14 @@ PYBIND11_MODULE(_safetwist, m) {
                              [](const scenario::Scenario& s) { return s.robot_description; })
       .def_property_readonly("controller_type",
                              [](const scenario::Scenario& s) { return s.controller.type(); })
+      .def_property_readonly(
+          "controller_parameters",
+          [](const scenario::Scenario& s) {
+            return safetwist::python::toDict(s.controller.law->schema, s.controller.parameters);
+          },
+          "The controller's parameters, complete (defaults filled in): key -> float, array, "
+          "str or None (absent); make_controller(s.controller_type, s.controller_model(), "
+          "**s.controller_parameters) builds the scenario's controller.")
       .def_property_readonly("control_period",
                              [](const scenario::Scenario& s) {
                                return 1.0 / s.settings.control_rate;

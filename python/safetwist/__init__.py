@@ -4,8 +4,17 @@ The C++ library through thin bindings (the extension module ``safetwist._safetwi
 models, the controller, the safety layer, scenarios and runs. Arrays are numpy float64,
 vectors of shape (n,) and matrices (n, n); errors from C++ arrive as
 ``safetwist.ConfigError`` (a ValueError) with the C++ message.
+
+The registries of the C++ library are here too: ``tracking_laws()`` lists every registered
+tracking law with its documentation and parameter schema, ``make_controller(type, model,
+**parameters)`` builds any of them, and ``safetwist.controllers`` holds one callable per law
+whose docstring and signature are generated from the same text as docs/scenario.md.
 """
+import inspect as _inspect
 import json as _json
+import sys as _sys
+import textwrap as _textwrap
+import types as _types
 
 # What the compiled extension provides, exported under the same names.
 _EXPORTED = (
@@ -14,15 +23,20 @@ _EXPORTED = (
     "ConfigError",
     "DynamicsModel",
     "EngineError",
+    "LawPreset",
     "LinearConstraint",
     "MujocoModel",
+    "Parameter",
+    "ParameterSchema",
     "Planar3rLumped",
     "PlanarArm",
     "ReferenceShaper",
     "Scenario",
     "TrackingController",
+    "TrackingLaw",
     "load_scenario",
     "load_scenario_from_string",
+    "tracking_laws",
 )
 
 try:
@@ -128,3 +142,105 @@ def sweep(scenario, runs, seed=0, jobs=1):
     result["runs"] = _table(result["runs_csv"])
     result["summary"] = _json.loads(result["summary_json"])
     return result
+
+
+def _merged(parameters, keywords):
+    """One dict of parameters from a dict (or None) and keyword arguments; a key given both
+    ways is a TypeError."""
+    merged = dict(parameters or {})
+    twice = sorted(merged.keys() & keywords.keys())
+    if twice:
+        raise TypeError(f"parameter(s) given both in the dict and as keywords: {', '.join(twice)}")
+    merged.update(keywords)
+    return merged
+
+
+def make_controller(type, model, parameters=None, /, **keywords):
+    """A registered tracking law of ``type`` (``controller.type``) on a copy of ``model`` (a
+    DynamicsModel), with its parameters given as a dict and/or keyword arguments.
+
+    The parameters are validated by the law's schema as the scenario loader validates a
+    ``controller`` block: omitted ones take their defaults, one number stands for all joints
+    where a parameter is per joint, None means absent (an optional parameter). A bad value
+    raises safetwist.ConfigError naming the key (``controller.KEY``, as the loader does; the
+    error's ``key`` and ``index`` attributes say which). The result is a TrackingController,
+    stepped with ``step(q, q_dot, qr, qr_dot, qr_ddot, dt)``.
+
+    The registered types:
+    """
+    return _extension("make_controller")._make_controller(type, model,
+                                                          _merged(parameters, keywords))
+
+
+def _parameter_line(p):
+    """How a docstring lists one parameter: its key, shape, bound, unit and fallback."""
+    if p.presence == "required":
+        fallback = "required"
+    elif p.presence == "optional":
+        fallback = "optional (None or omitted: absent)"
+    else:
+        default = p.default
+        fallback = "default " + (repr(default) if isinstance(default, str) else
+                                 str(getattr(default, "tolist", lambda: default)()))
+    return f"{p.key}: {p.describe()}; {fallback}"
+
+
+def _docstring(entry, section, call):
+    """An entry's docstring from its registered text: summary, documentation, parameters."""
+    wrap = _textwrap.TextWrapper(width=88, break_long_words=False, break_on_hyphens=False)
+    lines = wrap.wrap(f"{entry.summary[:1].upper()}{entry.summary[1:]} ({call}).") + [""]
+    lines += wrap.wrap(entry.documentation) + [""]
+    if entry.parameters:
+        lines.append(f"Keyword arguments (``{section}.KEY`` in a scenario file):")
+        for p in entry.parameters:
+            lines.append("    " + _parameter_line(p))
+            lines += ["        " + line for line in wrap.wrap(p.text)]
+    else:
+        lines.append("No parameters.")
+    presets = getattr(entry, "presets", ())
+    if presets:
+        lines += ["", "Presets of ``safetwist compare``:"]
+        for preset in presets:
+            lines.append(f"    {preset.name}")
+            lines += ["        " + line for line in wrap.wrap(preset.text)]
+    return "\n".join(lines) + "\n"
+
+
+def _signature(entry, first):
+    """(first, /, *, key=default, ...): the entry's parameters as keyword-only arguments."""
+    parameters = [_inspect.Parameter(first, _inspect.Parameter.POSITIONAL_ONLY)]
+    for p in entry.parameters:
+        default = {"required": _inspect.Parameter.empty, "optional": None}.get(p.presence,
+                                                                               p.default)
+        parameters.append(_inspect.Parameter(p.key, _inspect.Parameter.KEYWORD_ONLY,
+                                             default=default))
+    return _inspect.Signature(parameters)
+
+
+def _generated_module(name, doc, entries, factory, first, section, selector):
+    """A submodule safetwist.NAME with one callable per registered entry, named as the
+    entry, whose docstring and signature come from the entry's registered text."""
+    module = _types.ModuleType(f"{__name__}.{name}", doc)
+    for entry in entries:
+        def build(target, /, _name=entry.name, **parameters):
+            return factory(_name, target, parameters)
+        build.__name__ = build.__qualname__ = entry.name
+        build.__module__ = module.__name__
+        build.__doc__ = _docstring(entry, section, f"``{selector}: {entry.name}``")
+        build.__signature__ = _signature(entry, first)
+        build.entry = entry
+        setattr(module, entry.name, build)
+    module.__all__ = [entry.name for entry in entries]
+    _sys.modules[module.__name__] = module
+    return module
+
+
+if _safetwist is not None:
+    make_controller.__doc__ += "".join(
+        f"\n        {law.name}: {law.summary}" for law in _safetwist.tracking_laws()) + "\n"
+    controllers = _generated_module(
+        "controllers",
+        "One callable per registered tracking law: ``controllers.TYPE(model, **parameters)`` is "
+        "``make_controller(TYPE, model, **parameters)``, documented from the law's registered "
+        "text.",
+        _safetwist.tracking_laws(), make_controller, "model", "controller", "controller.type")

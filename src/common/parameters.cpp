@@ -92,6 +92,15 @@ std::string ParameterSpec::describeDefault() const {
   return formatNumber(default_number);
 }
 
+std::string ParameterSpec::describeValue() const {
+  std::string value = describeShape();
+  if (const std::string bound = range.describe(); !bound.empty() && isNumeric()) {
+    value += ", " + bound;
+  }
+  if (!unit.empty()) value += " [" + unit + "]";
+  return value;
+}
+
 void ParameterValues::set(const std::string& key, ParameterValue value) {
   for (auto& [k, v] : entries_) {
     if (k == key) {
@@ -256,11 +265,7 @@ std::string ParameterSchema::markdownTable() const {
   if (specs_.empty()) return "This entry takes no parameters.\n";
   std::string out = "| key | value | default | meaning |\n|---|---|---|---|\n";
   for (const ParameterSpec& s : specs_) {
-    std::string value = s.describeShape();
-    if (const std::string bound = s.range.describe(); !bound.empty() && s.isNumeric()) {
-      value += ", " + bound;
-    }
-    if (!s.unit.empty()) value += " [" + s.unit + "]";
+    const std::string value = s.describeValue();
     std::string fallback;
     switch (s.presence) {
       case ParameterPresence::kRequired: fallback = "required"; break;

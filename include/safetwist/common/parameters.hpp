@@ -109,6 +109,9 @@ struct ParameterSpec {
   std::string describeShape() const;
   /// The default as the documentation prints it ("50", "[0, 0]", "torque"), "" if none.
   std::string describeDefault() const;
+  /// The shape, the bound and the unit, as the documentation table's value column prints
+  /// them: "n values or one number, > 0 [1/s]".
+  std::string describeValue() const;
 };
 
 /// One parameter's value: its numbers (one entry for a scalar, n for a per-joint value) or
