@@ -42,6 +42,7 @@
 #include "safetwist/scenario/margin.hpp"
 #include "safetwist/sim/csv_number.hpp"
 #include "safetwist/scenario/run_summary.hpp"
+#include "safetwist/scenario/schema_reference.hpp"
 #include "safetwist/scenario/sweep.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
@@ -669,6 +670,30 @@ int commandCheck(const std::string& scenario_path, const std::vector<std::string
   }
 }
 
+/// `safetwist schema`: the reference of the registered entries (scenario/schema_reference.hpp)
+/// of one section, or of every section, on stdout.
+int commandSchema(const std::string& format, const std::string& kind) {
+  namespace sc = safetwist::scenario;
+  try {
+    if (format == "json") {
+      if (!kind.empty()) sc::markdownReference(kind);  // names an unknown kind
+      std::cout << sc::jsonReference();
+    } else if (!kind.empty()) {
+      std::cout << sc::markdownReference(kind);
+    } else {
+      bool first = true;
+      for (const std::string& k : sc::referenceKinds()) {
+        std::cout << (first ? "" : "\n") << "## `" << k << "`\n\n" << sc::markdownReference(k);
+        first = false;
+      }
+    }
+    return 0;
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
 }  // namespace
 
 // An exception other than ConfigError and CLI11's (std::bad_alloc,
@@ -775,6 +800,14 @@ int main(int argc, char** argv) {
   check->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   check->add_option("--set", overrides, "Override a scenario key: KEY=VALUE (repeatable)");
 
+  std::string schema_format = "markdown", schema_kind;
+  CLI::App* schema = app.add_subcommand(
+      "schema", "Print the reference of every registered controller (its documentation, "
+                "parameters and presets), as docs/scenario.md holds it");
+  schema->add_option("kind", schema_kind, "Only this section (e.g. controller)");
+  schema->add_option("--format", schema_format, "markdown (default) or json")
+      ->check(CLI::IsMember({"markdown", "json"}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -796,6 +829,7 @@ int main(int argc, char** argv) {
       return commandSweep(scenario_path, out_dir, force, overrides, runs, seed, jobs, shard,
                           !no_figures, quiet);
     }
+    if (*schema) return commandSchema(schema_format, schema_kind);
     if (*merge) return commandMerge(shard_dirs, out_dir, force, !no_figures, quiet);
     if (*margin) {
       return commandMargin(scenario_path, out_dir, force, overrides, margin_options, quiet);

@@ -21,29 +21,6 @@ namespace py = pybind11;
 namespace safetwist::python {
 namespace {
 
-const char* shapeName(ParameterShape shape) {
-  switch (shape) {
-    case ParameterShape::kScalar: return "scalar";
-    case ParameterShape::kPerJoint: return "per_joint";
-    case ParameterShape::kJointList: return "joint_list";
-    case ParameterShape::kFixedList: return "fixed_list";
-    case ParameterShape::kList: return "list";
-    case ParameterShape::kWholeNumber: return "whole_number";
-    case ParameterShape::kChoice: return "choice";
-    case ParameterShape::kText: return "text";
-  }
-  return "";
-}
-
-const char* presenceName(ParameterPresence presence) {
-  switch (presence) {
-    case ParameterPresence::kRequired: return "required";
-    case ParameterPresence::kDefault: return "default";
-    case ParameterPresence::kOptional: return "optional";
-  }
-  return "";
-}
-
 /// A parameter's value in Python: a float (or an int for a whole number) for a one-number
 /// shape, a float64 array for a list, a str for a word, None when absent.
 py::object toPython(const ParameterSpec& spec, const ParameterValue& v) {
@@ -241,11 +218,11 @@ void bindRegistries(py::module_& m, py::handle config_error) {
                             "(common/parameters.hpp).")
       .def_readonly("key", &ParameterSpec::key)
       .def_property_readonly(
-          "shape", [](const ParameterSpec& s) { return std::string(shapeName(s.shape)); },
+          "shape", [](const ParameterSpec& s) { return std::string(toString(s.shape)); },
           "scalar, per_joint (n values or one number), joint_list (n values), fixed_list "
           "(size values), list (1 to size values), whole_number, choice or text.")
       .def_property_readonly(
-          "presence", [](const ParameterSpec& s) { return std::string(presenceName(s.presence)); },
+          "presence", [](const ParameterSpec& s) { return std::string(toString(s.presence)); },
           "required, default (omitted: the default) or optional (omitted: absent).")
       .def_property_readonly("default", &defaultOf,
                              "The default (float, int, array or str); None if required or "

@@ -53,6 +53,29 @@ ParameterError::ParameterError(std::string key, int index, std::string message, 
       message_(std::move(message)),
       hint_(std::move(hint)) {}
 
+const char* toString(ParameterShape shape) noexcept {
+  switch (shape) {
+    case ParameterShape::kScalar: return "scalar";
+    case ParameterShape::kPerJoint: return "per_joint";
+    case ParameterShape::kJointList: return "joint_list";
+    case ParameterShape::kFixedList: return "fixed_list";
+    case ParameterShape::kList: return "list";
+    case ParameterShape::kWholeNumber: return "whole_number";
+    case ParameterShape::kChoice: return "choice";
+    case ParameterShape::kText: return "text";
+  }
+  return "";
+}
+
+const char* toString(ParameterPresence presence) noexcept {
+  switch (presence) {
+    case ParameterPresence::kRequired: return "required";
+    case ParameterPresence::kDefault: return "default";
+    case ParameterPresence::kOptional: return "optional";
+  }
+  return "";
+}
+
 bool ParameterRange::contains(double v) const noexcept {
   if (std::isnan(v)) return false;
   const bool above = min_open ? v > min : v >= min;

@@ -113,7 +113,10 @@ def test_controller_stepped_from_python_gives_the_cpp_torques():
     # 0.2 it stays 0 here, README).
     s = safetwist.load_scenario(PAPER, ["duration=4", "safety.method=none", "controller.sigma0=0"])
     log = safetwist.run(s)["log"]
-    controller = safetwist.AdaptiveSuperTwisting(s.controller_model(), s.gains)
+    # the scenario's law rebuilt from its parameters through the registry
+    controller = safetwist.make_controller(s.controller_type, s.controller_model(),
+                                           s.controller_parameters)
+    assert isinstance(controller, safetwist.AdaptiveSuperTwisting)
     assert isinstance(s.controller(), safetwist.AdaptiveSuperTwisting)  # the scenario's own
 
     def joints(prefix):
@@ -180,7 +183,10 @@ def test_scenario_accessors():
     assert s.control_period == 1e-3
     q, v, a = s.desired(10.0)
     assert q.shape == v.shape == a.shape == (3,)
-    assert s.gains.c == 50.0 and np.array_equal(s.gains.alpha, np.full(3, 2.0))
+    parameters = s.controller_parameters
+    assert np.array_equal(parameters["c"], np.full(3, 50.0))
+    assert np.array_equal(parameters["alpha"], np.full(3, 2.0))
+    assert parameters["sigma0"] == 0.2 and parameters["gamma_min"] is None
 
 
 def test_compare_and_sweep_match_the_cli_byte_for_byte(tmp_path):

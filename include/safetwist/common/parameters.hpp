@@ -65,6 +65,12 @@ enum class ParameterPresence {
   kOptional,  ///< omitted: absent (e.g. no limit); summary.json shows null
 };
 
+/// "scalar", "per_joint", "joint_list", "fixed_list", "list", "whole_number", "choice",
+/// "text": the shape's name in `safetwist schema --format json` and in Python.
+const char* toString(ParameterShape shape) noexcept;
+/// "required", "default", "optional".
+const char* toString(ParameterPresence presence) noexcept;
+
 /// The closed or open interval a number (every entry of a list) must lie in.
 struct ParameterRange {
   double min = -std::numeric_limits<double>::infinity();

@@ -1,0 +1,185 @@
+"""The registries through the Python bindings, run by ctest as python.pytest.
+
+Every registered entry of every kind must be complete (a summary, documentation, text for
+every parameter; a tracking law at least one comparison preset), reachable from Python (a
+generated callable whose docstring is the registered text) and buildable: each law is built
+with its defaults (when it has no required parameter) and with each of its presets' values
+on the paper's arm, and stepped in closed loop. make_controller validates as the scenario
+loader does, with the same messages.
+"""
+import pathlib
+import re
+
+import numpy as np
+import pytest
+
+import safetwist
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+PAPER = str(ROOT / "scenarios" / "paper.yaml")
+
+# Every kind bound so far: (what the test calls it, the registry, the generated module).
+KINDS = [
+    ("tracking law", safetwist.tracking_laws, safetwist.controllers),
+]
+
+
+def words(text):
+    """The text with its whitespace collapsed (docstrings are wrapped)."""
+    return " ".join(text.split())
+
+
+def all_entries():
+    return [(kind, entry, module) for kind, entries, module in KINDS for entry in entries()]
+
+
+@pytest.mark.parametrize("kind,entry,module", all_entries(),
+                         ids=lambda x: getattr(x, "name", None) if not isinstance(x, str) else x)
+def test_every_registered_entry_is_documented_and_bound(kind, entry, module):
+    assert entry.summary.strip(), f"{kind} {entry.name}: no summary"
+    assert entry.documentation.strip(), f"{kind} {entry.name}: no documentation"
+    for p in entry.parameters:
+        assert p.text.strip(), f"{kind} {entry.name}: parameter {p.key} has no text"
+    if kind == "tracking law":
+        assert entry.presets, f"{kind} {entry.name}: no comparison preset"
+        for preset in entry.presets:
+            assert preset.text.strip(), f"{kind} {entry.name}: preset {preset.name} has no text"
+    # the generated callable, documented from the same text as the C++ documentation
+    build = getattr(module, entry.name)
+    doc = words(build.__doc__)
+    assert words(entry.summary[1:]) in doc
+    assert words(entry.documentation) in doc
+    for p in entry.parameters:
+        assert words(p.text) in doc, p.key
+        assert p.key in build.__signature__.parameters
+    # the docs table (docs/scenario.md) shows what Python shows
+    table = entry.schema.markdown_table()
+    for p in entry.parameters:
+        row = next(line for line in table.splitlines() if line.startswith(f"| `{p.key}` |"))
+        assert p.describe().replace("|", "\\|") in row and p.text.replace("|", "\\|") in row
+
+
+def test_names_are_unique_within_a_kind():
+    for kind, entries, _ in KINDS:
+        names = [e.name for e in entries()]
+        assert len(names) == len(set(names)), kind
+        assert names, kind
+
+
+def closed_loop(controller, s, ticks=1000, start=3.0):
+    """The paper's arm under `controller`, tracking the scenario's q_d from q_d(start) for
+    `ticks` control periods (semi-implicit Euler on the plant's forward dynamics); returns the
+    largest tracking error and the torques."""
+    robot = safetwist.Planar3rLumped.paper()
+    dt = s.control_period
+    q, q_dot, _ = s.desired(start)
+    q = q + 0.01  # start off the reference
+    q_dot = q_dot.copy()
+    worst, torques = 0.0, []
+    for k in range(ticks):
+        qd, qd_dot, qd_ddot = s.desired(start + k * dt)
+        tau, status = controller.step(q, q_dot, qd, qd_dot, qd_ddot, dt)
+        assert status == "ok", k
+        assert np.all(np.isfinite(tau)), k
+        torques.append(tau)
+        a, status = robot.forward_dynamics(q, q_dot, tau)
+        assert status == "ok", k
+        q_dot = q_dot + dt * a
+        q = q + dt * q_dot
+        worst = max(worst, float(np.abs(q - qd).max()))
+    return worst, np.array(torques)
+
+
+@pytest.mark.parametrize("law", safetwist.tracking_laws(), ids=lambda law: law.name)
+def test_every_law_builds_and_tracks_from_python(law):
+    s = safetwist.load_scenario(PAPER, ["safety.method=none"])
+    arm = safetwist.Planar3rLumped.paper()
+    built = 0
+    if all(p.presence != "required" for p in law.parameters):
+        controller = safetwist.make_controller(law.name, arm)
+        assert controller.type_name == law.name and controller.dof == 3
+        worst, torques = closed_loop(controller, s)
+        # started 0.01 rad off: every law pulls the arm back onto the reference
+        assert worst < 0.05, worst
+        assert np.abs(torques).max() > 0.0
+        built += 1
+    for preset in law.presets:
+        preset_scenario = safetwist.load_scenario(PAPER,
+                                                  ["safety.method=none"] + preset.overrides(s))
+        assert preset_scenario.controller_type == law.name, preset.name
+        parameters = preset_scenario.controller_parameters
+        # on the scenario's controller model (the paper's crude constant-inertia one), as the
+        # loader's own build of the same block
+        controller = safetwist.make_controller(law.name, preset_scenario.controller_model(),
+                                               parameters)
+        twin = preset_scenario.controller()
+        worst, torques = closed_loop(controller, s)
+        assert worst < 0.05, (preset.name, worst)
+        _, twin_torques = closed_loop(twin, s)
+        assert np.array_equal(torques, twin_torques), preset.name
+        built += 1
+    assert built >= 1
+
+
+def loader_error(block):
+    """The loader's message for a controller block, from its key on (no file position, no
+    hint)."""
+    with pytest.raises(safetwist.ConfigError) as error:
+        safetwist.load_scenario(PAPER, [f"controller={block}"])
+    message = str(error.value)
+    message = message[message.index(": controller") + 2:]
+    return re.sub(r" \(hint: .*\)$", "", message)
+
+
+@pytest.mark.parametrize("block,parameters", [
+    ("{type: pd, kp: -1, kd: 20}", {"kp": -1, "kd": 20}),
+    ("{type: pd, kp: [1, 2], kd: 20}", {"kp": [1, 2], "kd": 20}),
+    ("{type: pd, kp: [1, -2, 3], kd: 20}", {"kp": np.array([1.0, -2.0, 3.0]), "kd": 20}),
+    ("{type: pd, kp: abc, kd: 20}", {"kp": "abc", "kd": 20}),
+    ("{type: pd, kd: 20}", {"kd": 20}),
+    ("{type: adaptive_super_twisting, kappa: [1, 2, 3]}", {"kappa": [1, 2, 3]}),
+    ("{type: adaptive_super_twisting, alpha: [2, 0, 2]}", {"alpha": (2, 0, 2)}),
+    ("{type: adaptive_super_twisting, gamma_min: 1}", {"gamma_min": 1.0}),
+    ("{type: shtessel_adaptive_super_twisting, alpha0: 0.5}", {"alpha0": 0.5}),
+    ("{type: sliding_mode, k: 1, phi: -1}", {"k": 1, "phi": -1}),
+])
+def test_make_controller_refuses_what_the_loader_refuses_with_its_message(block, parameters):
+    expected = loader_error(block)
+    law = re.search(r"type: (\w+)", block).group(1)
+    with pytest.raises(safetwist.ConfigError) as error:
+        safetwist.make_controller(law, safetwist.Planar3rLumped.paper(), parameters)
+    assert re.sub(r" \(hint: .*\)$", "", str(error.value)) == expected
+    assert isinstance(error.value, ValueError)
+
+
+def test_a_parameter_error_names_its_key_and_entry():
+    with pytest.raises(safetwist.ConfigError) as error:
+        safetwist.controllers.adaptive_super_twisting(safetwist.Planar3rLumped.paper(),
+                                                      alpha=[2.0, -1.0, 2.0])
+    assert str(error.value) == "controller.alpha[2]: expected > 0, got -1"
+    assert (error.value.key, error.value.index) == ("controller.alpha", 2)
+    with pytest.raises(safetwist.ConfigError, match=r"controller.nope: unknown key"):
+        safetwist.make_controller("pd", safetwist.Planar3rLumped.paper(), kp=1, kd=1, nope=1)
+    with pytest.raises(safetwist.ConfigError, match=r"unknown controller type 'x' \(known: "):
+        safetwist.make_controller("x", safetwist.Planar3rLumped.paper())
+    with pytest.raises(TypeError, match="both"):
+        safetwist.make_controller("pd", safetwist.Planar3rLumped.paper(), {"kp": 1}, kp=2, kd=1)
+
+
+def test_scenario_parameters_round_trip_through_make_controller():
+    # Every key of the scenario's law, complete; absent optional ones are None; a dict and
+    # keywords give the same law.
+    s = safetwist.load_scenario(PAPER, ["controller.gamma_min=0", "controller.c=[40, 50, 60]"])
+    parameters = s.controller_parameters
+    law = next(law for law in safetwist.tracking_laws() if law.name == s.controller_type)
+    assert list(parameters) == law.schema.keys
+    assert parameters["gamma_min"] == 0.0
+    assert np.array_equal(parameters["c"], [40.0, 50.0, 60.0])
+    defaults = law.schema.defaults(3)
+    assert defaults["gamma_min"] is None and np.array_equal(defaults["c"], np.full(3, 50.0))
+    arm = s.controller_model()
+    by_dict = safetwist.make_controller(s.controller_type, arm, parameters)
+    by_keywords = getattr(safetwist.controllers, s.controller_type)(arm, **parameters)
+    _, a = closed_loop(by_dict, s, ticks=200)
+    _, b = closed_loop(by_keywords, s, ticks=200)
+    assert np.array_equal(a, b)
