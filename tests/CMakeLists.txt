@@ -80,3 +80,16 @@ if(TARGET safetwist_cli)
     set_tests_properties(cli.${case} PROPERTIES LABELS cli TIMEOUT 300)
   endforeach()
 endif()
+
+# The blocks of docs/scenario.md and of the fuzz dictionaries that the registries generate
+# are what `safetwist schema` prints today; on a difference the test prints the diff and the
+# command that rewrites them (tools/generated_blocks.py --update).
+if(TARGET safetwist_cli)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME docs.generated_blocks
+             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/generated_blocks.py
+                     --cli $<TARGET_FILE:safetwist_cli>)
+    set_tests_properties(docs.generated_blocks PROPERTIES LABELS docs)
+  endif()
+endif()

@@ -671,11 +671,13 @@ int commandCheck(const std::string& scenario_path, const std::vector<std::string
 }
 
 /// `safetwist schema`: the reference of the registered entries (scenario/schema_reference.hpp)
-/// of one section, or of every section, on stdout.
-int commandSchema(const std::string& format, const std::string& kind) {
+/// of one section, or of every section, or a section's comparison presets, on stdout.
+int commandSchema(const std::string& format, const std::string& kind, bool presets) {
   namespace sc = safetwist::scenario;
   try {
-    if (format == "json") {
+    if (presets) {
+      std::cout << sc::markdownPresets(kind.empty() ? "controller" : kind);
+    } else if (format == "json") {
       if (!kind.empty()) sc::markdownReference(kind);  // names an unknown kind
       std::cout << sc::jsonReference();
     } else if (!kind.empty()) {
@@ -801,12 +803,15 @@ int main(int argc, char** argv) {
   check->add_option("--set", overrides, "Override a scenario key: KEY=VALUE (repeatable)");
 
   std::string schema_format = "markdown", schema_kind;
+  bool schema_presets = false;
   CLI::App* schema = app.add_subcommand(
       "schema", "Print the reference of every registered controller (its documentation, "
                 "parameters and presets), as docs/scenario.md holds it");
   schema->add_option("kind", schema_kind, "Only this section (e.g. controller)");
   schema->add_option("--format", schema_format, "markdown (default) or json")
       ->check(CLI::IsMember({"markdown", "json"}));
+  schema->add_flag("--presets", schema_presets,
+                   "The table of the section's presets of `compare` (Markdown)");
 
   try {
     app.parse(argc, argv);
@@ -829,7 +834,7 @@ int main(int argc, char** argv) {
       return commandSweep(scenario_path, out_dir, force, overrides, runs, seed, jobs, shard,
                           !no_figures, quiet);
     }
-    if (*schema) return commandSchema(schema_format, schema_kind);
+    if (*schema) return commandSchema(schema_format, schema_kind, schema_presets);
     if (*merge) return commandMerge(shard_dirs, out_dir, force, !no_figures, quiet);
     if (*margin) {
       return commandMargin(scenario_path, out_dir, force, overrides, margin_options, quiet);

@@ -184,6 +184,8 @@ std::vector<std::string> ParameterSchema::keys() const {
   return out;
 }
 
+std::string markdownCell(const std::string& text) { return cell(text); }
+
 std::string dottedKey(const std::string& section, const std::string& key) {
   return section.empty() ? key : section + "." + key;
 }

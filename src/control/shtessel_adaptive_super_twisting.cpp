@@ -121,7 +121,7 @@ TrackingLawEntry shtesselAdaptiveSuperTwistingEntry() {
     return std::make_unique<ShtesselAdaptiveSuperTwisting>(std::move(m), Gains::schema().build(v));
   };
   e.presets = {{"shtessel_adaptive_super_twisting",
-                "the defaults above with alpha0 = the scenario's alpha, on its c",
+                "the law's defaults with alpha0 = the scenario's alpha, on its c",
                 [](const PresetContext& p) -> std::vector<std::string> {
                   return {controllerBlock("shtessel_adaptive_super_twisting",
                                           {{"c", p.surface_slope}, {"alpha0", p.alpha}})};

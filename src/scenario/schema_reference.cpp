@@ -109,6 +109,17 @@ std::string markdownReference(const std::string& kind) {
   return out;
 }
 
+std::string markdownPresets(const std::string& kind) {
+  const Kind& k = kindNamed(kind);
+  std::string out = "| " + k.section + " preset | `" + k.selector + "` | what it is |\n|---|---|---|\n";
+  for (const EntryView& e : k.entries()) {
+    for (const auto& [name, text] : e.presets) {
+      out += "| `" + name + "` | " + e.name + " | " + markdownCell(text) + " |\n";
+    }
+  }
+  return out;
+}
+
 std::string jsonReference() {
   sim::JsonWriter j;
   j.beginObject();

@@ -183,3 +183,30 @@ def test_scenario_parameters_round_trip_through_make_controller():
     _, a = closed_loop(by_dict, s, ticks=200)
     _, b = closed_loop(by_keywords, s, ticks=200)
     assert np.array_equal(a, b)
+
+
+def test_safetwist_schema_json_is_what_python_sees():
+    # `safetwist schema --format json` (the CLI) and the bindings read the same registries.
+    import json
+    import os
+    import subprocess
+
+    cli = os.environ.get("SAFETWIST_CLI", str(ROOT / "build" / "bin" / "safetwist"))
+    reference = json.loads(subprocess.run([cli, "schema", "--format", "json"], check=True,
+                                          capture_output=True, text=True).stdout)
+    entries = reference["controller"]["entries"]
+    laws = safetwist.tracking_laws()
+    assert [e["name"] for e in entries] == [law.name for law in laws]
+    for e, law in zip(entries, laws):
+        assert (e["summary"], e["documentation"]) == (law.summary, law.documentation)
+        assert [p["name"] for p in e["presets"]] == [p.name for p in law.presets]
+        for p, spec in zip(e["parameters"], law.parameters, strict=True):
+            assert (p["key"], p["shape"], p["presence"], p["bound"], p["unit"], p["text"]) == (
+                spec.key, spec.shape, spec.presence, spec.bound, spec.unit, spec.text)
+            default = spec.default
+            assert p["default"] == (default.tolist() if hasattr(default, "tolist") else default)
+    markdown = subprocess.run([cli, "schema", "controller"], check=True, capture_output=True,
+                              text=True).stdout
+    for law in laws:
+        assert f"### `type: {law.name}`\n" in markdown
+        assert law.schema.markdown_table() in markdown

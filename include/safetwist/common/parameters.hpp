@@ -186,6 +186,9 @@ class ParameterSchema {
   std::vector<ParameterSpec> specs_;
 };
 
+/// Text for a cell of a Markdown table: every '|' escaped.
+std::string markdownCell(const std::string& text);
+
 /// "section.key", or "key" when section is empty.
 std::string dottedKey(const std::string& section, const std::string& key);
 

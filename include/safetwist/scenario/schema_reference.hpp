@@ -19,6 +19,10 @@ std::vector<std::string> referenceKinds();
 /// kinds for another `kind`.
 std::string markdownReference(const std::string& kind);
 
+/// The table of one section's comparison presets (`safetwist compare`'s CONTROLLER names):
+/// | preset | entry | what it is |, one row per preset, in registration order.
+std::string markdownPresets(const std::string& kind);
+
 /// Every section's entries as one JSON document: {KIND: {"selector": ..., "entries": [{name,
 /// summary, documentation, parameters: [{key, shape, presence, default, bound, min, max,
 /// unit, text, ...}], presets: [{name, text}]}]}}.
