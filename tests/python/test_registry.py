@@ -210,3 +210,13 @@ def test_safetwist_schema_json_is_what_python_sees():
     for law in laws:
         assert f"### `type: {law.name}`\n" in markdown
         assert law.schema.markdown_table() in markdown
+
+
+def test_safetwist_schema_refuses_an_unknown_section():
+    import os
+    import subprocess
+
+    cli = os.environ.get("SAFETWIST_CLI", str(ROOT / "build" / "bin" / "safetwist"))
+    done = subprocess.run([cli, "schema", "controllers"], capture_output=True, text=True)
+    assert done.returncode == 2 and done.stdout == ""
+    assert "unknown schema kind 'controllers' (known: controller" in done.stderr
