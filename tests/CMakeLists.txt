@@ -24,9 +24,14 @@ function(safetwist_area_tests area)
   gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
 endfunction()
 
-foreach(area model control safety trajectory sim scenario mujoco)
+foreach(area common model control safety trajectory sim registry scenario mujoco)
   safetwist_area_tests(${area})
 endforeach()
+
+# The tracking-controller contract runs on every registered law (registry/builtin.hpp).
+if(TARGET test_control)
+  target_link_libraries(test_control PRIVATE safetwist_registry)
+endif()
 
 # The MuJoCo tests cross-check the Panda against Orocos KDL (Debian liborocos-kdl-dev).
 if(TARGET test_mujoco)
