@@ -263,6 +263,12 @@ void bindRegistries(py::module_& m, py::handle config_error) {
           py::arg("dof"),
           "key -> default for dof joints (None: optional); ConfigError if a key is required.")
       .def(
+          "example",
+          [](const ParameterSchema& s, int n) { return toDict(s, s.example(n)); },
+          py::arg("dof"),
+          "The defaults with every required parameter at a valid representative value: "
+          "parameters that build the entry, for tests and examples.")
+      .def(
           "complete",
           [](const ParameterSchema& s, const py::dict& given, int n, const std::string& section) {
             return completeAndBuild(s, given, n, section,

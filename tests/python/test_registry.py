@@ -91,6 +91,19 @@ def closed_loop(controller, s, ticks=1000, start=3.0):
 
 
 @pytest.mark.parametrize("law", safetwist.tracking_laws(), ids=lambda law: law.name)
+def test_every_law_builds_and_steps_with_its_example_values(law):
+    # Whatever its parameters, a registered law is built from Python by its schema alone and
+    # steps without an error: finite torques, status ok.
+    s = safetwist.load_scenario(PAPER, ["safety.method=none"])
+    example = law.schema.example(3)
+    assert list(example) == law.schema.keys
+    controller = getattr(safetwist.controllers, law.name)(safetwist.Planar3rLumped.paper(),
+                                                          **example)
+    assert controller.type_name == law.name
+    closed_loop(controller, s, ticks=100)
+
+
+@pytest.mark.parametrize("law", safetwist.tracking_laws(), ids=lambda law: law.name)
 def test_every_law_builds_and_tracks_from_python(law):
     s = safetwist.load_scenario(PAPER, ["safety.method=none"])
     arm = safetwist.Planar3rLumped.paper()
