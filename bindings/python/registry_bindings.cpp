@@ -13,6 +13,8 @@
 #include "safetwist/control/law_entry.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 #include "safetwist/registry/builtin.hpp"
+#include "safetwist/safety/safety_stage.hpp"
+#include "safetwist/trajectory/trajectory.hpp"
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/scenario.hpp"
 
@@ -194,6 +196,76 @@ std::vector<const Entry*> entriesOf(const Registry<Entry>& registry) {
 }
 
 }  // namespace
+
+void bindInterfaces(py::module_& m) {
+  const auto require_size = [](const char* what, const Vector& v, int n) {
+    if (v.size() != n) {
+      throw ConfigError(std::string(what) + ": expected " + std::to_string(n) +
+                        " entries, got " + std::to_string(v.size()));
+    }
+  };
+  py::class_<safety::ReferenceStage>(
+      m, "ReferenceStage",
+      "A safety stage between the trajectory and the controller: q_d -> q_r (safety_stage.hpp).")
+      .def_property_readonly("dof", &safety::ReferenceStage::dof)
+      .def_property_readonly("method_name", [](const safety::ReferenceStage& s) {
+        return std::string(s.methodName());
+      })
+      .def(
+          "shape",
+          [require_size](safety::ReferenceStage& self, const Vector& qd, const Vector& qd_dot,
+                         const Vector& qd_ddot) {
+            const int n = self.dof();
+            require_size("qd", qd, n);
+            require_size("qd_dot", qd_dot, n);
+            require_size("qd_ddot", qd_ddot, n);
+            Vector qr(n), qr_dot(n), qr_ddot(n);
+            const Status status = self.shape(qd, qd_dot, qd_ddot, qr, qr_dot, qr_ddot);
+            return py::make_tuple(qr, qr_dot, qr_ddot, std::string(toString(status)));
+          },
+          py::arg("qd"), py::arg("qd_dot"), py::arg("qd_ddot"),
+          "(q_r, q_r', q_r'', status), each (n,), from q_d, q_d', q_d'' (n,).")
+      .def_property_readonly("active_count", &safety::ReferenceStage::activeCount,
+                             "Constraints active in the last shape().")
+      .def_property_readonly("non_finite_events", &safety::ReferenceStage::nonFiniteEvents);
+
+  py::class_<safety::TorqueStage>(
+      m, "TorqueStage",
+      "A safety stage between the controller and the plant: tau_nom -> tau (safety_stage.hpp).")
+      .def_property_readonly("dof", &safety::TorqueStage::dof)
+      .def_property_readonly("method_name", [](const safety::TorqueStage& s) {
+        return std::string(s.methodName());
+      })
+      .def(
+          "filter",
+          [require_size](safety::TorqueStage& self, const Vector& q, const Vector& q_dot,
+                         const Vector& tau_nominal) {
+            const int n = self.dof();
+            require_size("q", q, n);
+            require_size("q_dot", q_dot, n);
+            require_size("tau_nominal", tau_nominal, n);
+            Vector tau(n);
+            const Status status = self.filter(q, q_dot, tau_nominal, tau);
+            return py::make_tuple(tau, std::string(toString(status)));
+          },
+          py::arg("q"), py::arg("q_dot"), py::arg("tau_nominal"),
+          "(tau (n,), status) from the measured q, q' and the controller's torque (n,).")
+      .def_property_readonly("active_count", &safety::TorqueStage::activeCount,
+                             "Safety conditions active in the last filter().")
+      .def_property_readonly("non_finite_events", &safety::TorqueStage::nonFiniteEvents);
+
+  py::class_<trajectory::Trajectory>(m, "Trajectory", "A desired motion q_d(t).")
+      .def_property_readonly("dof", &trajectory::Trajectory::dof)
+      .def(
+          "sample",
+          [](const trajectory::Trajectory& self, double t) {
+            const int n = self.dof();
+            Vector q(n), v(n), a(n);
+            self.sample(t, q, v, a);
+            return py::make_tuple(q, v, a);
+          },
+          py::arg("t"), "(q_d, q_d', q_d'') at time t [s], each (n,).");
+}
 
 void bindRegistries(py::module_& m, py::handle config_error) {
   // ParameterError -> safetwist.ConfigError with the message of what() (as the loader's,

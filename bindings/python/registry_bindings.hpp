@@ -10,6 +10,10 @@
 
 namespace safetwist::python {
 
+/// Binds the interfaces the registered entries are built as: ReferenceStage (shape()),
+/// TorqueStage (filter()) and Trajectory (sample()). Before the classes that derive from them.
+void bindInterfaces(pybind11::module_& m);
+
 /// Binds ParameterSpec, ParameterSchema, the entry types and their registries on `m`, and
 /// the translation of ParameterError into `config_error` with `key`, `index`, `message` and
 /// `hint` attributes.

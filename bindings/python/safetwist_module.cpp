@@ -327,6 +327,7 @@ PYBIND11_MODULE(_safetwist, m) {
                              "xi, the integral of sgn(sigma), (n,).");
 
   // ---- safety layer ---------------------------------------------------------------------
+  safetwist::python::bindInterfaces(m);  // ReferenceStage, TorqueStage, Trajectory
   py::class_<safety::LinearConstraint>(m, "LinearConstraint",
                                        "w^T q + b <= 0, tightened by tolerance (eq. 31).")
       .def(py::init([](const Vector& w, double b, double tolerance) {
@@ -337,7 +338,7 @@ PYBIND11_MODULE(_safetwist, m) {
       .def_readwrite("b", &safety::LinearConstraint::b)
       .def_readwrite("tolerance", &safety::LinearConstraint::tolerance);
 
-  py::class_<safety::ReferenceShaper>(
+  py::class_<safety::ReferenceShaper, safety::ReferenceStage>(
       m, "ReferenceShaper", "The paper's safety layer: q_r = projection of q_d onto S (eq. 32).")
       .def(py::init([](int dof, std::vector<safety::LinearConstraint> constraints) {
              return std::make_unique<safety::ReferenceShaper>(
