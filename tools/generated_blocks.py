@@ -13,8 +13,8 @@ Each such part sits between two marker lines:
 
 KIND is a section of `safetwist schema` (controller, ...); "KIND presets" in the docs is the
 table of its comparison presets. The docs get `safetwist schema KIND` (or `--presets KIND`);
-the dictionaries get every registered name (entries and presets) and every parameter key of
-KIND, in each file's style ("key: " for the scenario loader, "key=" and "key." for --set).
+the dictionaries get every registered name (entries and presets), every parameter key and
+every choice word of KIND, in each file's style ("key: " for the scenario loader, "key=" and "key." for --set).
 
     tools/generated_blocks.py --cli build/bin/safetwist            # check (ctest
                                                                     # docs.generated_blocks)
@@ -60,12 +60,14 @@ def schema(cli, *args):
 
 
 def dictionary_words(reference, kind):
-    """Every registered name and parameter key of `kind`, sorted, each once."""
+    """Every registered name, parameter key and choice word of `kind`, sorted, each once."""
     words = set()
     for entry in reference[kind]["entries"]:
         words.add(entry["name"])
         words.update(p["name"] for p in entry["presets"])
         words.update(p["key"] for p in entry["parameters"])
+        for p in entry["parameters"]:
+            words.update(p.get("choices", []))
     return sorted(words)
 
 

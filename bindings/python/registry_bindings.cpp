@@ -13,7 +13,10 @@
 #include "safetwist/control/law_entry.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 #include "safetwist/registry/builtin.hpp"
+#include "safetwist/safety/linear_constraint_set.hpp"
+#include "safetwist/safety/reference_constraint_set.hpp"
 #include "safetwist/safety/safety_stage.hpp"
+#include "safetwist/safety/stage_entry.hpp"
 #include "safetwist/trajectory/trajectory.hpp"
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/scenario.hpp"
@@ -388,6 +391,58 @@ void bindRegistries(py::module_& m, py::handle config_error) {
                                 });
       },
       py::arg("type"), py::arg("model"), py::arg("parameters"));
+
+  // ---- safety stages ----------------------------------------------------------------------
+  py::class_<safety::StagePreset>(m, "StagePreset",
+                                  "A named safety stage of `safetwist compare` (SAFETY of "
+                                  "CONTROLLER+SAFETY).")
+      .def_readonly("name", &safety::StagePreset::name)
+      .def_readonly("text", &safety::StagePreset::text)
+      .def_readonly("block", &safety::StagePreset::block, "The `safety` block, flow YAML.")
+      .def("__repr__", [](const safety::StagePreset& p) {
+        return "<safetwist.StagePreset '" + p.name + "'>";
+      });
+
+  bindEntry<safety::SafetyStageEntry>(m, "SafetyStage",
+                                      "A registered safety stage (`safety.method`).")
+      .def_property_readonly(
+          "kind",
+          [](const safety::SafetyStageEntry& e) {
+            switch (e.kind) {
+              case safety::StageKind::kReference: return std::string("reference");
+              case safety::StageKind::kTorque: return std::string("torque");
+              case safety::StageKind::kNone: break;
+            }
+            return std::string("none");
+          },
+          "reference (q_d -> q_r, a ReferenceStage), torque (tau_nom -> tau, a TorqueStage) "
+          "or none.")
+      .def_readonly("keeps_general_constraints",
+                    &safety::SafetyStageEntry::keeps_general_constraints)
+      .def_readonly("needs_constraints", &safety::SafetyStageEntry::needs_constraints)
+      .def_readonly("presets", &safety::SafetyStageEntry::presets);
+
+  m.def("safety_stages", [] { return entriesOf(registry::safetyStages()); },
+        py::return_value_policy::reference,
+        "Every registered safety stage (`safety.method`), in registration order.");
+  m.def(
+      "_make_stage",
+      [](const std::string& method, const model::DynamicsModel& model,
+         std::vector<safety::LinearConstraint> constraints, double control_period,
+         const py::dict& parameters) -> py::object {
+        const safety::SafetyStageEntry& stage = registry::safetyStages().at(method);
+        const safety::LinearConstraintSet linear(model.dof(), std::move(constraints));
+        const safety::ReferenceConstraintSet general(linear);
+        safety::BuiltStage built = completeAndBuild(
+            stage.schema, parameters, model.dof(), "safety", [&](const ParameterValues& v) {
+              return stage.make(v, {linear, general, model, control_period});
+            });
+        if (built.reference) return py::cast(std::move(built.reference));
+        if (built.torque) return py::cast(std::move(built.torque));
+        return py::none();
+      },
+      py::arg("method"), py::arg("model"), py::arg("constraints"), py::arg("control_period"),
+      py::arg("parameters"));
 }
 
 }  // namespace safetwist::python

@@ -379,6 +379,19 @@ PYBIND11_MODULE(_safetwist, m) {
           "The controller's parameters, complete (defaults filled in): key -> float, array, "
           "str or None (absent); make_controller(s.controller_type, s.controller_model(), "
           "**s.controller_parameters) builds the scenario's controller.")
+      .def_property_readonly("safety_method",
+                             [](const scenario::Scenario& s) { return s.safety.method(); })
+      .def_property_readonly(
+          "safety_parameters",
+          [](const scenario::Scenario& s) {
+            return s.safety.stage
+                       ? safetwist::python::toDict(s.safety.stage->schema, s.safety.parameters)
+                       : py::dict();
+          },
+          "The safety stage's parameters, complete, as controller_parameters.")
+      .def_property_readonly("constraints",
+                             [](const scenario::Scenario& s) { return s.constraints; },
+                             "The linear position constraints (`constraints`).")
       .def_property_readonly("control_period",
                              [](const scenario::Scenario& s) {
                                return 1.0 / s.settings.control_rate;

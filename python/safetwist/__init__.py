@@ -8,7 +8,8 @@ vectors of shape (n,) and matrices (n, n); errors from C++ arrive as
 The registries of the C++ library are here too: ``tracking_laws()`` lists every registered
 tracking law with its documentation and parameter schema, ``make_controller(type, model,
 **parameters)`` builds any of them, and ``safetwist.controllers`` holds one callable per law
-whose docstring and signature are generated from the same text as docs/scenario.md.
+whose docstring and signature are generated from the same text as docs/scenario.md; the
+same for safety stages (``safety_stages()``, ``make_stage``, ``safetwist.stages``).
 """
 import inspect as _inspect
 import json as _json
@@ -32,13 +33,16 @@ _EXPORTED = (
     "PlanarArm",
     "ReferenceShaper",
     "ReferenceStage",
+    "SafetyStage",
     "Scenario",
+    "StagePreset",
     "TorqueStage",
     "TrackingController",
     "TrackingLaw",
     "Trajectory",
     "load_scenario",
     "load_scenario_from_string",
+    "safety_stages",
     "tracking_laws",
 )
 
@@ -191,7 +195,7 @@ def _parameter_line(p):
 def _docstring(entry, section, call):
     """An entry's docstring from its registered text: summary, documentation, parameters."""
     wrap = _textwrap.TextWrapper(width=88, break_long_words=False, break_on_hyphens=False)
-    lines = wrap.wrap(f"{entry.summary[:1].upper()}{entry.summary[1:]} ({call}).") + [""]
+    lines = wrap.wrap(f"{call}: {entry.summary}.") + [""]
     lines += wrap.wrap(entry.documentation) + [""]
     if entry.parameters:
         lines.append(f"Keyword arguments (``{section}.KEY`` in a scenario file):")
@@ -209,9 +213,12 @@ def _docstring(entry, section, call):
     return "\n".join(lines) + "\n"
 
 
-def _signature(entry, first):
-    """(first, /, *, key=default, ...): the entry's parameters as keyword-only arguments."""
-    parameters = [_inspect.Parameter(first, _inspect.Parameter.POSITIONAL_ONLY)]
+def _signature(entry, leading):
+    """(leading..., /, *, key=default, ...): the entry's parameters as keyword-only arguments
+    after the factory's own positional ones, `leading` as (name, default) pairs."""
+    positional = _inspect.Parameter.POSITIONAL_ONLY
+    parameters = [_inspect.Parameter(name, positional, default=default)
+                  for name, default in leading]
     for p in entry.parameters:
         default = {"required": _inspect.Parameter.empty, "optional": None}.get(p.presence,
                                                                                p.default)
@@ -220,22 +227,52 @@ def _signature(entry, first):
     return _inspect.Signature(parameters)
 
 
-def _generated_module(name, doc, entries, factory, first, section, selector):
+_REQUIRED = _inspect.Parameter.empty
+
+
+def _generated_module(name, doc, entries, factory, leading, section, selector):
     """A submodule safetwist.NAME with one callable per registered entry, named as the
-    entry, whose docstring and signature come from the entry's registered text."""
+    entry: NAME.ENTRY(*leading, **parameters) is factory(ENTRY, *leading, parameters). Its
+    docstring and signature come from the entry's registered text and schema."""
     module = _types.ModuleType(f"{__name__}.{name}", doc)
     for entry in entries:
-        def build(target, /, _name=entry.name, **parameters):
-            return factory(_name, target, parameters)
+        def build(*arguments, _name=entry.name, **parameters):
+            if len(arguments) > len(leading):
+                raise TypeError(f"{name}.{_name}() takes at most {len(leading)} positional "
+                                f"arguments ({len(arguments)} given)")
+            values = list(arguments) + [default for _, default in leading[len(arguments):]]
+            missing = [n for (n, _), v in zip(leading, values) if v is _REQUIRED]
+            if missing:
+                raise TypeError(f"{name}.{_name}() missing argument(s): {', '.join(missing)}")
+            return factory(_name, *values, parameters)
         build.__name__ = build.__qualname__ = entry.name
         build.__module__ = module.__name__
         build.__doc__ = _docstring(entry, section, f"``{selector}: {entry.name}``")
-        build.__signature__ = _signature(entry, first)
+        build.__signature__ = _signature(entry, leading)
         build.entry = entry
         setattr(module, entry.name, build)
     module.__all__ = [entry.name for entry in entries]
     _sys.modules[module.__name__] = module
     return module
+
+
+def make_stage(method, model, constraints=(), control_period=0.001, parameters=None, /,
+               **keywords):
+    """A registered safety stage of ``method`` (``safety.method``) for the joints of
+    ``model`` (a DynamicsModel, copied by a stage that needs it), keeping ``constraints`` (a
+    list of LinearConstraint), at ``control_period`` [s]; its parameters as a dict and/or
+    keyword arguments, validated as the scenario loader validates a ``safety`` block
+    (safetwist.ConfigError naming ``safety.KEY``).
+
+    Returns a ReferenceStage (``shape(qd, qd_dot, qd_ddot)`` -> q_r, q_r', q_r'', status),
+    a TorqueStage (``filter(q, q_dot, tau_nominal)`` -> tau, status) or None for ``none``.
+    The workspace barriers of a scenario are not part of it (build the scenario for those).
+
+    The registered methods:
+    """
+    return _extension("make_stage")._make_stage(method, model, list(constraints),
+                                                float(control_period),
+                                                _merged(parameters, keywords))
 
 
 if _safetwist is not None:
@@ -246,4 +283,16 @@ if _safetwist is not None:
         "One callable per registered tracking law: ``controllers.TYPE(model, **parameters)`` is "
         "``make_controller(TYPE, model, **parameters)``, documented from the law's registered "
         "text.",
-        _safetwist.tracking_laws(), make_controller, "model", "controller", "controller.type")
+        _safetwist.tracking_laws(), make_controller, [("model", _REQUIRED)], "controller",
+        "controller.type")
+    make_stage.__doc__ += "".join(
+        f"\n        {stage.name} ({stage.kind}): {stage.summary}"
+        for stage in _safetwist.safety_stages()) + "\n"
+    stages = _generated_module(
+        "stages",
+        "One callable per registered safety stage: ``stages.METHOD(model, constraints, "
+        "control_period, **parameters)`` is ``make_stage(METHOD, ...)``, documented from the "
+        "stage's registered text.",
+        _safetwist.safety_stages(), make_stage,
+        [("model", _REQUIRED), ("constraints", ()), ("control_period", 0.001)], "safety",
+        "safety.method")

@@ -1,6 +1,7 @@
 #include "safetwist/scenario/schema_reference.hpp"
 
 #include <functional>
+#include <type_traits>
 #include <utility>
 
 #include "safetwist/common/error.hpp"
@@ -18,6 +19,7 @@ struct EntryView {
   std::string documentation;
   const ParameterSchema* schema = nullptr;
   std::vector<std::pair<std::string, std::string>> presets;  ///< name, text
+  std::string where = {};  ///< a safety stage: where it sits in the loop
 };
 
 /// One documented section: its key in a scenario file, the key that selects the entry
@@ -36,6 +38,13 @@ EntryView view(const Entry& e) {
   if constexpr (requires { e.presets; }) {
     for (const auto& p : e.presets) v.presets.emplace_back(p.name, p.text);
   }
+  if constexpr (std::is_same_v<Entry, safety::SafetyStageEntry>) {
+    if (e.kind == safety::StageKind::kReference) {
+      v.where = "A reference stage: between the trajectory and the controller (q_d -> q_r).";
+    } else if (e.kind == safety::StageKind::kTorque) {
+      v.where = "A torque stage: between the controller and the plant (tau_nom -> tau).";
+    }
+  }
   return v;
 }
 
@@ -52,6 +61,7 @@ std::function<std::vector<EntryView>()> viewsOf(const Registry<Entry>& (*registr
 const std::vector<Kind>& kinds() {
   static const std::vector<Kind> all = {
       {"controller", "type", viewsOf(&registry::trackingLaws)},
+      {"safety", "method", viewsOf(&registry::safetyStages)},
   };
   return all;
 }
@@ -65,9 +75,8 @@ const Kind& kindNamed(const std::string& name) {
   throw ConfigError("unknown schema kind '" + name + "' (known: " + known + ")");
 }
 
-/// "The summary." from "the summary".
+/// "the summary." from "the summary" (not capitalised: a summary may start with a symbol).
 std::string sentence(std::string text) {
-  if (!text.empty() && text[0] >= 'a' && text[0] <= 'z') text[0] = static_cast<char>(text[0] - 'a' + 'A');
   if (!text.empty() && text.back() != '.') text += '.';
   return text;
 }
@@ -98,7 +107,7 @@ std::string markdownReference(const std::string& kind) {
   for (const EntryView& e : k.entries()) {
     if (!out.empty()) out += "\n";
     out += "### `" + k.selector + ": " + e.name + "`\n\n";
-    out += sentence(e.summary) + "\n\n";
+    out += sentence(e.summary) + (e.where.empty() ? "" : " " + e.where) + "\n\n";
     out += e.documentation + "\n\n";
     out += e.schema->markdownTable();
     if (!e.presets.empty()) {
@@ -132,6 +141,7 @@ std::string jsonReference() {
       j.key("name").value(e.name);
       j.key("summary").value(e.summary);
       j.key("documentation").value(e.documentation);
+      if (!e.where.empty()) j.key("where").value(e.where);
       j.key("parameters").beginArray();
       for (const ParameterSpec& p : e.schema->specs()) {
         j.beginObject();

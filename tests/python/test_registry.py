@@ -21,6 +21,7 @@ PAPER = str(ROOT / "scenarios" / "paper.yaml")
 # Every kind bound so far: (what the test calls it, the registry, the generated module).
 KINDS = [
     ("tracking law", safetwist.tracking_laws, safetwist.controllers),
+    ("safety stage", safetwist.safety_stages, safetwist.stages),
 ]
 
 
@@ -40,14 +41,14 @@ def test_every_registered_entry_is_documented_and_bound(kind, entry, module):
     assert entry.documentation.strip(), f"{kind} {entry.name}: no documentation"
     for p in entry.parameters:
         assert p.text.strip(), f"{kind} {entry.name}: parameter {p.key} has no text"
-    if kind == "tracking law":
+    if kind in ("tracking law", "safety stage"):
         assert entry.presets, f"{kind} {entry.name}: no comparison preset"
         for preset in entry.presets:
             assert preset.text.strip(), f"{kind} {entry.name}: preset {preset.name} has no text"
     # the generated callable, documented from the same text as the C++ documentation
     build = getattr(module, entry.name)
     doc = words(build.__doc__)
-    assert words(entry.summary[1:]) in doc
+    assert words(entry.summary) in doc
     assert words(entry.documentation) in doc
     for p in entry.parameters:
         assert words(p.text) in doc, p.key
@@ -134,13 +135,13 @@ def test_every_law_builds_and_tracks_from_python(law):
     assert built >= 1
 
 
-def loader_error(block):
-    """The loader's message for a controller block, from its key on (no file position, no
-    hint)."""
+def loader_error(block, section="controller"):
+    """The loader's message for a controller (or safety) block, from its key on (no file
+    position, no hint)."""
     with pytest.raises(safetwist.ConfigError) as error:
-        safetwist.load_scenario(PAPER, [f"controller={block}"])
+        safetwist.load_scenario(PAPER, [f"{section}={block}"])
     message = str(error.value)
-    message = message[message.index(": controller") + 2:]
+    message = message[message.index(f": {section}.") + 2:]
     return re.sub(r" \(hint: .*\)$", "", message)
 
 
@@ -207,10 +208,13 @@ def test_safetwist_schema_json_is_what_python_sees():
     cli = os.environ.get("SAFETWIST_CLI", str(ROOT / "build" / "bin" / "safetwist"))
     reference = json.loads(subprocess.run([cli, "schema", "--format", "json"], check=True,
                                           capture_output=True, text=True).stdout)
-    entries = reference["controller"]["entries"]
+    assert list(reference) == ["controller", "safety"]
+    pairs = list(zip(reference["controller"]["entries"], safetwist.tracking_laws(),
+                     strict=True))
+    pairs += list(zip(reference["safety"]["entries"], safetwist.safety_stages(), strict=True))
     laws = safetwist.tracking_laws()
-    assert [e["name"] for e in entries] == [law.name for law in laws]
-    for e, law in zip(entries, laws):
+    for e, law in pairs:
+        assert e["name"] == law.name
         assert (e["summary"], e["documentation"]) == (law.summary, law.documentation)
         assert [p["name"] for p in e["presets"]] == [p.name for p in law.presets]
         for p, spec in zip(e["parameters"], law.parameters, strict=True):
@@ -233,3 +237,53 @@ def test_safetwist_schema_refuses_an_unknown_section():
     done = subprocess.run([cli, "schema", "controllers"], capture_output=True, text=True)
     assert done.returncode == 2 and done.stdout == ""
     assert "unknown schema kind 'controllers' (known: controller" in done.stderr
+
+
+@pytest.mark.parametrize("stage", safetwist.safety_stages(), ids=lambda stage: stage.name)
+def test_every_stage_builds_and_steps_from_python(stage):
+    # Built from its example values, then from each preset's block as the loader reads it,
+    # on the paper's arm and constraints; stepped along the paper's q_d (a reference stage)
+    # or with the torque that drives the arm at rest toward a constraint (a torque stage).
+    s = safetwist.load_scenario(PAPER)
+    arm, constraints = s.controller_model(), s.constraints
+    built = [getattr(safetwist.stages, stage.name)(arm, constraints, s.control_period,
+                                                   **stage.schema.example(3))]
+    for preset in stage.presets:
+        preset_scenario = safetwist.load_scenario(PAPER, [f"safety={preset.block}"])
+        assert preset_scenario.safety_method == stage.name, preset.name
+        built.append(safetwist.make_stage(stage.name, arm, constraints, s.control_period,
+                                          preset_scenario.safety_parameters))
+    for built_stage in built:
+        if stage.kind == "none":
+            assert built_stage is None
+            continue
+        assert built_stage.method_name == stage.name and built_stage.dof == 3
+        if stage.kind == "reference":
+            assert isinstance(built_stage, safetwist.ReferenceStage)
+            worst = -np.inf
+            for k in range(2000):  # 3 s to 11 s of the paper's q_d, which leaves S at 7 s
+                qr, _, _, status = built_stage.shape(*s.desired(3.0 + 0.004 * k))
+                assert status == "ok", k
+                worst = max(worst, max(float(c.w @ qr + c.b) for c in constraints))
+            assert worst <= 1e-9, worst  # q_r keeps the hard constraints
+        else:
+            assert isinstance(built_stage, safetwist.TorqueStage)
+            tau, status = built_stage.filter(np.zeros(3), np.zeros(3), np.full(3, 100.0))
+            assert status == "ok" and np.all(np.isfinite(tau))
+
+
+@pytest.mark.parametrize("block,parameters", [
+    ("{method: cbf_qp, k0: 1000}", {"k0": 1000}),
+    ("{method: cbf_qp, metric: fast}", {"metric": "fast"}),
+    ("{method: cbf_qp, velocity_limit: [1, 0, 1]}", {"velocity_limit": [1, 0, 1]}),
+    ("{method: reference_governor, velocity_recovery: 2}", {"velocity_recovery": 2}),
+    ("{method: reference_shaping, k0: 1}", {"k0": 1}),
+])
+def test_make_stage_refuses_what_the_loader_refuses_with_its_message(block, parameters):
+    expected = loader_error(block, "safety")
+    method = re.search(r"method: (\w+)", block).group(1)
+    s = safetwist.load_scenario(PAPER)
+    with pytest.raises(safetwist.ConfigError) as error:
+        safetwist.make_stage(method, s.controller_model(), s.constraints, s.control_period,
+                             parameters)
+    assert re.sub(r" \(hint: .*\)$", "", str(error.value)) == expected
