@@ -102,7 +102,7 @@ bool isList(const py::handle& obj) {
 /// shape as the scenario loader reads it (one number, a list of numbers, a word); None is an
 /// absent value. Counts, bounds and unknown keys are left to ParameterSchema::complete(),
 /// which words them as the loader does.
-ParameterValues fromDict(const ParameterSchema& schema, const py::dict& given,
+ParameterValues fromDict(const ParameterSchema& schema, const py::dict& given, int n,
                          const std::string& section) {
   ParameterValues out;
   for (const auto& [k, obj] : given) {
@@ -140,10 +140,19 @@ ParameterValues fromDict(const ParameterSchema& schema, const py::dict& given,
         v[i] = toNumber(list[static_cast<std::size_t>(i)], key, static_cast<int>(i + 1));
       }
       out.setVector(name, std::move(v));
-    } else if (spec->shape == ParameterShape::kPerJoint) {
+    } else if (spec->shape == ParameterShape::kPerJoint && !py::isinstance<py::dict>(obj)) {
       out.setNumber(name, toNumber(obj, key, 0));
     } else {
-      throw ParameterError(key, 0, "expected a list of numbers, got " + describePython(obj));
+      // As the loader words a value that is not a list where one is expected.
+      std::string expected = "a list of numbers";
+      if (spec->shape == ParameterShape::kPerJoint) {
+        expected = "a list of " + std::to_string(n) + " numbers or one number";
+      } else if (spec->shape == ParameterShape::kJointList) {
+        expected = "a list of " + std::to_string(n) + " numbers";
+      } else if (spec->shape == ParameterShape::kFixedList) {
+        expected = "a list of " + std::to_string(spec->size) + " numbers";
+      }
+      throw ParameterError(key, 0, "expected " + expected + ", got " + describePython(obj));
     }
   }
   return out;
@@ -156,7 +165,7 @@ ParameterValues fromDict(const ParameterSchema& schema, const py::dict& given,
 template <class Build>
 auto completeAndBuild(const ParameterSchema& schema, const py::dict& given, int n,
                       const std::string& section, Build build) {
-  const ParameterValues values = fromDict(schema, given, section);
+  const ParameterValues values = fromDict(schema, given, n, section);
   try {
     return build(schema.complete(values, n, section));
   } catch (const ParameterError& e) {

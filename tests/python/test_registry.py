@@ -151,6 +151,8 @@ def loader_error(block, section="controller"):
     ("{type: pd, kp: [1, -2, 3], kd: 20}", {"kp": np.array([1.0, -2.0, 3.0]), "kd": 20}),
     ("{type: pd, kp: abc, kd: 20}", {"kp": "abc", "kd": 20}),
     ("{type: pd, kd: 20}", {"kd": 20}),
+    ("{type: pd, kp: {a: 1}, kd: 20}", {"kp": {"a": 1}, "kd": 20}),
+    ("{type: pd, kp: [1, [2], 3], kd: 20}", {"kp": [1, [2], 3], "kd": 20}),
     ("{type: adaptive_super_twisting, kappa: [1, 2, 3]}", {"kappa": [1, 2, 3]}),
     ("{type: adaptive_super_twisting, alpha: [2, 0, 2]}", {"alpha": (2, 0, 2)}),
     ("{type: adaptive_super_twisting, gamma_min: 1}", {"gamma_min": 1.0}),
