@@ -11,6 +11,11 @@
 #include "safetwist/safety/reference_clamp.hpp"
 #include "safetwist/safety/reference_governor.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
+#include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/model/planar_arm.hpp"
+#include "safetwist/mujoco/mujoco_model.hpp"
+#include "safetwist/trajectory/csv_trajectory.hpp"
+#include "safetwist/trajectory/paper_trajectory.hpp"
 
 namespace safetwist::registry {
 
@@ -67,6 +72,27 @@ std::vector<const safety::StagePreset*> stagePresets() {
     if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
   }
   return out;
+}
+
+const Registry<model::ModelEntry>& models() {
+  static const Registry<model::ModelEntry> entries = [] {
+    Registry<model::ModelEntry> r("robot type");
+    r.add(model::planar3rLumpedEntry());
+    r.add(model::planarArmEntry());
+    r.add(mujoco::mujocoEntry());
+    return r;
+  }();
+  return entries;
+}
+
+const Registry<trajectory::TrajectoryEntry>& trajectories() {
+  static const Registry<trajectory::TrajectoryEntry> entries = [] {
+    Registry<trajectory::TrajectoryEntry> r("trajectory type");
+    r.add(trajectory::paperTrajectoryEntry());
+    r.add(trajectory::csvTrajectoryEntry());
+    return r;
+  }();
+  return entries;
 }
 
 }  // namespace safetwist::registry

@@ -9,6 +9,8 @@
 #include "safetwist/common/registry.hpp"
 #include "safetwist/control/law_entry.hpp"
 #include "safetwist/safety/stage_entry.hpp"
+#include "safetwist/model/model_entry.hpp"
+#include "safetwist/trajectory/trajectory_entry.hpp"
 
 namespace safetwist::registry {
 
@@ -26,5 +28,11 @@ const Registry<safety::SafetyStageEntry>& safetyStages();
 /// reference_governor, cbf_qp, cbf_qp_acceleration, clamp, none), then any other in
 /// registration order.
 std::vector<const safety::StagePreset*> stagePresets();
+/// `robot.type` (also `controller_model.type` and `controller_model.bias_model.type` of a
+/// robot type): planar3r_lumped, planar_arm, mujoco.
+const Registry<model::ModelEntry>& models();
+
+/// `trajectory.type`: paper, csv.
+const Registry<trajectory::TrajectoryEntry>& trajectories();
 
 }  // namespace safetwist::registry
