@@ -14,7 +14,8 @@ Each such part sits between two marker lines:
 KIND is a section of `safetwist schema` (controller, ...); "KIND presets" in the docs is the
 table of its comparison presets. The docs get `safetwist schema KIND` (or `--presets KIND`);
 the dictionaries get every registered name (entries and presets), every parameter key and
-every choice word of KIND, in each file's style ("key: " for the scenario loader, "key=" and "key." for --set).
+every choice word of KIND, in each file's style ("key: " for the scenario loader, "key=" and
+"key." for --set).
 
     tools/generated_blocks.py --cli build/bin/safetwist            # check (ctest
                                                                     # docs.generated_blocks)

@@ -12,12 +12,14 @@
 #include "safetwist/common/registry.hpp"
 #include "safetwist/control/law_entry.hpp"
 #include "safetwist/model/dynamics_model.hpp"
+#include "safetwist/model/model_entry.hpp"
 #include "safetwist/registry/builtin.hpp"
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/reference_constraint_set.hpp"
 #include "safetwist/safety/safety_stage.hpp"
 #include "safetwist/safety/stage_entry.hpp"
 #include "safetwist/trajectory/trajectory.hpp"
+#include "safetwist/trajectory/trajectory_entry.hpp"
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/scenario.hpp"
 
@@ -176,6 +178,19 @@ auto completeAndBuild(const ParameterSchema& schema, const py::dict& given, int 
     }
     throw;
   }
+}
+
+/// A factory's ParameterError named as the loader names it: inside `section` (a model's or a
+/// trajectory's factory names its keys without the section).
+[[noreturn]] void rethrowInSection(const ParameterError& e, const std::string& section) {
+  if (e.key().rfind(section + ".", 0) == 0) throw e;
+  throw ParameterError(dottedKey(section, e.key()), e.index(), e.message(), e.hint());
+}
+
+/// The working directory: where relative file names given from Python resolve (as
+/// scenario_from_dict's).
+std::string workingDirectory() {
+  return py::module_::import("os").attr("getcwd")().cast<std::string>();
 }
 
 /// What every kind of entry shows: name, summary, documentation, schema.
@@ -400,6 +415,77 @@ void bindRegistries(py::module_& m, py::handle config_error) {
                                 });
       },
       py::arg("type"), py::arg("model"), py::arg("parameters"));
+
+  // ---- robot models -----------------------------------------------------------------------
+  bindEntry<model::ModelEntry>(m, "ModelType", "A registered robot model type (`robot.type`).")
+      .def_property_readonly(
+          "dof_source",
+          [](const model::ModelEntry& e) {
+            switch (e.dof_source) {
+              case model::DofSource::kFixed: return std::string("fixed");
+              case model::DofSource::kListLength: return std::string("list_length");
+              case model::DofSource::kFile: break;
+            }
+            return std::string("file");
+          },
+          "How n is found: fixed (fixed_dof), list_length (the length of dof_key) or file.")
+      .def_readonly("fixed_dof", &model::ModelEntry::fixed_dof)
+      .def_readonly("dof_key", &model::ModelEntry::dof_key)
+      .def_property_readonly("example", [](const model::ModelEntry& e) {
+        return toDict(e.schema, e.example);
+      }, "Valid values of the required keys (a file named relative to the repository).");
+
+  m.def("model_types", [] { return entriesOf(registry::models()); },
+        py::return_value_policy::reference,
+        "Every registered robot model type (`robot.type`), in registration order.");
+  m.def(
+      "_make_model",
+      [](const std::string& type, const py::dict& parameters) {
+        const model::ModelEntry& entry = registry::models().at(type);
+        const ParameterValues given = fromDict(entry.schema, parameters, 1, "robot");
+        int n = 0;  // kFile: the file's, checked by the factory
+        if (entry.dof_source == model::DofSource::kFixed) n = entry.fixed_dof;
+        if (entry.dof_source == model::DofSource::kListLength && given.has(entry.dof_key)) {
+          n = static_cast<int>(given.at(entry.dof_key).numbers.size());
+        }
+        const std::string directory = workingDirectory();
+        return completeAndBuild(entry.schema, parameters, n, "robot",
+                                [&](const ParameterValues& v) {
+                                  try {
+                                    return entry.make(v, {directory, nullptr, 0}).model;
+                                  } catch (const ParameterError& e) {
+                                    rethrowInSection(e, "robot");
+                                  }
+                                });
+      },
+      py::arg("type"), py::arg("parameters"));
+
+  // ---- trajectories -----------------------------------------------------------------------
+  bindEntry<trajectory::TrajectoryEntry>(m, "TrajectoryType",
+                                         "A registered trajectory type (`trajectory.type`).")
+      .def_property_readonly("example", [](const trajectory::TrajectoryEntry& e) {
+        return toDict(e.schema, e.example);
+      }, "Valid values of the required keys for example_dof joints.")
+      .def_readonly("example_dof", &trajectory::TrajectoryEntry::example_dof);
+
+  m.def("trajectory_types", [] { return entriesOf(registry::trajectories()); },
+        py::return_value_policy::reference,
+        "Every registered trajectory type (`trajectory.type`), in registration order.");
+  m.def(
+      "_make_trajectory",
+      [](const std::string& type, int dof, const py::dict& parameters) {
+        const trajectory::TrajectoryEntry& entry = registry::trajectories().at(type);
+        const std::string directory = workingDirectory();
+        return completeAndBuild(entry.schema, parameters, dof, "trajectory",
+                                [&](const ParameterValues& v) {
+                                  try {
+                                    return entry.make(v, {dof, directory, nullptr}).trajectory;
+                                  } catch (const ParameterError& e) {
+                                    rethrowInSection(e, "trajectory");
+                                  }
+                                });
+      },
+      py::arg("type"), py::arg("dof"), py::arg("parameters"));
 
   // ---- safety stages ----------------------------------------------------------------------
   py::class_<safety::StagePreset>(m, "StagePreset",

@@ -9,7 +9,9 @@ The registries of the C++ library are here too: ``tracking_laws()`` lists every 
 tracking law with its documentation and parameter schema, ``make_controller(type, model,
 **parameters)`` builds any of them, and ``safetwist.controllers`` holds one callable per law
 whose docstring and signature are generated from the same text as docs/scenario.md; the
-same for safety stages (``safety_stages()``, ``make_stage``, ``safetwist.stages``).
+same for safety stages (``safety_stages()``, ``make_stage``, ``safetwist.stages``), robot
+models (``model_types()``, ``make_model``, ``safetwist.models``) and trajectories
+(``trajectory_types()``, ``make_trajectory``, ``safetwist.trajectories``).
 """
 import inspect as _inspect
 import json as _json
@@ -26,6 +28,7 @@ _EXPORTED = (
     "EngineError",
     "LawPreset",
     "LinearConstraint",
+    "ModelType",
     "MujocoModel",
     "Parameter",
     "ParameterSchema",
@@ -40,10 +43,13 @@ _EXPORTED = (
     "TrackingController",
     "TrackingLaw",
     "Trajectory",
+    "TrajectoryType",
     "load_scenario",
     "load_scenario_from_string",
+    "model_types",
     "safety_stages",
     "tracking_laws",
+    "trajectory_types",
 )
 
 try:
@@ -256,6 +262,31 @@ def _generated_module(name, doc, entries, factory, leading, section, selector):
     return module
 
 
+def make_model(type, parameters=None, /, **keywords):
+    """A robot model of a registered ``type`` (``robot.type``) with its parameters as a dict
+    and/or keyword arguments, validated as the scenario loader validates a ``robot`` block
+    (safetwist.ConfigError naming ``robot.KEY``); relative file names resolve against the
+    working directory. Returns a DynamicsModel (inverse_dynamics, mass_matrix, bias,
+    forward_dynamics).
+
+    The registered types:
+    """
+    return _extension("make_model")._make_model(type, _merged(parameters, keywords))
+
+
+def make_trajectory(type, dof, parameters=None, /, **keywords):
+    """A desired motion of a registered ``type`` (``trajectory.type``) for ``dof`` joints,
+    with its parameters as a dict and/or keyword arguments, validated as the scenario loader
+    validates a ``trajectory`` block (safetwist.ConfigError naming ``trajectory.KEY``);
+    relative file names resolve against the working directory. Returns a Trajectory
+    (``sample(t)`` -> q_d, q_d', q_d'').
+
+    The registered types:
+    """
+    return _extension("make_trajectory")._make_trajectory(type, int(dof),
+                                                          _merged(parameters, keywords))
+
+
 def make_stage(method, model, constraints=(), control_period=0.001, parameters=None, /,
                **keywords):
     """A registered safety stage of ``method`` (``safety.method``) for the joints of
@@ -285,6 +316,23 @@ if _safetwist is not None:
         "text.",
         _safetwist.tracking_laws(), make_controller, [("model", _REQUIRED)], "controller",
         "controller.type")
+    make_model.__doc__ += "".join(
+        f"\n        {entry.name}: {entry.summary}" for entry in _safetwist.model_types()) + "\n"
+    models = _generated_module(
+        "models",
+        "One callable per registered robot model type: ``models.TYPE(**parameters)`` is "
+        "``make_model(TYPE, **parameters)``, documented from the type's registered text.",
+        _safetwist.model_types(), make_model, [], "robot", "robot.type")
+    make_trajectory.__doc__ += "".join(
+        f"\n        {entry.name}: {entry.summary}"
+        for entry in _safetwist.trajectory_types()) + "\n"
+    trajectories = _generated_module(
+        "trajectories",
+        "One callable per registered trajectory type: ``trajectories.TYPE(dof, "
+        "**parameters)`` is ``make_trajectory(TYPE, dof, **parameters)``, documented from the "
+        "type's registered text.",
+        _safetwist.trajectory_types(), make_trajectory, [("dof", _REQUIRED)], "trajectory",
+        "trajectory.type")
     make_stage.__doc__ += "".join(
         f"\n        {stage.name} ({stage.kind}): {stage.summary}"
         for stage in _safetwist.safety_stages()) + "\n"

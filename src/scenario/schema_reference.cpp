@@ -61,6 +61,8 @@ std::function<std::vector<EntryView>()> viewsOf(const Registry<Entry>& (*registr
 const std::vector<Kind>& kinds() {
   static const std::vector<Kind> all = {
       {"controller", "type", viewsOf(&registry::trackingLaws)},
+      {"robot", "type", viewsOf(&registry::models)},
+      {"trajectory", "type", viewsOf(&registry::trajectories)},
       {"safety", "method", viewsOf(&registry::safetyStages)},
   };
   return all;
@@ -120,7 +122,8 @@ std::string markdownReference(const std::string& kind) {
 
 std::string markdownPresets(const std::string& kind) {
   const Kind& k = kindNamed(kind);
-  std::string out = "| " + k.section + " preset | `" + k.selector + "` | what it is |\n|---|---|---|\n";
+  std::string out =
+      "| " + k.section + " preset | `" + k.selector + "` | what it is |\n|---|---|---|\n";
   for (const EntryView& e : k.entries()) {
     for (const auto& [name, text] : e.presets) {
       out += "| `" + name + "` | " + e.name + " | " + markdownCell(text) + " |\n";

@@ -236,12 +236,12 @@ TrajectoryEntry csvTrajectoryEntry() {
   e.summary = "a table of q (and q', q'') against t, interpolated";
   e.documentation =
       "A table in a CSV file: columns `t, q1..qn`, optionally followed by `v1..vn`, then "
-      "optionally by `a1..an` (`time`, `qd`/`qdot` and `qdd`/`qddot` are also accepted); "
-      "time strictly increasing, at least 2 rows. Positions only: a natural cubic spline (C2); "
-      "with velocities: cubic Hermite; all three: quintic Hermite. Outside the table's time "
-      "span, the first or last sample is held with zero velocity and zero acceleration. Errors "
-      "name the file and line. The file must be a regular file of at most 256 MiB with at "
-      "most 2e7 data rows (include/safetwist/trajectory/csv_trajectory.hpp).";
+      "optionally by `a1..an` (`time`, `qd`/`qdot`/`q_dot` and `qdd`/`qddot` are also "
+      "accepted); time strictly increasing, at least 2 rows. Positions only: a natural cubic "
+      "spline (C2); with velocities: cubic Hermite; all three: quintic Hermite. Outside the "
+      "table's time span, the first or last sample is held with zero velocity and zero "
+      "acceleration. Errors name the file and line. The file must be a regular file of at most "
+      "256 MiB with at most 2e7 data rows (include/safetwist/trajectory/csv_trajectory.hpp).";
   e.schema = ParameterSchema({
       {.key = "file", .shape = ParameterShape::kText,
        .text = "the CSV file, relative to the scenario file"},

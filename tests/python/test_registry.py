@@ -22,6 +22,8 @@ PAPER = str(ROOT / "scenarios" / "paper.yaml")
 KINDS = [
     ("tracking law", safetwist.tracking_laws, safetwist.controllers),
     ("safety stage", safetwist.safety_stages, safetwist.stages),
+    ("model type", safetwist.model_types, safetwist.models),
+    ("trajectory type", safetwist.trajectory_types, safetwist.trajectories),
 ]
 
 
@@ -210,15 +212,18 @@ def test_safetwist_schema_json_is_what_python_sees():
     cli = os.environ.get("SAFETWIST_CLI", str(ROOT / "build" / "bin" / "safetwist"))
     reference = json.loads(subprocess.run([cli, "schema", "--format", "json"], check=True,
                                           capture_output=True, text=True).stdout)
-    assert list(reference) == ["controller", "safety"]
+    assert list(reference) == ["controller", "robot", "trajectory", "safety"]
     pairs = list(zip(reference["controller"]["entries"], safetwist.tracking_laws(),
                      strict=True))
     pairs += list(zip(reference["safety"]["entries"], safetwist.safety_stages(), strict=True))
+    pairs += list(zip(reference["robot"]["entries"], safetwist.model_types(), strict=True))
+    pairs += list(zip(reference["trajectory"]["entries"], safetwist.trajectory_types(),
+                      strict=True))
     laws = safetwist.tracking_laws()
     for e, law in pairs:
         assert e["name"] == law.name
         assert (e["summary"], e["documentation"]) == (law.summary, law.documentation)
-        assert [p["name"] for p in e["presets"]] == [p.name for p in law.presets]
+        assert [p["name"] for p in e["presets"]] == [p.name for p in getattr(law, "presets", [])]
         for p, spec in zip(e["parameters"], law.parameters, strict=True):
             assert (p["key"], p["shape"], p["presence"], p["bound"], p["unit"], p["text"]) == (
                 spec.key, spec.shape, spec.presence, spec.bound, spec.unit, spec.text)
@@ -288,4 +293,67 @@ def test_make_stage_refuses_what_the_loader_refuses_with_its_message(block, para
     with pytest.raises(safetwist.ConfigError) as error:
         safetwist.make_stage(method, s.controller_model(), s.constraints, s.control_period,
                              parameters)
+    assert re.sub(r" \(hint: .*\)$", "", str(error.value)) == expected
+
+
+@pytest.mark.parametrize("entry", safetwist.model_types(), ids=lambda entry: entry.name)
+def test_every_model_type_builds_from_its_example(entry, monkeypatch):
+    # The example names its files relative to the repository's root.
+    monkeypatch.chdir(ROOT)
+    robot = getattr(safetwist.models, entry.name)(**entry.example)
+    assert isinstance(robot, safetwist.DynamicsModel)
+    n = robot.dof
+    if entry.dof_source == "fixed":
+        assert n == entry.fixed_dof
+    elif entry.dof_source == "list_length":
+        assert n == len(entry.example[entry.dof_key])
+    q = np.linspace(-0.5, 0.5, n)
+    mass = robot.mass_matrix(q)
+    assert np.array_equal(mass, mass.T) and np.all(np.linalg.eigvalsh(mass) > 0.0)
+    tau = robot.inverse_dynamics(q, np.ones(n), np.ones(n))
+    assert tau.shape == (n,) and np.all(np.isfinite(tau))
+
+
+def test_a_model_from_the_registry_is_the_class_it_registers():
+    theta = next(e for e in safetwist.model_types() if e.name == "planar3r_lumped").example["theta"]
+    robot = safetwist.make_model("planar3r_lumped", theta=theta, viscous_friction=[0.1, 0.2, 0.3])
+    paper = safetwist.Planar3rLumped(list(theta), np.array([0.1, 0.2, 0.3]))
+    q, v = np.array([0.3, -0.2, 0.5]), np.array([1.0, -2.0, 0.5])
+    assert np.array_equal(robot.mass_matrix(q), paper.mass_matrix(q))
+    assert np.array_equal(robot.bias(q, v), paper.bias(q, v))
+
+
+@pytest.mark.parametrize("entry", safetwist.trajectory_types(), ids=lambda entry: entry.name)
+def test_every_trajectory_type_builds_from_its_example(entry, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    n = entry.example_dof
+    trajectory = getattr(safetwist.trajectories, entry.name)(n, **entry.example)
+    assert isinstance(trajectory, safetwist.Trajectory) and trajectory.dof == n
+    for t in np.linspace(0.0, 20.0, 41):
+        for x in trajectory.sample(t):
+            assert x.shape == (n,) and np.all(np.isfinite(x)), t
+
+
+def test_a_trajectory_from_the_registry_is_the_scenarios():
+    s = safetwist.load_scenario(PAPER, ["trajectory={type: paper, amplitude: [0.5, 0.25, 0.1]}"])
+    trajectory = safetwist.make_trajectory("paper", 3, amplitude=[0.5, 0.25, 0.1])
+    for t in np.linspace(0.0, 70.0, 701):
+        for ours, theirs in zip(trajectory.sample(t), s.desired(t)):
+            assert np.array_equal(ours, theirs), t
+
+
+@pytest.mark.parametrize("section,block,build", [
+    ("trajectory", "{type: paper, amplitude: [1, 2]}",
+     lambda: safetwist.make_trajectory("paper", 3, amplitude=[1, 2])),
+    ("trajectory", "{type: paper, amplitude: [0.1, 0.1, 0.1], half_cycles: 3}",
+     lambda: safetwist.make_trajectory("paper", 3, amplitude=[0.1] * 3, half_cycles=3)),
+    ("robot", "{type: planar3r_lumped, theta: [1, 2, 3]}",
+     lambda: safetwist.make_model("planar3r_lumped", theta=[1, 2, 3])),
+    ("robot", "{type: planar3r_lumped, theta: [1, 0, 1, 0, 0, 0]}",
+     lambda: safetwist.make_model("planar3r_lumped", theta=[1, 0, 1, 0, 0, 0])),
+])
+def test_make_model_and_trajectory_refuse_what_the_loader_refuses(section, block, build):
+    expected = loader_error(block, section)
+    with pytest.raises(safetwist.ConfigError) as error:
+        build()
     assert re.sub(r" \(hint: .*\)$", "", str(error.value)) == expected
