@@ -805,9 +805,11 @@ int main(int argc, char** argv) {
   std::string schema_format = "markdown", schema_kind;
   bool schema_presets = false;
   CLI::App* schema = app.add_subcommand(
-      "schema", "Print the reference of every registered controller (its documentation, "
-                "parameters and presets), as docs/scenario.md holds it");
-  schema->add_option("kind", schema_kind, "Only this section (e.g. controller)");
+      "schema", "Print the reference of every registered tracking law, robot model, trajectory "
+                "and safety stage (documentation, parameters, presets), as docs/scenario.md "
+                "holds it");
+  schema->add_option("kind", schema_kind,
+                     "Only this section: controller, robot, trajectory or safety");
   schema->add_option("--format", schema_format, "markdown (default) or json")
       ->check(CLI::IsMember({"markdown", "json"}));
   schema->add_flag("--presets", schema_presets,

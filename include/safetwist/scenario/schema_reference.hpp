@@ -11,7 +11,8 @@
 
 namespace safetwist::scenario {
 
-/// The sections documented, in the order of docs/scenario.md: "controller", ...
+/// The sections documented, in the order of docs/scenario.md: "controller", "robot",
+/// "trajectory", "safety".
 std::vector<std::string> referenceKinds();
 
 /// The Markdown reference of one section's entries (what docs/scenario.md holds between
