@@ -11,7 +11,7 @@
 
 namespace safetwist::scenario {
 
-/// The sections documented, in the order of docs/scenario.md: "controller", "robot",
+/// The sections documented, by their key in a scenario file: "controller", "robot",
 /// "trajectory", "safety".
 std::vector<std::string> referenceKinds();
 
