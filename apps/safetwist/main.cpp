@@ -42,6 +42,7 @@
 #include "safetwist/scenario/margin.hpp"
 #include "safetwist/sim/csv_number.hpp"
 #include "safetwist/scenario/run_summary.hpp"
+#include "safetwist/scenario/schema_reference.hpp"
 #include "safetwist/scenario/sweep.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
@@ -631,6 +632,32 @@ int commandCheck(const std::string& scenario_path, const std::vector<std::string
   return 0;
 }
 
+/// `safetwist schema`: the reference of the registered entries (scenario/schema_reference.hpp)
+/// of one section, or of every section, or a section's comparison presets, on stdout.
+int commandSchema(const std::string& format, const std::string& kind, bool presets) {
+  namespace sc = safetwist::scenario;
+  try {
+    if (presets) {
+      std::cout << sc::markdownPresets(kind.empty() ? "controller" : kind);
+    } else if (format == "json") {
+      if (!kind.empty()) sc::markdownReference(kind);  // names an unknown kind
+      std::cout << sc::jsonReference();
+    } else if (!kind.empty()) {
+      std::cout << sc::markdownReference(kind);
+    } else {
+      bool first = true;
+      for (const std::string& k : sc::referenceKinds()) {
+        std::cout << (first ? "" : "\n") << "## `" << k << "`\n\n" << sc::markdownReference(k);
+        first = false;
+      }
+    }
+    return 0;
+  } catch (const safetwist::ConfigError& e) {
+    std::cerr << "safetwist: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
 }  // namespace
 
 // Errors: each command returns its exit status, and whatever it throws reaches the catch
@@ -742,6 +769,19 @@ int main(int argc, char** argv) {
   check->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   check->add_option("--set", overrides, "Override a scenario key: KEY=VALUE (repeatable)");
 
+  std::string schema_format = "markdown", schema_kind;
+  bool schema_presets = false;
+  CLI::App* schema = app.add_subcommand(
+      "schema", "Print the reference of every registered tracking law, robot model, trajectory "
+                "and safety stage (documentation, parameters, presets), as docs/scenario.md "
+                "holds it");
+  schema->add_option("kind", schema_kind,
+                     "Only this section: controller, robot, trajectory or safety");
+  schema->add_option("--format", schema_format, "markdown (default) or json")
+      ->check(CLI::IsMember({"markdown", "json"}));
+  schema->add_flag("--presets", schema_presets,
+                   "The table of the section's presets of `compare` (Markdown)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -762,6 +802,7 @@ int main(int argc, char** argv) {
       return commandSweep(scenario_path, out_dir, force, overrides, runs, seed, jobs, shard,
                           !no_figures, quiet);
     }
+    if (*schema) return commandSchema(schema_format, schema_kind, schema_presets);
     if (*merge) return commandMerge(shard_dirs, out_dir, force, !no_figures, quiet);
     if (*margin) {
       return commandMargin(scenario_path, out_dir, force, overrides, margin_options, quiet);

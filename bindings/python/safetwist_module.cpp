@@ -33,6 +33,8 @@
 #include "safetwist/sim/metrics.hpp"
 #include "safetwist/sim/simulator.hpp"
 
+#include "registry_bindings.hpp"
+
 namespace py = pybind11;
 using safetwist::Matrix;
 using safetwist::Status;
@@ -151,7 +153,8 @@ PYBIND11_MODULE(_safetwist, m) {
   m.doc() = "safetwist: safe adaptive super-twisting tracking control (C++ bindings)";
 
   // ConfigError (and ScenarioError, derived from it) -> safetwist.ConfigError(message).
-  py::register_exception<safetwist::ConfigError>(m, "ConfigError", PyExc_ValueError);
+  const auto& config_error =
+      py::register_exception<safetwist::ConfigError>(m, "ConfigError", PyExc_ValueError);
   // A MuJoCo error inside run() (Status::kEngineError) -> safetwist.EngineError(message).
   py::register_exception<EngineError>(m, "EngineError", PyExc_RuntimeError);
 
@@ -317,6 +320,7 @@ PYBIND11_MODULE(_safetwist, m) {
                              "xi, the integral of sgn(sigma), (n,).");
 
   // ---- safety layer ---------------------------------------------------------------------
+  safetwist::python::bindInterfaces(m);  // ReferenceStage, TorqueStage, Trajectory
   py::class_<safety::LinearConstraint>(m, "LinearConstraint",
                                        "w^T q + b <= 0, tightened by tolerance (eq. 31).")
       .def(py::init([](const Vector& w, double b, double tolerance) {
@@ -327,7 +331,7 @@ PYBIND11_MODULE(_safetwist, m) {
       .def_readwrite("b", &safety::LinearConstraint::b)
       .def_readwrite("tolerance", &safety::LinearConstraint::tolerance);
 
-  py::class_<safety::ReferenceShaper>(
+  py::class_<safety::ReferenceShaper, safety::ReferenceStage>(
       m, "ReferenceShaper", "The paper's safety layer: q_r = projection of q_d onto S (eq. 32).")
       .def(py::init([](int dof, std::vector<safety::LinearConstraint> constraints) {
              return std::make_unique<safety::ReferenceShaper>(
@@ -349,6 +353,9 @@ PYBIND11_MODULE(_safetwist, m) {
           py::arg("qd"), py::arg("qd_dot"), py::arg("qd_ddot"),
           "(q_r, q_r', q_r'', status), each (n,), from q_d, q_d', q_d'' (n,).");
 
+  // ---- registries: every law (and its parameters) by name ------------------------------------
+  safetwist::python::bindRegistries(m, config_error);
+
   // ---- scenarios ------------------------------------------------------------------------
   py::class_<scenario::Scenario>(m, "Scenario", "A validated scenario (see docs/scenario.md).")
       .def_readonly("name", &scenario::Scenario::name)
@@ -357,6 +364,27 @@ PYBIND11_MODULE(_safetwist, m) {
                              [](const scenario::Scenario& s) { return s.robot_description; })
       .def_property_readonly("controller_type",
                              [](const scenario::Scenario& s) { return s.controller.type(); })
+      .def_property_readonly(
+          "controller_parameters",
+          [](const scenario::Scenario& s) {
+            return safetwist::python::toDict(s.controller.law->schema, s.controller.parameters);
+          },
+          "The controller's parameters, complete (defaults filled in): key -> float, array, "
+          "str or None (absent); make_controller(s.controller_type, s.controller_model(), "
+          "**s.controller_parameters) builds the scenario's controller.")
+      .def_property_readonly("safety_method",
+                             [](const scenario::Scenario& s) { return s.safety.method(); })
+      .def_property_readonly(
+          "safety_parameters",
+          [](const scenario::Scenario& s) {
+            return s.safety.stage
+                       ? safetwist::python::toDict(s.safety.stage->schema, s.safety.parameters)
+                       : py::dict();
+          },
+          "The safety stage's parameters, complete, as controller_parameters.")
+      .def_property_readonly("constraints",
+                             [](const scenario::Scenario& s) { return s.constraints; },
+                             "The linear position constraints (`constraints`).")
       .def_property_readonly("control_period",
                              [](const scenario::Scenario& s) {
                                return 1.0 / s.settings.control_rate;

@@ -53,6 +53,29 @@ ParameterError::ParameterError(std::string key, int index, std::string message, 
       message_(std::move(message)),
       hint_(std::move(hint)) {}
 
+const char* toString(ParameterShape shape) noexcept {
+  switch (shape) {
+    case ParameterShape::kScalar: return "scalar";
+    case ParameterShape::kPerJoint: return "per_joint";
+    case ParameterShape::kJointList: return "joint_list";
+    case ParameterShape::kFixedList: return "fixed_list";
+    case ParameterShape::kList: return "list";
+    case ParameterShape::kWholeNumber: return "whole_number";
+    case ParameterShape::kChoice: return "choice";
+    case ParameterShape::kText: return "text";
+  }
+  return "";
+}
+
+const char* toString(ParameterPresence presence) noexcept {
+  switch (presence) {
+    case ParameterPresence::kRequired: return "required";
+    case ParameterPresence::kDefault: return "default";
+    case ParameterPresence::kOptional: return "optional";
+  }
+  return "";
+}
+
 /// A bound as a message prints it: a whole number in full (1000000, not 1e+06).
 static std::string boundText(double v) {
   if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
@@ -96,6 +119,15 @@ std::string ParameterSpec::describeDefault() const {
   if (!isNumeric()) return default_word;
   if (shape == ParameterShape::kFixedList) return listText(default_list);
   return formatNumber(default_number);
+}
+
+std::string ParameterSpec::describeValue() const {
+  std::string value = describeShape();
+  if (const std::string bound = range.describe(); !bound.empty() && isNumeric()) {
+    value += ", " + bound;
+  }
+  if (!unit.empty()) value += " [" + unit + "]";
+  return value;
 }
 
 void ParameterValues::set(const std::string& key, ParameterValue value) {
@@ -157,6 +189,8 @@ std::vector<std::string> ParameterSchema::keys() const {
   for (const ParameterSpec& s : specs_) out.push_back(s.key);
   return out;
 }
+
+std::string markdownCell(const std::string& text) { return cell(text); }
 
 std::string dottedKey(const std::string& section, const std::string& key) {
   return section.empty() ? key : section + "." + key;
@@ -282,11 +316,7 @@ std::string ParameterSchema::markdownTable() const {
   if (specs_.empty()) return "This entry takes no parameters.\n";
   std::string out = "| key | value | default | meaning |\n|---|---|---|---|\n";
   for (const ParameterSpec& s : specs_) {
-    std::string value = s.describeShape();
-    if (const std::string bound = s.range.describe(); !bound.empty() && s.isNumeric()) {
-      value += ", " + bound;
-    }
-    if (!s.unit.empty()) value += " [" + s.unit + "]";
+    const std::string value = s.describeValue();
     std::string fallback;
     switch (s.presence) {
       case ParameterPresence::kRequired: fallback = "required"; break;

@@ -65,6 +65,12 @@ enum class ParameterPresence {
   kOptional,  ///< omitted: absent (e.g. no limit); summary.json shows null
 };
 
+/// "scalar", "per_joint", "joint_list", "fixed_list", "list", "whole_number", "choice",
+/// "text": the shape's name in `safetwist schema --format json` and in Python.
+const char* toString(ParameterShape shape) noexcept;
+/// "required", "default", "optional".
+const char* toString(ParameterPresence presence) noexcept;
+
 /// The closed or open interval a number (every entry of a list) must lie in.
 struct ParameterRange {
   double min = -std::numeric_limits<double>::infinity();
@@ -109,6 +115,9 @@ struct ParameterSpec {
   std::string describeShape() const;
   /// The default as the documentation prints it ("50", "[0, 0]", "torque"), "" if none.
   std::string describeDefault() const;
+  /// The shape, the bound and the unit, as the documentation table's value column prints
+  /// them: "n values or one number, > 0 [1/s]".
+  std::string describeValue() const;
 };
 
 /// One parameter's value: its numbers (one entry for a scalar, n for a per-joint value) or
@@ -181,6 +190,9 @@ class ParameterSchema {
  private:
   std::vector<ParameterSpec> specs_;
 };
+
+/// Text for a cell of a Markdown table: every '|' escaped.
+std::string markdownCell(const std::string& text);
 
 /// "section.key", or "key" when section is empty.
 std::string dottedKey(const std::string& section, const std::string& key);
