@@ -235,8 +235,8 @@ void bindInterfaces(py::module_& m) {
       m, "ReferenceStage",
       "A safety stage between the trajectory and the controller: q_d -> q_r (safety_stage.hpp).")
       .def_property_readonly("dof", &safety::ReferenceStage::dof)
-      .def_property_readonly("method_name", [](const safety::ReferenceStage& s) {
-        return std::string(s.methodName());
+      .def_property_readonly("type_name", [](const safety::ReferenceStage& s) {
+        return std::string(s.typeName());
       })
       .def(
           "shape",
@@ -260,8 +260,8 @@ void bindInterfaces(py::module_& m) {
       m, "TorqueStage",
       "A safety stage between the controller and the plant: tau_nom -> tau (safety_stage.hpp).")
       .def_property_readonly("dof", &safety::TorqueStage::dof)
-      .def_property_readonly("method_name", [](const safety::TorqueStage& s) {
-        return std::string(s.methodName());
+      .def_property_readonly("type_name", [](const safety::TorqueStage& s) {
+        return std::string(s.typeName());
       })
       .def(
           "filter",

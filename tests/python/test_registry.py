@@ -264,7 +264,7 @@ def test_every_stage_builds_and_steps_from_python(stage):
         if stage.kind == "none":
             assert built_stage is None
             continue
-        assert built_stage.method_name == stage.name and built_stage.dof == 3
+        assert built_stage.type_name == stage.name and built_stage.dof == 3
         if stage.kind == "reference":
             assert isinstance(built_stage, safetwist.ReferenceStage)
             worst = -np.inf
