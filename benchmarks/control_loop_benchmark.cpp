@@ -11,12 +11,13 @@
 
 #include <benchmark/benchmark.h>
 
-#include "ratio_reporter.hpp"
 #include "safetwist/control/adaptive_super_twisting.hpp"
 #include "safetwist/model/constant_inertia_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
 #include "safetwist/scenario/scenario.hpp"
+
+#include "ratio_reporter.hpp"
 
 namespace {
 
@@ -96,8 +97,8 @@ BENCHMARK(BM_ForwardDynamics);
 void BM_SimulatorTick_PaperScenario(benchmark::State& state) {
   // One whole tick of scenarios/paper.yaml: trajectory, safety layer, controller, four
   // forward-dynamics calls of RK4, log. The 70 s run restarts when it ends.
-  const auto scenario =
-      safetwist::scenario::loadScenario(std::string(SAFETWIST_SOURCE_DIR) + "/scenarios/paper.yaml");
+  const auto scenario = safetwist::scenario::loadScenario(std::string(SAFETWIST_SOURCE_DIR) +
+                                                          "/scenarios/paper.yaml");
   auto sim = scenario.makeSimulator();
   for (auto _ : state) {
     if (sim->done()) {

@@ -4,7 +4,8 @@
 // median time / median anchor time; ratio_reporter.hpp, and anchors() at the end here).
 //
 //   cmake --build build --target performance_benchmark
-//   build/benchmarks/performance_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/benchmarks/performance_benchmark --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 //
 // (a quick check: --benchmark_min_time=0.05; Debian 12's benchmark 1.7.1 takes a plain
 // number of seconds). The whole program takes about two minutes with 5 repetitions.
@@ -56,7 +57,6 @@
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 
-#include "ratio_reporter.hpp"
 #include "safetwist/common/status.hpp"
 #include "safetwist/control/adaptive_super_twisting.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
@@ -70,6 +70,8 @@
 #include "safetwist/sim/metrics.hpp"
 #include "safetwist/sim/simulator.hpp"
 
+#include "ratio_reporter.hpp"
+
 namespace {
 
 using safetwist::Status;
@@ -82,8 +84,8 @@ namespace safety = safetwist::safety;
 namespace scenario = safetwist::scenario;
 namespace sim = safetwist::sim;
 
-constexpr int kCount = 1024;      // random inputs per benchmark, cycled through
-constexpr long kSweepRuns = 8;    // runs per iteration of the sweep benchmarks
+constexpr int kCount = 1024;    // random inputs per benchmark, cycled through
+constexpr long kSweepRuns = 8;  // runs per iteration of the sweep benchmarks
 constexpr int kMuJoCoSteps = 70000;
 
 std::string sourcePath(const std::string& relative) {
@@ -150,7 +152,8 @@ const ArmInputs& inputs3R() {
 }
 
 const scenario::Scenario& pandaScenario() {
-  static const scenario::Scenario s = scenario::loadScenario(sourcePath("scenarios/panda-limits.yaml"));
+  static const scenario::Scenario s =
+      scenario::loadScenario(sourcePath("scenarios/panda-limits.yaml"));
   return s;
 }
 safety::LinearConstraintSet pandaConstraints() {
@@ -175,11 +178,12 @@ const ArmInputs& inputsPanda() {
     std::mt19937 rng(2);
     ArmInputs result;
     result.qd = halfOutside(set, [&] {
-      return uniformVector(rng, low - Vector::Constant(m.nq, 0.3), high + Vector::Constant(m.nq, 0.3));
+      return uniformVector(rng, low - Vector::Constant(m.nq, 0.3),
+                           high + Vector::Constant(m.nq, 0.3));
     });
     for (int k = 0; k < kCount; ++k) {
-      result.q.push_back(
-          uniformVector(rng, low + Vector::Constant(m.nq, 0.05), high - Vector::Constant(m.nq, 0.05)));
+      result.q.push_back(uniformVector(rng, low + Vector::Constant(m.nq, 0.05),
+                                       high - Vector::Constant(m.nq, 0.05)));
       result.v.push_back(uniformVector(rng, 7, -1.0, 1.0));
       result.vd.push_back(uniformVector(rng, 7, -1.0, 1.0));
       result.ad.push_back(uniformVector(rng, 7, -3.0, 3.0));
@@ -339,7 +343,8 @@ void BM_PaperRun_EndToEnd(benchmark::State& state) {
     benchmark::DoNotOptimize(summary.data());
     ticks += simulator->log().rows();
   }
-  state.counters["ticks_per_s"] = benchmark::Counter(static_cast<double>(ticks), benchmark::Counter::kIsRate);
+  state.counters["ticks_per_s"] =
+      benchmark::Counter(static_cast<double>(ticks), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PaperRun_EndToEnd)->Unit(benchmark::kMillisecond);
 
@@ -423,9 +428,9 @@ struct TemporaryDirectory {
   fs::path path;
   TemporaryDirectory() {
     static int counter = 0;
-    path = fs::temp_directory_path() /
-           ("safetwist-performance-benchmark-" + std::to_string(::getpid()) + "-" +
-            std::to_string(counter++));
+    path =
+        fs::temp_directory_path() / ("safetwist-performance-benchmark-" +
+                                     std::to_string(::getpid()) + "-" + std::to_string(counter++));
     fs::create_directories(path);
   }
   ~TemporaryDirectory() {
@@ -562,7 +567,8 @@ void shaperOnRandomSet(benchmark::State& state, int n) {
     k = (k + 1) % kCount;
   }
   // Mean |A| per call (over all calls, inside ones count 0).
-  state.counters["mean_active"] = static_cast<double>(active) / static_cast<double>(state.iterations());
+  state.counters["mean_active"] =
+      static_cast<double>(active) / static_cast<double>(state.iterations());
 }
 
 void cbfOnRandomSet(benchmark::State& state, int n, std::unique_ptr<model::DynamicsModel> m) {
@@ -578,7 +584,8 @@ void cbfOnRandomSet(benchmark::State& state, int n, std::unique_ptr<model::Dynam
     active += filter.activeCount() > 0;
     k = (k + 1) % kCount;
   }
-  state.counters["active_share"] = static_cast<double>(active) / static_cast<double>(state.iterations());
+  state.counters["active_share"] =
+      static_cast<double>(active) / static_cast<double>(state.iterations());
 }
 
 void BM_ReferenceShaper_Random3D(benchmark::State& state) { shaperOnRandomSet(state, 3); }
@@ -613,7 +620,7 @@ safetwist::benchmarks::AnchorMap anchors() {
   a["BM_PaperRun_SummaryJson"] = {"BM_PaperRun_EndToEnd"};
   a["BM_PaperRun_WithLogCsv"] = {"BM_PaperRun_EndToEnd"};
   a["BM_LogCsv_WriteOnly"] = {"BM_PaperRun_EndToEnd"};
-  a["BM_Sweep_RobustMismatch/1"] = {"BM_PaperRun_EndToEnd"};  // ~8 if a sweep run = a run
+  a["BM_Sweep_RobustMismatch/1"] = {"BM_PaperRun_EndToEnd"};       // ~8 if a sweep run = a run
   a["BM_Sweep_RobustMismatch/2"] = {"BM_Sweep_RobustMismatch/1"};  // < 0.56: >= 1.8x
   const std::pair<const char*, const char*> families[] = {
       {"BM_ReferenceShaper_Random3D", "BM_Anchor_InverseDynamics_3R"},

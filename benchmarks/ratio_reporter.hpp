@@ -68,8 +68,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::printf("\nratio to the anchor %s (%.1f ns), same run:\n", anchor_.c_str(),
                 anchor->second * 1e9);
     for (const auto& [name, time] : times_) {
-      std::printf("  %-34s %8.2f x  (%.1f ns)\n", name.c_str(), time / anchor->second,
-                  time * 1e9);
+      std::printf("  %-34s %8.2f x  (%.1f ns)\n", name.c_str(), time / anchor->second, time * 1e9);
     }
   }
 
@@ -128,8 +127,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
       for (const std::string& anchor : anchors->second) {
         const auto anchor_time = times_.find(anchor);
         if (anchor_time == times_.end() || anchor_time->second <= 0) {
-          std::printf("%-*s  %11s  %-*s  %13s\n", w, name.c_str(), time.c_str(), aw,
-                      anchor.c_str(), "(not run)");
+          std::printf("%-*s  %11s  %-*s  %13s\n", w, name.c_str(), time.c_str(), aw, anchor.c_str(),
+                      "(not run)");
           continue;
         }
         std::printf("%-*s  %11s  %-*s  %13s  %9.4g\n", w, name.c_str(), time.c_str(), aw,

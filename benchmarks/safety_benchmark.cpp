@@ -18,16 +18,17 @@
 #include <random>
 #include <vector>
 
-#include <benchmark/benchmark.h>
 #include <Eigen/LU>
+#include <benchmark/benchmark.h>
 
-#include "ratio_reporter.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/safety/cbf_qp.hpp"
 #include "safetwist/safety/cbf_qp_filter.hpp"
 #include "safetwist/safety/reference_governor.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
 #include "safetwist/trajectory/paper_trajectory.hpp"
+
+#include "ratio_reporter.hpp"
 #include "safety/slsqp_qp.hpp"
 
 namespace {
@@ -131,7 +132,8 @@ void BM_CbfQpFilter_Paper3R(benchmark::State& state) {
     active += filter.activeCount() > 0;
     k = (k + 1) % kCount;
   }
-  state.counters["active_share"] = static_cast<double>(active) / static_cast<double>(state.iterations());
+  state.counters["active_share"] =
+      static_cast<double>(active) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_CbfQpFilter_Paper3R);
 
@@ -161,8 +163,8 @@ void qpBySlsqp(benchmark::State& state, int n) {
   for (const Qp& problem : problems) {
     slsqp.solve(problem.G, problem.g, problem.target);
     qp.solve(problem.G, problem.g, problem.target);
-    max_difference = std::max(max_difference, (slsqp.solution() - qp.solution()).norm() /
-                                                  (1.0 + qp.solution().norm()));
+    max_difference = std::max(
+        max_difference, (slsqp.solution() - qp.solution()).norm() / (1.0 + qp.solution().norm()));
   }
   state.counters["max_rel_diff"] = max_difference;
 }

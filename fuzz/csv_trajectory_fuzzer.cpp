@@ -19,9 +19,10 @@
 #include <string>
 #include <typeinfo>
 
-#include "fuzz_check.hpp"
 #include "safetwist/common/error.hpp"
 #include "safetwist/trajectory/csv_trajectory.hpp"
+
+#include "fuzz_check.hpp"
 
 namespace {
 

@@ -22,9 +22,10 @@
 #include <typeinfo>
 #include <vector>
 
-#include "fuzz_check.hpp"
 #include "safetwist/common/error.hpp"
 #include "safetwist/scenario/sweep.hpp"
+
+#include "fuzz_check.hpp"
 
 namespace {
 
@@ -56,16 +57,15 @@ bool startsWith(const std::string& text, const std::string& prefix) {
 
 /// Runs `read`, which may throw only a ConfigError whose message starts with `where`.
 template <class Read>
-auto expectOnlyConfigError(const std::string& where, Read read)
-    -> std::optional<decltype(read())> {
+auto expectOnlyConfigError(const std::string& where, Read read) -> std::optional<decltype(read())> {
   try {
     return read();
   } catch (const safetwist::ConfigError& e) {
     SAFETWIST_FUZZ_CHECK(startsWith(e.what(), where), "message does not start with %s: %s",
                          where.c_str(), e.what());
   } catch (const std::exception& e) {
-    SAFETWIST_FUZZ_CHECK(false, "%s: unexpected exception %s: %s", where.c_str(),
-                         typeid(e).name(), e.what());
+    SAFETWIST_FUZZ_CHECK(false, "%s: unexpected exception %s: %s", where.c_str(), typeid(e).name(),
+                         e.what());
   }
   return std::nullopt;
 }
@@ -74,8 +74,11 @@ auto expectOnlyConfigError(const std::string& where, Read read)
 bool validUtf8(const std::string& text) {
   for (std::size_t i = 0; i < text.size();) {
     const auto c = static_cast<unsigned char>(text[i]);
-    std::size_t length = c < 0x80 ? 1 : c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3
-                                     : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    std::size_t length = c < 0x80                 ? 1
+                         : c >= 0xC2 && c <= 0xDF ? 2
+                         : c >= 0xE0 && c <= 0xEF ? 3
+                         : c >= 0xF0 && c <= 0xF4 ? 4
+                                                  : 0;
     if (length == 0 || i + length > text.size()) return false;
     std::uint32_t code = length == 1 ? c : c & (0x7F >> length);
     for (std::size_t k = 1; k < length; ++k) {
@@ -99,8 +102,10 @@ std::string unexpectedBareWord(const std::string& json) {
   for (std::size_t i = 0; i < json.size(); ++i) {
     const char c = json[i];
     if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
     if (c == '"') {
@@ -144,17 +149,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   bool all_parsed = true;
   for (std::size_t k = 0; k < 3 && 2 * k < parts.size(); ++k) {
     const std::string dir = "shard" + std::to_string(k + 1);
-    const auto id = expectOnlyConfigError(dir + "/sweep.txt", [&] {
-      return sc::parseIdentity(parts[2 * k], dir + "/sweep.txt");
-    });
+    const auto id = expectOnlyConfigError(
+        dir + "/sweep.txt", [&] { return sc::parseIdentity(parts[2 * k], dir + "/sweep.txt"); });
     const std::string runs_text = 2 * k + 1 < parts.size() ? parts[2 * k + 1] : "";
-    const auto table = expectOnlyConfigError(dir + "/runs.csv", [&] {
-      return sc::parseRunsCsv(runs_text, dir + "/runs.csv");
-    });
+    const auto table = expectOnlyConfigError(
+        dir + "/runs.csv", [&] { return sc::parseRunsCsv(runs_text, dir + "/runs.csv"); });
     if (table) {
-      const auto again = expectOnlyConfigError(dir + "/again.csv", [&] {
-        return sc::parseRunsCsv(table->text(), dir + "/again.csv");
-      });
+      const auto again = expectOnlyConfigError(
+          dir + "/again.csv", [&] { return sc::parseRunsCsv(table->text(), dir + "/again.csv"); });
       SAFETWIST_FUZZ_CHECK(again && again->header == table->header && again->rows == table->rows,
                            "%s/runs.csv does not survive text() and parsing again", dir.c_str());
       if (id) checkSummary(*id, *table);
@@ -168,9 +170,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (!all_parsed || ids.empty()) return 0;
   sc::SweepIdentity merged;
-  const auto table = expectOnlyConfigError("merge:", [&] {
-    return sc::mergeShards(ids, tables, merged);
-  });
+  const auto table =
+      expectOnlyConfigError("merge:", [&] { return sc::mergeShards(ids, tables, merged); });
   if (!table) return 0;
   SAFETWIST_FUZZ_CHECK(static_cast<long>(table->rows.size()) == merged.runs,
                        "merged %zu rows of a sweep of %ld runs", table->rows.size(), merged.runs);

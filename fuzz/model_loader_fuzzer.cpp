@@ -9,8 +9,9 @@
 //
 // Properties (a violation aborts, see fuzz_check.hpp):
 //   - a file that cannot be a robot ends in a ConfigError whose message starts with the
-//     file's path (or that of the included file at fault); no other exception, no crash, no exit from inside MuJoCo, no wait on
-//     standard input, no sanitizer finding in the project's code, no hang;
+//     file's path (or that of the included file at fault); no other exception, no crash, no exit
+//     from inside MuJoCo, no wait on standard input, no sanitizer finding in the project's code, no
+//     hang;
 //   - a model that loads has at least one joint and, where its mass matrix at q = 0 is
 //     finite, a symmetric one;
 //   - its clone gives the same inverse dynamics bit for bit.
@@ -27,9 +28,10 @@
 #include <string>
 #include <typeinfo>
 
-#include "fuzz_check.hpp"
 #include "safetwist/common/error.hpp"
 #include "safetwist/mujoco/mujoco_model.hpp"
+
+#include "fuzz_check.hpp"
 
 namespace {
 
@@ -93,8 +95,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   model->inverseDynamics(zero, zero, zero, tau);
   const auto clone = model->clone();
   clone->inverseDynamics(zero, zero, zero, tau_clone);
-  SAFETWIST_FUZZ_CHECK((tau.array() == tau_clone.array()).all() ||
-                           (!tau.allFinite() && !tau_clone.allFinite()),
-                       "the clone's inverse dynamics differ");
+  SAFETWIST_FUZZ_CHECK(
+      (tau.array() == tau_clone.array()).all() || (!tau.allFinite() && !tau_clone.allFinite()),
+      "the clone's inverse dynamics differ");
   return 0;
 }

@@ -37,7 +37,6 @@
 #include <optional>
 #include <vector>
 
-#include "fuzz_check.hpp"
 #include "safetwist/common/error.hpp"
 #include "safetwist/common/status.hpp"
 #include "safetwist/safety/cbf_qp.hpp"
@@ -47,6 +46,8 @@
 #include "safetwist/safety/reference_constraint_set.hpp"
 #include "safetwist/safety/reference_governor.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
+
+#include "fuzz_check.hpp"
 
 namespace {
 

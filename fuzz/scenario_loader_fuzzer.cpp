@@ -31,9 +31,10 @@
 #include <typeinfo>
 #include <vector>
 
-#include "fuzz_check.hpp"
 #include "safetwist/common/error.hpp"
 #include "safetwist/scenario/scenario.hpp"
+
+#include "fuzz_check.hpp"
 
 namespace {
 
@@ -61,16 +62,14 @@ bool emptyOrSizedFinite(const Vector& v, int n) { return v.size() == 0 || sizedF
 bool nonNegative(const Vector& v) { return (v.array() >= 0.0).all(); }
 
 void checkLoaded(const scenario::Scenario& s) {
-  SAFETWIST_FUZZ_CHECK(
-      s.robot && s.controller_model && s.trajectory && s.controller.law,
-      "a loaded scenario lacks a part");
+  SAFETWIST_FUZZ_CHECK(s.robot && s.controller_model && s.trajectory && s.controller.law,
+                       "a loaded scenario lacks a part");
   const int n = s.robot->dof();
   const int law_dof = s.controller.build(s.controller_model->clone())->dof();
   SAFETWIST_FUZZ_CHECK(n >= 1, "robot with %d joints", n);
-  SAFETWIST_FUZZ_CHECK(
-      s.controller_model->dof() == n && s.trajectory->dof() == n && law_dof == n,
-      "dof mismatch: robot %d, controller model %d, trajectory %d, controller %d", n,
-      s.controller_model->dof(), s.trajectory->dof(), law_dof);
+  SAFETWIST_FUZZ_CHECK(s.controller_model->dof() == n && s.trajectory->dof() == n && law_dof == n,
+                       "dof mismatch: robot %d, controller model %d, trajectory %d, controller %d",
+                       n, s.controller_model->dof(), s.trajectory->dof(), law_dof);
 
   const safetwist::sim::SimulationSettings& st = s.settings;
   SAFETWIST_FUZZ_CHECK(std::isfinite(st.duration) && st.duration > 0.0, "duration %g", st.duration);
@@ -104,9 +103,8 @@ void checkLoaded(const scenario::Scenario& s) {
     for (const std::string& key : s.safety.stage->constraint_parameters) {
       has_limits = has_limits || s.safety.parameters.has(key);
     }
-    SAFETWIST_FUZZ_CHECK(!s.constraints.empty() ||
-                             (s.safety.stage->keeps_general_constraints &&
-                              (!s.workspace.empty() || has_limits)),
+    SAFETWIST_FUZZ_CHECK(!s.constraints.empty() || (s.safety.stage->keeps_general_constraints &&
+                                                    (!s.workspace.empty() || has_limits)),
                          "safety method %s with nothing to keep", s.safety.method().c_str());
   }
   for (std::size_t i = 0; i < s.workspace.size(); ++i) {
@@ -119,10 +117,11 @@ void checkLoaded(const scenario::Scenario& s) {
   for (const auto& [key, v] : s.controller.parameters.entries()) {
     const safetwist::ParameterSpec* spec = s.controller.law->schema.find(key);
     SAFETWIST_FUZZ_CHECK(spec != nullptr, "controller parameter %s not in the schema", key.c_str());
-    SAFETWIST_FUZZ_CHECK(!v.present || !spec->isNumeric() ||
-                             (allFinite(v.numbers) &&
-                              (spec->shape != safetwist::ParameterShape::kPerJoint || v.numbers.size() == n)),
-                         "controller parameter %s", key.c_str());
+    SAFETWIST_FUZZ_CHECK(
+        !v.present || !spec->isNumeric() ||
+            (allFinite(v.numbers) &&
+             (spec->shape != safetwist::ParameterShape::kPerJoint || v.numbers.size() == n)),
+        "controller parameter %s", key.c_str());
   }
   for (const auto& [key, v] : s.safety.parameters.entries()) {
     const safetwist::ParameterSpec* spec = s.safety.stage->schema.find(key);

@@ -21,9 +21,10 @@
 #include <typeinfo>
 #include <vector>
 
-#include "fuzz_check.hpp"
 #include "safetwist/common/error.hpp"
 #include "safetwist/scenario/scenario.hpp"
+
+#include "fuzz_check.hpp"
 
 namespace {
 
@@ -68,13 +69,12 @@ void checkLoaded(const scenario::Scenario& s) {
                            s.controller.build(s.controller_model->clone())->dof() == n,
                        "dof mismatch");
   const auto& st = s.settings;
-  SAFETWIST_FUZZ_CHECK(std::isfinite(st.duration) && st.duration > 0.0, "duration %g",
-                       st.duration);
-  SAFETWIST_FUZZ_CHECK(std::isfinite(st.control_rate) && st.control_rate > 0.0,
-                       "control_rate %g", st.control_rate);
-  SAFETWIST_FUZZ_CHECK(st.q0.size() == n && st.q0.allFinite() && st.q_dot0.size() == n &&
-                           st.q_dot0.allFinite(),
-                       "initial state");
+  SAFETWIST_FUZZ_CHECK(std::isfinite(st.duration) && st.duration > 0.0, "duration %g", st.duration);
+  SAFETWIST_FUZZ_CHECK(std::isfinite(st.control_rate) && st.control_rate > 0.0, "control_rate %g",
+                       st.control_rate);
+  SAFETWIST_FUZZ_CHECK(
+      st.q0.size() == n && st.q0.allFinite() && st.q_dot0.size() == n && st.q_dot0.allFinite(),
+      "initial state");
   for (std::size_t i = 0; i < s.constraints.size(); ++i) {
     const auto& c = s.constraints[i];
     SAFETWIST_FUZZ_CHECK(c.w.size() == n && c.w.allFinite() && std::isfinite(c.b) &&
@@ -86,11 +86,11 @@ void checkLoaded(const scenario::Scenario& s) {
   for (const auto& [key, v] : s.controller.parameters.entries()) {
     const safetwist::ParameterSpec* spec = s.controller.law->schema.find(key);
     SAFETWIST_FUZZ_CHECK(spec != nullptr, "controller parameter %s not in the schema", key.c_str());
-    SAFETWIST_FUZZ_CHECK(!v.present || !spec->isNumeric() ||
-                             (v.numbers.allFinite() &&
-                              (spec->shape != safetwist::ParameterShape::kPerJoint ||
-                               v.numbers.size() == n)),
-                         "controller parameter %s", key.c_str());
+    SAFETWIST_FUZZ_CHECK(
+        !v.present || !spec->isNumeric() ||
+            (v.numbers.allFinite() &&
+             (spec->shape != safetwist::ParameterShape::kPerJoint || v.numbers.size() == n)),
+        "controller parameter %s", key.c_str());
   }
 }
 
@@ -137,8 +137,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     loaded.emplace(scenario::loadScenarioFromString(kBase, kFileName, overrides));
   } catch (const scenario::ScenarioError& e) {
     SAFETWIST_FUZZ_CHECK(std::string(e.what()).rfind(kFileName, 0) == 0,
-                         "ScenarioError message does not start with the file name: %s",
-                         e.what());
+                         "ScenarioError message does not start with the file name: %s", e.what());
     return 0;
   } catch (const safetwist::ConfigError& e) {
     SAFETWIST_FUZZ_CHECK(false, "a ConfigError escaped the loader unwrapped: %s", e.what());

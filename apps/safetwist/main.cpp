@@ -31,8 +31,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -40,12 +40,13 @@
 
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/margin.hpp"
-#include "safetwist/sim/csv_number.hpp"
 #include "safetwist/scenario/run_summary.hpp"
+#include "safetwist/scenario/scenario.hpp"
 #include "safetwist/scenario/schema_reference.hpp"
 #include "safetwist/scenario/sweep.hpp"
-#include "safetwist/scenario/scenario.hpp"
+#include "safetwist/sim/csv_number.hpp"
 #include "safetwist/sim/metrics.hpp"
+
 #include "output_directory.hpp"
 
 namespace fs = std::filesystem;
@@ -82,8 +83,8 @@ const CLI::Validator kSeedValidator(
 CLI::Validator countValidator(long max, const std::string& why) {
   return CLI::Validator(
       [max, why](std::string& text) -> std::string {
-        std::string expected =
-            "expected a whole number from 1 to " + std::to_string(max) + why + ", got '" + text + "'";
+        std::string expected = "expected a whole number from 1 to " + std::to_string(max) + why +
+                               ", got '" + text + "'";
         if (text.empty() || text.size() > 18 ||
             text.find_first_not_of("0123456789") != std::string::npos) {
           return expected;
@@ -181,12 +182,11 @@ bool drawFigures(const fs::path& dir, const fs::path& figures, const char* compl
   }
   // -P: the working directory is not put first on sys.path, so a directory there named
   // safetwist cannot stand in for the package.
-  const std::vector<std::string> args = {python(), "-P", "-m", "safetwist.plot", dir.string(),
-                                         figures.string()};
+  const std::vector<std::string> args = {python(),         "-P",         "-m",
+                                         "safetwist.plot", dir.string(), figures.string()};
   if (runProcess(args, {python_path}) == 0) return true;
-  std::cerr << "safetwist: warning: the figures failed (" << python()
-            << " -m safetwist.plot, from " << package_dir << "); " << complete
-            << " are complete\n";
+  std::cerr << "safetwist: warning: the figures failed (" << python() << " -m safetwist.plot, from "
+            << package_dir << "); " << complete << " are complete\n";
   return false;
 }
 
@@ -246,8 +246,8 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
     // non_finite_output: ..." (Simulator::stopReason(), sim::describe())
     stop_reason = "the simulation " + simulator->stopDescription();
   }
-  const safetwist::sim::Metrics metrics = safetwist::sim::computeMetrics(
-      log, simulator->constraints(), simulator->controlPeriod());
+  const safetwist::sim::Metrics metrics =
+      safetwist::sim::computeMetrics(log, simulator->constraints(), simulator->controlPeriod());
 
   // 3. Write into a temporary directory beside DIR, then move it into place; a run that
   // stopped early goes to DIR.failed instead, with the log up to the stop.
@@ -349,8 +349,8 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
     const fs::path& temporary = output.begin();
     for (std::size_t k = 0; k < prepared.size(); ++k) {
       const auto& [method, scenario] = prepared[k];
-      sc::ComparisonSweepRow row{method.name, scenario.controller.type(),
-                                 scenario.safety.method(), sc::runSweep(scenario, options)};
+      sc::ComparisonSweepRow row{method.name, scenario.controller.type(), scenario.safety.method(),
+                                 sc::runSweep(scenario, options)};
       const fs::path dir = temporary / "methods" / method.name;
       fs::create_directories(dir);
       writeSweep(dir, ids[k], sc::runsCsv(row.runs), false);
@@ -366,26 +366,26 @@ int compareOverSweep(const std::vector<std::pair<safetwist::scenario::Comparison
   });
   if (!written) return exit_code;
   if (!quiet) {
-    std::cout << sc::comparisonSweepMarkdown(rows, base, options.seed) << "  output: "
-              << output.path().string() << "/\n";
+    std::cout << sc::comparisonSweepMarkdown(rows, base, options.seed)
+              << "  output: " << output.path().string() << "/\n";
   }
   return exit_code;
 }
 
 int commandCompare(const std::string& scenario_path, const std::string& out_dir, bool force,
                    const std::string& method_list, const std::vector<std::string>& overrides,
-                   bool logs, bool figures, bool quiet, const safetwist::scenario::SweepOptions& sweep) {
+                   bool logs, bool figures, bool quiet,
+                   const safetwist::scenario::SweepOptions& sweep) {
   namespace sc = safetwist::scenario;
   // 1. Load and validate every method before anything runs or is written.
   const sc::Scenario base = sc::loadScenario(scenario_path, overrides);
   std::vector<std::string> names;
   std::stringstream in(method_list);
   for (std::string name; std::getline(in, name, ',');) names.push_back(name);
-  const std::vector<std::pair<sc::ComparisonMethod, sc::Scenario>> prepared =
-      sc::prepareComparison(
-          base,
-          [&](const std::vector<std::string>& all) { return sc::loadScenario(scenario_path, all); },
-          overrides, names);
+  const std::vector<std::pair<sc::ComparisonMethod, sc::Scenario>> prepared = sc::prepareComparison(
+      base,
+      [&](const std::vector<std::string>& all) { return sc::loadScenario(scenario_path, all); },
+      overrides, names);
   sc::checkSweepOptions(sweep);
   std::vector<std::string> inputs = inputsOf(base);
   for (const auto& [method, scenario] : prepared) {
@@ -445,7 +445,8 @@ std::string readFile(const fs::path& path, std::uintmax_t limit) {
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
   if (error || !fs::exists(status)) {
-    throw safetwist::ConfigError(path.string() + ": cannot read (no such file: not a sweep output?)");
+    throw safetwist::ConfigError(path.string() +
+                                 ": cannot read (no such file: not a sweep output?)");
   }
   if (!fs::is_regular_file(status)) {
     throw safetwist::ConfigError(path.string() + ": expected a regular file (a sweep's output)");
@@ -496,8 +497,8 @@ bool parseShard(const std::string& text, int& index, int& count) {
 }
 
 int commandSweep(const std::string& scenario_path, const std::string& out_dir, bool force,
-                 const std::vector<std::string>& overrides, long runs, std::uint64_t seed,
-                 int jobs, const std::string& shard, bool figures, bool quiet) {
+                 const std::vector<std::string>& overrides, long runs, std::uint64_t seed, int jobs,
+                 const std::string& shard, bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
   sc::SweepOptions options;
   options.runs = runs;
@@ -536,8 +537,8 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
     for (const auto& r : results) held += r.metrics.max_constraint_value <= 0.0;
     std::cout << "sweep " << scenario.name << ": " << results.size() << " runs (shard "
               << options.shard_index << "/" << options.shard_count << " of " << runs
-              << "), hard constraints held in " << held << "\n  output "
-              << output.path().string() << "/\n";
+              << "), hard constraints held in " << held << "\n  output " << output.path().string()
+              << "/\n";
   }
   return exit_code;
 }
@@ -547,8 +548,8 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
 constexpr std::uintmax_t kMaxIdentityBytes = std::uintmax_t{1} << 20;
 constexpr std::uintmax_t kMaxRunsCsvBytes = std::uintmax_t{1} << 30;
 
-int commandMerge(const std::vector<std::string>& inputs, const std::string& out_dir,
-                 bool force, bool figures, bool quiet) {
+int commandMerge(const std::vector<std::string>& inputs, const std::string& out_dir, bool force,
+                 bool figures, bool quiet) {
   namespace sc = safetwist::scenario;
   if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
   OutputDirectory output(out_dir, force, inputs);
@@ -669,8 +670,9 @@ int commandSchema(const std::string& format, const std::string& kind, bool prese
 // would still end in std::terminate.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
-  CLI::App app{"safetwist: safe adaptive super-twisting tracking control of Euler-Lagrange "
-               "systems"};
+  CLI::App app{
+      "safetwist: safe adaptive super-twisting tracking control of Euler-Lagrange "
+      "systems"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("safetwist 0.1.0"));
 
@@ -678,13 +680,15 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   bool no_figures = false, quiet = false, force = false;
 
-  CLI::App* run = app.add_subcommand("run", "Run a scenario and write log.csv, summary.json "
-                                            "and figures/ to --out");
+  CLI::App* run = app.add_subcommand("run",
+                                     "Run a scenario and write log.csv, summary.json "
+                                     "and figures/ to --out");
   run->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   run->add_option("--out,-o", out_dir, "Output directory")->required();
   run->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
-  run->add_option("--set", overrides, "Override a scenario key: KEY=VALUE, e.g. "
-                                      "safety.method=none (repeatable)");
+  run->add_option("--set", overrides,
+                  "Override a scenario key: KEY=VALUE, e.g. "
+                  "safety.method=none (repeatable)");
   run->add_flag("--no-figures", no_figures, "Do not draw the figures");
   run->add_flag("--quiet,-q", quiet, "No summary on stdout");
 
@@ -692,9 +696,10 @@ int main(int argc, char** argv) {
   bool logs = false;
   std::uint64_t seed = 0;
   int jobs = 1;
-  CLI::App* compare = app.add_subcommand(
-      "compare", "Run several methods (CONTROLLER+SAFETY) on one scenario and write "
-                 "comparison.csv, comparison.md, figures/ and methods/<name>/ to --out");
+  CLI::App* compare =
+      app.add_subcommand("compare",
+                         "Run several methods (CONTROLLER+SAFETY) on one scenario and write "
+                         "comparison.csv, comparison.md, figures/ and methods/<name>/ to --out");
   compare->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   compare->add_option("--out,-o", out_dir, "Output directory")->required();
   compare->add_flag("--force", force, "Replace DIR if it exists (an earlier safetwist output)");
@@ -702,16 +707,17 @@ int main(int argc, char** argv) {
                       "Comma-separated methods, e.g. adaptive_super_twisting+reference_shaping,"
                       "pd+cbf_qp (default: the scenario's compare.methods or the built-in list; "
                       "see docs/scenario.md)");
-  compare->add_option("--set", overrides, "Override a key of the base scenario: KEY=VALUE "
-                                          "(repeatable; applied before each method's changes)");
+  compare->add_option("--set", overrides,
+                      "Override a key of the base scenario: KEY=VALUE "
+                      "(repeatable; applied before each method's changes)");
   compare->add_flag("--logs", logs, "Also write each method's full log.csv");
   long compare_runs = 1;
-  compare->add_option("--runs,-n", compare_runs,
-                      "Compare over N runs of a sweep (the scenario's uncertainty block), the "
-                      "same runs for every method")
+  compare
+      ->add_option("--runs,-n", compare_runs,
+                   "Compare over N runs of a sweep (the scenario's uncertainty block), the "
+                   "same runs for every method")
       ->check(kRunsValidator);
-  compare->add_option("--seed", seed, "Seed of the sweep (with --runs)")
-      ->check(kSeedValidator);
+  compare->add_option("--seed", seed, "Seed of the sweep (with --runs)")->check(kSeedValidator);
   compare->add_option("--jobs,-j", jobs, "Threads (with --runs)")->check(jobsValidator());
   compare->add_flag("--no-figures", no_figures, "Do not draw the figures");
   compare->add_flag("--quiet,-q", quiet, "No progress on stderr, no table on stdout");
@@ -719,8 +725,9 @@ int main(int argc, char** argv) {
   long runs = 0;
   std::string shard;
   CLI::App* sweep = app.add_subcommand(
-      "sweep", "Run N episodes with random draws from the scenario's uncertainty block and "
-               "write runs.csv, summary.json, sweep.txt and figures/ to --out");
+      "sweep",
+      "Run N episodes with random draws from the scenario's uncertainty block and "
+      "write runs.csv, summary.json, sweep.txt and figures/ to --out");
   sweep->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   sweep->add_option("--runs,-n", runs, "Number of runs N of the whole sweep")
       ->required()
@@ -747,9 +754,10 @@ int main(int argc, char** argv) {
 
   safetwist::scenario::MarginOptions margin_options;
   CLI::App* margin = app.add_subcommand(
-      "margin", "Find by bisection the smallest tolerance delta (on every constraint) for which "
-                "all N runs of a sweep keep the hard constraints; writes margin.csv, "
-                "summary.json and steps/");
+      "margin",
+      "Find by bisection the smallest tolerance delta (on every constraint) for which "
+      "all N runs of a sweep keep the hard constraints; writes margin.csv, "
+      "summary.json and steps/");
   margin->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   margin->add_option("--runs,-n", margin_options.sweep.runs, "Runs per tested delta")
       ->required()
@@ -772,9 +780,10 @@ int main(int argc, char** argv) {
   std::string schema_format = "markdown", schema_kind;
   bool schema_presets = false;
   CLI::App* schema = app.add_subcommand(
-      "schema", "Print the reference of every registered tracking law, robot model, trajectory "
-                "and safety stage (documentation, parameters, presets), as docs/scenario.md "
-                "holds it");
+      "schema",
+      "Print the reference of every registered tracking law, robot model, trajectory "
+      "and safety stage (documentation, parameters, presets), as docs/scenario.md "
+      "holds it");
   schema->add_option("kind", schema_kind,
                      "Only this section: controller, robot, trajectory or safety");
   schema->add_option("--format", schema_format, "markdown (default) or json")

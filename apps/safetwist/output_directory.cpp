@@ -7,12 +7,11 @@
 // renameat2() with RENAME_EXCHANGE and RENAME_NOREPLACE: glibc's wrapper, declared in
 // <stdio.h> under _GNU_SOURCE (which g++ defines) since glibc 2.28; Debian 12 has 2.36.
 // Linux has the call since 3.15; a file system without the flag answers EINVAL.
-#include <cstdio>
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <climits>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -192,8 +191,7 @@ void writeManifest(const fs::path& dir) {
 
 /// Reads the manifest of `dir` into `listed` (path -> entry). False, with `problem`, if there
 /// is none or it is not one safetwist wrote.
-bool readManifest(const fs::path& dir, std::map<std::string, Entry>& listed,
-                  std::string& problem) {
+bool readManifest(const fs::path& dir, std::map<std::string, Entry>& listed, std::string& problem) {
   const fs::path path = dir / OutputDirectory::kManifestFile;
   std::error_code ec;
   const fs::file_status status = fs::symlink_status(path, ec);
@@ -325,8 +323,7 @@ std::string removeListed(const fs::path& dir, const std::function<void()>& after
   // Deepest first: in reverse order of the sorted paths, "a/b" comes before "a".
   for (auto e = entries.rbegin(); e != entries.rend(); ++e) {
     const auto it = listed.find(e->path);
-    if (e->kind != Entry::Kind::kDirectory || it == listed.end() ||
-        it->second.kind != e->kind) {
+    if (e->kind != Entry::Kind::kDirectory || it == listed.end() || it->second.kind != e->kind) {
       continue;
     }
     fs::remove(dir / e->path, ec);  // rmdir: fails, and keeps it, if anything is left inside
@@ -426,9 +423,10 @@ std::string OutputDirectory::check(const std::string& out_dir, bool force,
   for (const fs::path& derived : {names.temporary(), names.asidePath(), names.failedPath(),
                                   names.failedAsidePath(), names.failedReplacedPath()}) {
     if (derived.filename().string().size() > name_max) {
-      return "--out: the name '" + shown(out.filename().string()) + "' (" +
-             bytes(out.filename()) + " bytes) is too long for the file system: safetwist also "
-             "writes '" + shown(derived.filename().string()) + "' (" + bytes(derived.filename()) +
+      return "--out: the name '" + shown(out.filename().string()) + "' (" + bytes(out.filename()) +
+             " bytes) is too long for the file system: safetwist also "
+             "writes '" +
+             shown(derived.filename().string()) + "' (" + bytes(derived.filename()) +
              " bytes; at most " + std::to_string(name_max) + " a name)";
     }
     if (derived.string().size() >= PATH_MAX) {
@@ -465,8 +463,9 @@ std::string OutputDirectory::check(const std::string& out_dir, bool force,
     std::string message =
         "--out: '" + out.string() + "' " + why + "; not replacing it, even with --force";
     if (!present(out / kManifestFile)) {
-      message += " (if it is the output of an older safetwist, which wrote no manifest, remove it "
-                 "by hand)";
+      message +=
+          " (if it is the output of an older safetwist, which wrote no manifest, remove it "
+          "by hand)";
     }
     return message;
   }
@@ -485,9 +484,7 @@ OutputDirectory::OutputDirectory(const std::string& out_dir, bool force,
 
 fs::path OutputDirectory::failedPath() const { return out_.string() + ".failed"; }
 
-fs::path OutputDirectory::failedAsidePath() const {
-  return out_.string() + ".failed-" + pidText();
-}
+fs::path OutputDirectory::failedAsidePath() const { return out_.string() + ".failed-" + pidText(); }
 
 fs::path OutputDirectory::asidePath() const { return hiddenSibling(out_, "replaced"); }
 
@@ -504,8 +501,7 @@ const fs::path& OutputDirectory::begin() {
   // Never reuse what is there: it is not this process's (a leftover of a killed one whose
   // PID was the same, or someone else's).
   if (::mkdir(temporary_.c_str(), 0777) != 0) {
-    throw std::runtime_error("cannot create " + temporary_.string() + ": " +
-                             std::strerror(errno));
+    throw std::runtime_error("cannot create " + temporary_.string() + ": " + std::strerror(errno));
   }
   created_ = true;
   return temporary_;

@@ -18,10 +18,10 @@
 #include "safetwist/safety/reference_constraint_set.hpp"
 #include "safetwist/safety/safety_stage.hpp"
 #include "safetwist/safety/stage_entry.hpp"
-#include "safetwist/trajectory/trajectory.hpp"
-#include "safetwist/trajectory/trajectory_entry.hpp"
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/scenario.hpp"
+#include "safetwist/trajectory/trajectory.hpp"
+#include "safetwist/trajectory/trajectory_entry.hpp"
 
 namespace py = pybind11;
 
@@ -56,8 +56,8 @@ py::object defaultOf(const ParameterSpec& spec) {
 py::dict toDict(const ParameterSchema& schema, const ParameterValues& values) {
   py::dict out;
   for (const ParameterSpec& spec : schema.specs()) {
-    out[py::str(spec.key)] = values.contains(spec.key) ? toPython(spec, values.at(spec.key))
-                                                       : py::none();
+    out[py::str(spec.key)] =
+        values.contains(spec.key) ? toPython(spec, values.at(spec.key)) : py::none();
   }
   return out;
 }
@@ -227,17 +227,16 @@ std::vector<const Entry*> entriesOf(const Registry<Entry>& registry) {
 void bindInterfaces(py::module_& m) {
   const auto require_size = [](const char* what, const Vector& v, int n) {
     if (v.size() != n) {
-      throw ConfigError(std::string(what) + ": expected " + std::to_string(n) +
-                        " entries, got " + std::to_string(v.size()));
+      throw ConfigError(std::string(what) + ": expected " + std::to_string(n) + " entries, got " +
+                        std::to_string(v.size()));
     }
   };
   py::class_<safety::ReferenceStage>(
       m, "ReferenceStage",
       "A safety stage between the trajectory and the controller: q_d -> q_r (safety_stage.hpp).")
       .def_property_readonly("dof", &safety::ReferenceStage::dof)
-      .def_property_readonly("type_name", [](const safety::ReferenceStage& s) {
-        return std::string(s.typeName());
-      })
+      .def_property_readonly(
+          "type_name", [](const safety::ReferenceStage& s) { return std::string(s.typeName()); })
       .def(
           "shape",
           [require_size](safety::ReferenceStage& self, const Vector& qd, const Vector& qd_dot,
@@ -260,9 +259,8 @@ void bindInterfaces(py::module_& m) {
       m, "TorqueStage",
       "A safety stage between the controller and the plant: tau_nom -> tau (safety_stage.hpp).")
       .def_property_readonly("dof", &safety::TorqueStage::dof)
-      .def_property_readonly("type_name", [](const safety::TorqueStage& s) {
-        return std::string(s.typeName());
-      })
+      .def_property_readonly("type_name",
+                             [](const safety::TorqueStage& s) { return std::string(s.typeName()); })
       .def(
           "filter",
           [require_size](safety::TorqueStage& self, const Vector& q, const Vector& q_dot,
@@ -326,9 +324,10 @@ void bindRegistries(py::module_& m, py::handle config_error) {
       .def_property_readonly("default", &defaultOf,
                              "The default (float, int, array or str); None if required or "
                              "optional.")
-      .def_property_readonly("bound", [](const ParameterSpec& s) { return s.range.describe(); },
-                             "The bound every number must keep: '> 0', 'in [0, 1]', '' for "
-                             "none.")
+      .def_property_readonly(
+          "bound", [](const ParameterSpec& s) { return s.range.describe(); },
+          "The bound every number must keep: '> 0', 'in [0, 1]', '' for "
+          "none.")
       .def_property_readonly("min", [](const ParameterSpec& s) { return s.range.min; })
       .def_property_readonly("max", [](const ParameterSpec& s) { return s.range.max; })
       .def_property_readonly("min_open", [](const ParameterSpec& s) { return s.range.min_open; })
@@ -357,13 +356,11 @@ void bindRegistries(py::module_& m, py::handle config_error) {
           py::return_value_policy::reference_internal)
       .def("__len__", [](const ParameterSchema& s) { return s.specs().size(); })
       .def(
-          "defaults",
-          [](const ParameterSchema& s, int n) { return toDict(s, s.defaults(n)); },
+          "defaults", [](const ParameterSchema& s, int n) { return toDict(s, s.defaults(n)); },
           py::arg("dof"),
           "key -> default for dof joints (None: optional); ConfigError if a key is required.")
       .def(
-          "example",
-          [](const ParameterSchema& s, int n) { return toDict(s, s.example(n)); },
+          "example", [](const ParameterSchema& s, int n) { return toDict(s, s.example(n)); },
           py::arg("dof"),
           "The defaults with every required parameter at a valid representative value: "
           "parameters that build the entry, for tests and examples.")
@@ -394,25 +391,24 @@ void bindRegistries(py::module_& m, py::handle config_error) {
           py::arg("scenario"),
           "The --set assignments that turn the scenario's controller into this preset (as "
           "`safetwist compare` does).")
-      .def("__repr__", [](const control::LawPreset& p) {
-        return "<safetwist.LawPreset '" + p.name + "'>";
-      });
+      .def("__repr__",
+           [](const control::LawPreset& p) { return "<safetwist.LawPreset '" + p.name + "'>"; });
 
   bindEntry<control::TrackingLawEntry>(m, "TrackingLaw",
                                        "A registered tracking law (`controller.type`).")
       .def_readonly("presets", &control::TrackingLawEntry::presets);
 
-  m.def("tracking_laws", [] { return entriesOf(registry::trackingLaws()); },
-        py::return_value_policy::reference,
-        "Every registered tracking law (`controller.type`), in registration order.");
+  m.def(
+      "tracking_laws", [] { return entriesOf(registry::trackingLaws()); },
+      py::return_value_policy::reference,
+      "Every registered tracking law (`controller.type`), in registration order.");
   m.def(
       "_make_controller",
       [](const std::string& type, const model::DynamicsModel& model, const py::dict& parameters) {
         const control::TrackingLawEntry& law = registry::trackingLaws().at(type);
-        return completeAndBuild(law.schema, parameters, model.dof(), "controller",
-                                [&](const ParameterValues& values) {
-                                  return law.make(model.clone(), values);
-                                });
+        return completeAndBuild(
+            law.schema, parameters, model.dof(), "controller",
+            [&](const ParameterValues& values) { return law.make(model.clone(), values); });
       },
       py::arg("type"), py::arg("model"), py::arg("parameters"));
 
@@ -422,22 +418,26 @@ void bindRegistries(py::module_& m, py::handle config_error) {
           "dof_source",
           [](const model::ModelEntry& e) {
             switch (e.dof_source) {
-              case model::DofSource::kFixed: return std::string("fixed");
-              case model::DofSource::kListLength: return std::string("list_length");
-              case model::DofSource::kFile: break;
+              case model::DofSource::kFixed:
+                return std::string("fixed");
+              case model::DofSource::kListLength:
+                return std::string("list_length");
+              case model::DofSource::kFile:
+                break;
             }
             return std::string("file");
           },
           "How n is found: fixed (fixed_dof), list_length (the length of dof_key) or file.")
       .def_readonly("fixed_dof", &model::ModelEntry::fixed_dof)
       .def_readonly("dof_key", &model::ModelEntry::dof_key)
-      .def_property_readonly("example", [](const model::ModelEntry& e) {
-        return toDict(e.schema, e.example);
-      }, "Valid values of the required keys (a file named relative to the repository).");
+      .def_property_readonly(
+          "example", [](const model::ModelEntry& e) { return toDict(e.schema, e.example); },
+          "Valid values of the required keys (a file named relative to the repository).");
 
-  m.def("model_types", [] { return entriesOf(registry::models()); },
-        py::return_value_policy::reference,
-        "Every registered robot model type (`robot.type`), in registration order.");
+  m.def(
+      "model_types", [] { return entriesOf(registry::models()); },
+      py::return_value_policy::reference,
+      "Every registered robot model type (`robot.type`), in registration order.");
   m.def(
       "_make_model",
       [](const std::string& type, const py::dict& parameters) {
@@ -463,14 +463,16 @@ void bindRegistries(py::module_& m, py::handle config_error) {
   // ---- trajectories -----------------------------------------------------------------------
   bindEntry<trajectory::TrajectoryEntry>(m, "TrajectoryType",
                                          "A registered trajectory type (`trajectory.type`).")
-      .def_property_readonly("example", [](const trajectory::TrajectoryEntry& e) {
-        return toDict(e.schema, e.example);
-      }, "Valid values of the required keys for example_dof joints.")
+      .def_property_readonly(
+          "example",
+          [](const trajectory::TrajectoryEntry& e) { return toDict(e.schema, e.example); },
+          "Valid values of the required keys for example_dof joints.")
       .def_readonly("example_dof", &trajectory::TrajectoryEntry::example_dof);
 
-  m.def("trajectory_types", [] { return entriesOf(registry::trajectories()); },
-        py::return_value_policy::reference,
-        "Every registered trajectory type (`trajectory.type`), in registration order.");
+  m.def(
+      "trajectory_types", [] { return entriesOf(registry::trajectories()); },
+      py::return_value_policy::reference,
+      "Every registered trajectory type (`trajectory.type`), in registration order.");
   m.def(
       "_make_trajectory",
       [](const std::string& type, int dof, const py::dict& parameters) {
@@ -494,9 +496,8 @@ void bindRegistries(py::module_& m, py::handle config_error) {
       .def_readonly("name", &safety::StagePreset::name)
       .def_readonly("text", &safety::StagePreset::text)
       .def_readonly("block", &safety::StagePreset::block, "The `safety` block, flow YAML.")
-      .def("__repr__", [](const safety::StagePreset& p) {
-        return "<safetwist.StagePreset '" + p.name + "'>";
-      });
+      .def("__repr__",
+           [](const safety::StagePreset& p) { return "<safetwist.StagePreset '" + p.name + "'>"; });
 
   bindEntry<safety::SafetyStageEntry>(m, "SafetyStage",
                                       "A registered safety stage (`safety.method`).")
@@ -504,9 +505,12 @@ void bindRegistries(py::module_& m, py::handle config_error) {
           "kind",
           [](const safety::SafetyStageEntry& e) {
             switch (e.kind) {
-              case safety::StageKind::kReference: return std::string("reference");
-              case safety::StageKind::kTorque: return std::string("torque");
-              case safety::StageKind::kNone: break;
+              case safety::StageKind::kReference:
+                return std::string("reference");
+              case safety::StageKind::kTorque:
+                return std::string("torque");
+              case safety::StageKind::kNone:
+                break;
             }
             return std::string("none");
           },
@@ -517,9 +521,10 @@ void bindRegistries(py::module_& m, py::handle config_error) {
       .def_readonly("needs_constraints", &safety::SafetyStageEntry::needs_constraints)
       .def_readonly("presets", &safety::SafetyStageEntry::presets);
 
-  m.def("safety_stages", [] { return entriesOf(registry::safetyStages()); },
-        py::return_value_policy::reference,
-        "Every registered safety stage (`safety.method`), in registration order.");
+  m.def(
+      "safety_stages", [] { return entriesOf(registry::safetyStages()); },
+      py::return_value_policy::reference,
+      "Every registered safety stage (`safety.method`), in registration order.");
   m.def(
       "_make_stage",
       [](const std::string& method, const model::DynamicsModel& model,

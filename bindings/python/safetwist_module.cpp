@@ -87,9 +87,9 @@ py::dict runScenario(const scenario::Scenario& s) {
       sim::computeMetrics(log, simulator->constraints(), simulator->controlPeriod());
   py::dict result;
   result["log"] = logColumns(log);
-  result["summary_json"] = scenario::summaryJson(s, metrics, status, simulator->stoppedAt(),
-                                                 simulator->stopDescription(),
-                                                 simulator->engineWarnings());
+  result["summary_json"] =
+      scenario::summaryJson(s, metrics, status, simulator->stoppedAt(),
+                            simulator->stopDescription(), simulator->engineWarnings());
   result["status"] = statusName(status);
   result["stop_reason"] = status == Status::kOk ? std::string() : simulator->stopDescription();
   return result;
@@ -292,9 +292,9 @@ PYBIND11_MODULE(_safetwist, m) {
       .def("reset", &control::TrackingController::reset,
            "Back to the initial state (integrators, adapted gains, event counter).")
       .def_property_readonly("dof", &control::TrackingController::dof)
-      .def_property_readonly("type_name", [](const control::TrackingController& c) {
-        return std::string(c.typeName());
-      })
+      .def_property_readonly(
+          "type_name",
+          [](const control::TrackingController& c) { return std::string(c.typeName()); })
       .def_property_readonly("tracking_error", &control::TrackingController::trackingError,
                              "e = q - q_r after the last step, (n,).")
       .def_property_readonly("sliding_variable", &control::TrackingController::slidingVariable,
@@ -310,7 +310,7 @@ PYBIND11_MODULE(_safetwist, m) {
       .def(py::init([](const model::DynamicsModel& controller_model,
                        const control::AdaptiveSuperTwistingGains& gains) {
              return std::make_unique<control::AdaptiveSuperTwisting>(controller_model.clone(),
-                                                                    gains);
+                                                                     gains);
            }),
            py::arg("model"), py::arg("gains"))
       .def_property_readonly("gamma", &control::AdaptiveSuperTwisting::gamma,
@@ -382,16 +382,17 @@ PYBIND11_MODULE(_safetwist, m) {
                        : py::dict();
           },
           "The safety stage's parameters, complete, as controller_parameters.")
-      .def_property_readonly("constraints",
-                             [](const scenario::Scenario& s) { return s.constraints; },
-                             "The linear position constraints (`constraints`).")
-      .def_property_readonly("control_period",
-                             [](const scenario::Scenario& s) {
-                               return 1.0 / s.settings.control_rate;
-                             })
+      .def_property_readonly(
+          "constraints", [](const scenario::Scenario& s) { return s.constraints; },
+          "The linear position constraints (`constraints`).")
+      .def_property_readonly(
+          "control_period",
+          [](const scenario::Scenario& s) { return 1.0 / s.settings.control_rate; })
       .def(
           "controller",
-          [](const scenario::Scenario& s) { return s.controller.build(s.controller_model->clone()); },
+          [](const scenario::Scenario& s) {
+            return s.controller.build(s.controller_model->clone());
+          },
           "A fresh copy of the scenario's controller (any type), in its initial state.")
       .def(
           "controller_model",

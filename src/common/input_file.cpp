@@ -53,11 +53,14 @@ std::string formatBytes(std::uintmax_t bytes) {
 
 void requireRegularFile(const std::string& path, const std::string& what) {
   switch (pathKind(path)) {
-    case PathKind::kRegular: return;
-    case PathKind::kMissing: throw ConfigError(path + ": no such " + what);
+    case PathKind::kRegular:
+      return;
+    case PathKind::kMissing:
+      throw ConfigError(path + ": no such " + what);
     case PathKind::kDirectory:
       throw ConfigError(path + ": " + what + " is a directory, expected a regular file");
-    case PathKind::kOther: break;
+    case PathKind::kOther:
+      break;
   }
   throw ConfigError(path + ": " + what + " is " + describeNonRegular(path) +
                     ", expected a regular file");

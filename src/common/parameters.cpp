@@ -36,10 +36,14 @@ std::string listText(const Vector& v) {
 long expectedCount(const ParameterSpec& spec, int n) {
   switch (spec.shape) {
     case ParameterShape::kPerJoint:
-    case ParameterShape::kJointList: return n;
-    case ParameterShape::kFixedList: return spec.size;
-    case ParameterShape::kList: return -1;
-    default: return 1;
+    case ParameterShape::kJointList:
+      return n;
+    case ParameterShape::kFixedList:
+      return spec.size;
+    case ParameterShape::kList:
+      return -1;
+    default:
+      return 1;
   }
 }
 
@@ -55,23 +59,34 @@ ParameterError::ParameterError(std::string key, int index, std::string message, 
 
 const char* toString(ParameterShape shape) noexcept {
   switch (shape) {
-    case ParameterShape::kScalar: return "scalar";
-    case ParameterShape::kPerJoint: return "per_joint";
-    case ParameterShape::kJointList: return "joint_list";
-    case ParameterShape::kFixedList: return "fixed_list";
-    case ParameterShape::kList: return "list";
-    case ParameterShape::kWholeNumber: return "whole_number";
-    case ParameterShape::kChoice: return "choice";
-    case ParameterShape::kText: return "text";
+    case ParameterShape::kScalar:
+      return "scalar";
+    case ParameterShape::kPerJoint:
+      return "per_joint";
+    case ParameterShape::kJointList:
+      return "joint_list";
+    case ParameterShape::kFixedList:
+      return "fixed_list";
+    case ParameterShape::kList:
+      return "list";
+    case ParameterShape::kWholeNumber:
+      return "whole_number";
+    case ParameterShape::kChoice:
+      return "choice";
+    case ParameterShape::kText:
+      return "text";
   }
   return "";
 }
 
 const char* toString(ParameterPresence presence) noexcept {
   switch (presence) {
-    case ParameterPresence::kRequired: return "required";
-    case ParameterPresence::kDefault: return "default";
-    case ParameterPresence::kOptional: return "optional";
+    case ParameterPresence::kRequired:
+      return "required";
+    case ParameterPresence::kDefault:
+      return "default";
+    case ParameterPresence::kOptional:
+      return "optional";
   }
   return "";
 }
@@ -94,22 +109,30 @@ std::string ParameterRange::describe() const {
   if (low && !high) return (min_open ? "> " : ">= ") + boundText(min);
   if (!low && high) return (max_open ? "< " : "<= ") + boundText(max);
   if (low && high) {
-    return std::string("in ") + (min_open ? "(" : "[") + boundText(min) + ", " +
-           boundText(max) + (max_open ? ")" : "]");
+    return std::string("in ") + (min_open ? "(" : "[") + boundText(min) + ", " + boundText(max) +
+           (max_open ? ")" : "]");
   }
   return "";
 }
 
 std::string ParameterSpec::describeShape() const {
   switch (shape) {
-    case ParameterShape::kScalar: return "a number";
-    case ParameterShape::kPerJoint: return "n values or one number";
-    case ParameterShape::kJointList: return "n values";
-    case ParameterShape::kFixedList: return std::to_string(size) + " values";
-    case ParameterShape::kList: return "1 to " + std::to_string(size) + " values";
-    case ParameterShape::kWholeNumber: return "a whole number";
-    case ParameterShape::kChoice: return "one of " + joinWords(choices);
-    case ParameterShape::kText: return "a word";
+    case ParameterShape::kScalar:
+      return "a number";
+    case ParameterShape::kPerJoint:
+      return "n values or one number";
+    case ParameterShape::kJointList:
+      return "n values";
+    case ParameterShape::kFixedList:
+      return std::to_string(size) + " values";
+    case ParameterShape::kList:
+      return "1 to " + std::to_string(size) + " values";
+    case ParameterShape::kWholeNumber:
+      return "a whole number";
+    case ParameterShape::kChoice:
+      return "one of " + joinWords(choices);
+    case ParameterShape::kText:
+      return "a word";
   }
   return "";
 }
@@ -141,7 +164,8 @@ void ParameterValues::set(const std::string& key, ParameterValue value) {
 }
 
 bool ParameterValues::contains(const std::string& key) const {
-  return std::any_of(entries_.begin(), entries_.end(), [&](const auto& e) { return e.first == key; });
+  return std::any_of(entries_.begin(), entries_.end(),
+                     [&](const auto& e) { return e.first == key; });
 }
 
 bool ParameterValues::has(const std::string& key) const {
@@ -219,7 +243,9 @@ ParameterValues ParameterSchema::complete(const ParameterValues& given, int n,
     switch (spec.presence) {
       case ParameterPresence::kRequired:
         throw ParameterError(key, 0, "required key is missing");
-      case ParameterPresence::kOptional: out.setAbsent(spec.key); break;
+      case ParameterPresence::kOptional:
+        out.setAbsent(spec.key);
+        break;
       case ParameterPresence::kDefault:
         if (!spec.isNumeric()) {
           out.setWord(spec.key, spec.default_word);
@@ -248,8 +274,8 @@ void ParameterSchema::validate(const ParameterValues& values, int n,
     }
     if (spec.shape == ParameterShape::kChoice) {
       if (std::find(spec.choices.begin(), spec.choices.end(), v.word) == spec.choices.end()) {
-        throw ParameterError(key, 0,
-                             "expected one of " + joinWords(spec.choices) + ", got '" + v.word + "'");
+        throw ParameterError(
+            key, 0, "expected one of " + joinWords(spec.choices) + ", got '" + v.word + "'");
       }
       continue;
     }
@@ -260,18 +286,18 @@ void ParameterSchema::validate(const ParameterValues& values, int n,
     const long count = expectedCount(spec, n);
     const long got = static_cast<long>(v.numbers.size());
     if (count >= 0 && got != count) {
-      const std::string what = spec.shape == ParameterShape::kPerJoint ||
-                                       spec.shape == ParameterShape::kJointList
-                                   ? " (one per joint)"
-                                   : "";
-      throw ParameterError(key, 0,
-                           "expected " + std::to_string(count) + " values" + what + ", got " +
-                               std::to_string(got));
+      const std::string what =
+          spec.shape == ParameterShape::kPerJoint || spec.shape == ParameterShape::kJointList
+              ? " (one per joint)"
+              : "";
+      throw ParameterError(
+          key, 0,
+          "expected " + std::to_string(count) + " values" + what + ", got " + std::to_string(got));
     }
     if (count < 0 && (got < 1 || got > spec.size)) {
-      throw ParameterError(key, 0,
-                           "expected 1 to " + std::to_string(spec.size) + " values, got " +
-                               std::to_string(got));
+      throw ParameterError(
+          key, 0,
+          "expected 1 to " + std::to_string(spec.size) + " values, got " + std::to_string(got));
     }
     const bool list = spec.isList();
     for (long i = 0; i < got; ++i) {
@@ -319,9 +345,15 @@ std::string ParameterSchema::markdownTable() const {
     const std::string value = s.describeValue();
     std::string fallback;
     switch (s.presence) {
-      case ParameterPresence::kRequired: fallback = "required"; break;
-      case ParameterPresence::kOptional: fallback = "absent"; break;
-      case ParameterPresence::kDefault: fallback = s.describeDefault(); break;
+      case ParameterPresence::kRequired:
+        fallback = "required";
+        break;
+      case ParameterPresence::kOptional:
+        fallback = "absent";
+        break;
+      case ParameterPresence::kDefault:
+        fallback = s.describeDefault();
+        break;
     }
     out += "| `" + s.key + "` | " + cell(value) + " | " + cell(fallback) + " | " + cell(s.text) +
            " |\n";

@@ -13,14 +13,21 @@ using Shape = ParameterShape;
 using Presence = ParameterPresence;
 
 ParameterSpec surfaceSlopeSpec() {
-  return {.key = "c", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
-          .default_number = 50.0, .range = ParameterRange::positive(), .unit = "1/s",
+  return {.key = "c",
+          .shape = Shape::kPerJoint,
+          .presence = Presence::kDefault,
+          .default_number = 50.0,
+          .range = ParameterRange::positive(),
+          .unit = "1/s",
           .text = "sliding-surface slope: sigma = e' + c e (eq. 5)"};
 }
 
 ParameterSpec alphaSpec() {
-  return {.key = "alpha", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
-          .default_number = 2.0, .range = ParameterRange::positive(),
+  return {.key = "alpha",
+          .shape = Shape::kPerJoint,
+          .presence = Presence::kDefault,
+          .default_number = 2.0,
+          .range = ParameterRange::positive(),
           .text = "u_i = -alpha_i |sigma_i|^(1/2) sgn(sigma_i) - gamma_i xi_i (eq. 4)"};
 }
 
@@ -31,25 +38,38 @@ const StructSchema<Gains>& AdaptiveSuperTwistingGains::schema() {
     StructSchema<Gains> s;
     s.list(&Gains::c, surfaceSlopeSpec());
     s.list(&Gains::alpha, alphaSpec());
-    s.list(&Gains::rho,
-           {.key = "rho", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
-            .default_number = 50.0, .range = ParameterRange::nonNegative(),
-            .text = "adaptation rate: gamma_i' = rho_i sgn(sigma_i) xi_i while "
-                    "||sigma|| >= sigma0 (eq. 22)"});
+    s.list(&Gains::rho, {.key = "rho",
+                         .shape = Shape::kPerJoint,
+                         .presence = Presence::kDefault,
+                         .default_number = 50.0,
+                         .range = ParameterRange::nonNegative(),
+                         .text = "adaptation rate: gamma_i' = rho_i sgn(sigma_i) xi_i while "
+                                 "||sigma|| >= sigma0 (eq. 22)"});
     s.number(&Gains::kappa,
-             {.key = "kappa", .shape = Shape::kScalar, .presence = Presence::kDefault,
-              .default_number = 0.01, .range = ParameterRange::nonNegative(), .unit = "1/s",
+             {.key = "kappa",
+              .shape = Shape::kScalar,
+              .presence = Presence::kDefault,
+              .default_number = 0.01,
+              .range = ParameterRange::nonNegative(),
+              .unit = "1/s",
               .text = "gamma_i' = -kappa gamma_i while ||sigma|| < sigma0 (eq. 22)"});
     s.number(&Gains::sigma0,
-             {.key = "sigma0", .shape = Shape::kScalar, .presence = Presence::kDefault,
-              .default_number = 0.2, .range = ParameterRange::nonNegative(), .unit = "rad/s",
+             {.key = "sigma0",
+              .shape = Shape::kScalar,
+              .presence = Presence::kDefault,
+              .default_number = 0.2,
+              .range = ParameterRange::nonNegative(),
+              .unit = "rad/s",
               .text = "boundary layer on ||sigma||_2; 0 gives the pure law (eq. 9)"});
-    s.list(&Gains::gamma0,
-           {.key = "gamma0", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
-            .default_number = 0.0, .range = ParameterRange::nonNegative(),
-            .text = "gamma(0); the paper does not give it"});
+    s.list(&Gains::gamma0, {.key = "gamma0",
+                            .shape = Shape::kPerJoint,
+                            .presence = Presence::kDefault,
+                            .default_number = 0.0,
+                            .range = ParameterRange::nonNegative(),
+                            .text = "gamma(0); the paper does not give it"});
     s.optionalNumber(&Gains::gamma_min,
-                     {.key = "gamma_min", .shape = Shape::kScalar,
+                     {.key = "gamma_min",
+                      .shape = Shape::kScalar,
                       .presence = Presence::kOptional,
                       .text = "keeps gamma_i >= gamma_min (parameter projection); not in the "
                               "paper. Absent: the law as printed, which lets gamma become "
@@ -64,9 +84,11 @@ const StructSchema<Gains>& AdaptiveSuperTwistingGains::fixedGainSchema() {
     StructSchema<Gains> s;
     s.list(&Gains::c, surfaceSlopeSpec());
     s.list(&Gains::alpha, alphaSpec());
-    s.list(&Gains::gamma0,
-           {.key = "gamma", .shape = Shape::kPerJoint, .presence = Presence::kRequired,
-            .range = ParameterRange::any(), .text = "the fixed integral gain gamma_i"});
+    s.list(&Gains::gamma0, {.key = "gamma",
+                            .shape = Shape::kPerJoint,
+                            .presence = Presence::kRequired,
+                            .range = ParameterRange::any(),
+                            .text = "the fixed integral gain gamma_i"});
     return s;
   }();
   return schema;
@@ -89,8 +111,7 @@ AdaptiveSuperTwisting::AdaptiveSuperTwisting(std::unique_ptr<model::DynamicsMode
     gains_.gamma_min.reset();
   }
   if (gains_.gamma_min) {
-    requireJointGainsAtLeast("controller.gamma0", gains_.gamma0, *gains_.gamma_min,
-                             "gamma_min");
+    requireJointGainsAtLeast("controller.gamma0", gains_.gamma0, *gains_.gamma_min, "gamma_min");
   }
   setSurfaceSlope(gains_.c);
   u_ = xi_ = next_xi_ = next_gamma_ = Vector::Zero(n);
@@ -115,7 +136,7 @@ void AdaptiveSuperTwisting::computeAcceleration(ConstVectorRef qr_ddot, VectorRe
   for (Eigen::Index i = 0; i < a.size(); ++i) {
     const double s = sgn(sigma[i]);
     u_[i] = -gains_.alpha[i] * std::sqrt(std::abs(sigma[i])) * s - gamma_[i] * xi_[i];  // (4)
-    a[i] = qr_ddot[i] - c[i] * e_dot[i] + u_[i];                                       // (29)
+    a[i] = qr_ddot[i] - c[i] * e_dot[i] + u_[i];                                        // (29)
   }
 }
 
@@ -157,16 +178,17 @@ namespace safetwist::control {
 TrackingLawEntry adaptiveSuperTwistingEntry() {
   TrackingLawEntry e;
   e.name = "adaptive_super_twisting";
-  e.summary = "the paper's controller: computed torque with the adaptive super-twisting term "
-              "(eq. 3-5, 22, 29)";
+  e.summary =
+      "the paper's controller: computed torque with the adaptive super-twisting term "
+      "(eq. 3-5, 22, 29)";
   e.documentation =
       "tau = RNEA^(q, q', q_r'' - c e' + u) with u_i = -alpha_i |sigma_i|^(1/2) sgn(sigma_i) - "
       "gamma_i xi_i, xi_i' = sgn(sigma_i), and the gain gamma adapted by eq. (22). Every gain "
       "defaults to the paper's Section 5 value, so `{type: adaptive_super_twisting}` is the "
       "paper's law.";
   e.schema = Gains::schema().schema();
-  e.make = [](std::unique_ptr<model::DynamicsModel> m, const ParameterValues& v)
-      -> std::unique_ptr<TrackingController> {
+  e.make = [](std::unique_ptr<model::DynamicsModel> m,
+              const ParameterValues& v) -> std::unique_ptr<TrackingController> {
     return std::make_unique<AdaptiveSuperTwisting>(std::move(m), Gains::schema().build(v));
   };
   const auto paper_block = [](const PresetContext& p, bool guarded) {
@@ -200,19 +222,20 @@ TrackingLawEntry superTwistingEntry() {
       "The same structure as adaptive_super_twisting with a fixed integral gain: u_i = "
       "-alpha_i |sigma_i|^(1/2) sgn(sigma_i) - gamma_i xi_i.";
   e.schema = Gains::fixedGainSchema().schema();
-  e.make = [](std::unique_ptr<model::DynamicsModel> m, const ParameterValues& v)
-      -> std::unique_ptr<TrackingController> {
+  e.make = [](std::unique_ptr<model::DynamicsModel> m,
+              const ParameterValues& v) -> std::unique_ptr<TrackingController> {
     Gains base;
     base.adapt = false;
     return std::make_unique<AdaptiveSuperTwisting>(std::move(m),
                                                    Gains::fixedGainSchema().build(v, base));
   };
-  e.presets = {{"super_twisting", "gamma = 10 on the scenario's c and alpha",
-                [](const PresetContext& p) -> std::vector<std::string> {
-                  return {controllerBlock("super_twisting", {{"c", p.surface_slope},
-                                                             {"alpha", p.alpha},
-                                                             {"gamma", Vector::Constant(1, 10.0)}})};
-                }}};
+  e.presets = {
+      {"super_twisting", "gamma = 10 on the scenario's c and alpha",
+       [](const PresetContext& p) -> std::vector<std::string> {
+         return {controllerBlock(
+             "super_twisting",
+             {{"c", p.surface_slope}, {"alpha", p.alpha}, {"gamma", Vector::Constant(1, 10.0)}})};
+       }}};
   return e;
 }
 

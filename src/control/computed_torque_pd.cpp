@@ -1,17 +1,20 @@
 #include "safetwist/control/computed_torque_pd.hpp"
 
-
 namespace safetwist::control {
 
 const StructSchema<ComputedTorquePdGains>& ComputedTorquePdGains::schema() {
   using G = ComputedTorquePdGains;
   static const StructSchema<G> schema = [] {
     StructSchema<G> s;
-    s.list(&G::kp, {.key = "kp", .shape = ParameterShape::kPerJoint,
-                    .range = ParameterRange::positive(), .unit = "1/s^2",
+    s.list(&G::kp, {.key = "kp",
+                    .shape = ParameterShape::kPerJoint,
+                    .range = ParameterRange::positive(),
+                    .unit = "1/s^2",
                     .text = "position gain"});
-    s.list(&G::kd, {.key = "kd", .shape = ParameterShape::kPerJoint,
-                    .range = ParameterRange::positive(), .unit = "1/s",
+    s.list(&G::kd, {.key = "kd",
+                    .shape = ParameterShape::kPerJoint,
+                    .range = ParameterRange::positive(),
+                    .unit = "1/s",
                     .text = "velocity gain"});
     return s;
   }();
@@ -46,8 +49,8 @@ TrackingLawEntry computedTorquePdEntry() {
       "a = q_r'' - kd e' - kp e, so that e'' + kd e' + kp e = 0 on a perfect model. Its sigma "
       "(logged) is e' + (kp / kd) e.";
   e.schema = ComputedTorquePdGains::schema().schema();
-  e.make = [](std::unique_ptr<model::DynamicsModel> m, const ParameterValues& v)
-      -> std::unique_ptr<TrackingController> {
+  e.make = [](std::unique_ptr<model::DynamicsModel> m,
+              const ParameterValues& v) -> std::unique_ptr<TrackingController> {
     return std::make_unique<ComputedTorquePd>(std::move(m),
                                               ComputedTorquePdGains::schema().build(v));
   };

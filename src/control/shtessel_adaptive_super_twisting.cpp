@@ -11,9 +11,13 @@ namespace {
 using Gains = ShtesselAdaptiveSuperTwistingGains;
 
 ParameterSpec constant(std::string key, double fallback, std::string text, std::string unit = "") {
-  return {.key = std::move(key), .shape = ParameterShape::kScalar,
-          .presence = ParameterPresence::kDefault, .default_number = fallback,
-          .range = ParameterRange::positive(), .unit = std::move(unit), .text = std::move(text)};
+  return {.key = std::move(key),
+          .shape = ParameterShape::kScalar,
+          .presence = ParameterPresence::kDefault,
+          .default_number = fallback,
+          .range = ParameterRange::positive(),
+          .unit = std::move(unit),
+          .text = std::move(text)};
 }
 
 }  // namespace
@@ -21,15 +25,22 @@ ParameterSpec constant(std::string key, double fallback, std::string text, std::
 const StructSchema<Gains>& ShtesselAdaptiveSuperTwistingGains::schema() {
   static const StructSchema<Gains> schema = [] {
     StructSchema<Gains> s;
-    s.list(&Gains::c, {.key = "c", .shape = ParameterShape::kPerJoint,
-                       .presence = ParameterPresence::kDefault, .default_number = 50.0,
-                       .range = ParameterRange::positive(), .unit = "1/s",
+    s.list(&Gains::c, {.key = "c",
+                       .shape = ParameterShape::kPerJoint,
+                       .presence = ParameterPresence::kDefault,
+                       .default_number = 50.0,
+                       .range = ParameterRange::positive(),
+                       .unit = "1/s",
                        .text = "sliding-surface slope"});
-    s.list(&Gains::alpha0, {.key = "alpha0", .shape = ParameterShape::kPerJoint,
-                            .presence = ParameterPresence::kDefault, .default_number = 2.0,
+    s.list(&Gains::alpha0, {.key = "alpha0",
+                            .shape = ParameterShape::kPerJoint,
+                            .presence = ParameterPresence::kDefault,
+                            .default_number = 2.0,
                             .text = "alpha(0), >= alpha_m"});
-    s.number(&Gains::omega1, constant("omega1", 20.0, "the adaptation rate is omega1 sqrt(gamma1 / 2)"));
-    s.number(&Gains::gamma1, constant("gamma1", 2.0, "the adaptation rate is omega1 sqrt(gamma1 / 2)"));
+    s.number(&Gains::omega1,
+             constant("omega1", 20.0, "the adaptation rate is omega1 sqrt(gamma1 / 2)"));
+    s.number(&Gains::gamma1,
+             constant("gamma1", 2.0, "the adaptation rate is omega1 sqrt(gamma1 / 2)"));
     s.number(&Gains::mu, constant("mu", 0.05,
                                   "the band |sigma| < mu in which alpha decreases. It must be "
                                   "larger than the accuracy the sampled loop can reach (about "
@@ -37,7 +48,8 @@ const StructSchema<Gains>& ShtesselAdaptiveSuperTwistingGains::schema() {
                                   "rad/s"));
     s.number(&Gains::epsilon, constant("epsilon", 1.0, "beta = 2 epsilon alpha"));
     s.number(&Gains::alpha_m, constant("alpha_m", 1.0, "the floor of alpha"));
-    s.number(&Gains::eta, constant("eta", 1.0, "the small rate at which alpha grows back from the floor"));
+    s.number(&Gains::eta,
+             constant("eta", 1.0, "the small rate at which alpha grows back from the floor"));
     return s;
   }();
   return schema;
@@ -108,16 +120,17 @@ namespace safetwist::control {
 TrackingLawEntry shtesselAdaptiveSuperTwistingEntry() {
   TrackingLawEntry e;
   e.name = "shtessel_adaptive_super_twisting";
-  e.summary = "the adaptive-gain super-twisting law of Shtessel, Taleb and Plestan "
-              "(Automatica 48, 2012)";
+  e.summary =
+      "the adaptive-gain super-twisting law of Shtessel, Taleb and Plestan "
+      "(Automatica 48, 2012)";
   e.documentation =
       "Per joint: a = q_r'' - c e' + u, u = -alpha |sigma|^(1/2) sgn(sigma) + v, v' = -beta "
       "sgn(sigma), beta = 2 epsilon alpha, and alpha' = omega1 sqrt(gamma1 / 2) sgn(|sigma| - "
       "mu) while alpha > alpha_m, else eta. The six adaptation constants are single numbers "
       "shared by all joints (the paper's law is single-input).";
   e.schema = Gains::schema().schema();
-  e.make = [](std::unique_ptr<model::DynamicsModel> m, const ParameterValues& v)
-      -> std::unique_ptr<TrackingController> {
+  e.make = [](std::unique_ptr<model::DynamicsModel> m,
+              const ParameterValues& v) -> std::unique_ptr<TrackingController> {
     return std::make_unique<ShtesselAdaptiveSuperTwisting>(std::move(m), Gains::schema().build(v));
   };
   e.presets = {{"shtessel_adaptive_super_twisting",

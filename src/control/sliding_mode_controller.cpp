@@ -2,22 +2,28 @@
 
 #include <algorithm>
 
-
 namespace safetwist::control {
 
 const StructSchema<SlidingModeGains>& SlidingModeGains::schema() {
   using G = SlidingModeGains;
   static const StructSchema<G> schema = [] {
     StructSchema<G> s;
-    s.list(&G::c, {.key = "c", .shape = ParameterShape::kPerJoint,
-                   .range = ParameterRange::positive(), .unit = "1/s",
+    s.list(&G::c, {.key = "c",
+                   .shape = ParameterShape::kPerJoint,
+                   .range = ParameterRange::positive(),
+                   .unit = "1/s",
                    .text = "sliding-surface slope"});
-    s.list(&G::k, {.key = "k", .shape = ParameterShape::kPerJoint,
-                   .range = ParameterRange::positive(), .unit = "rad/s^2",
+    s.list(&G::k, {.key = "k",
+                   .shape = ParameterShape::kPerJoint,
+                   .range = ParameterRange::positive(),
+                   .unit = "rad/s^2",
                    .text = "the switching gain (an acceleration, since it passes through M^)"});
-    s.list(&G::phi, {.key = "phi", .shape = ParameterShape::kPerJoint,
-                     .presence = ParameterPresence::kDefault, .default_number = 0.0,
-                     .range = ParameterRange::nonNegative(), .unit = "rad/s",
+    s.list(&G::phi, {.key = "phi",
+                     .shape = ParameterShape::kPerJoint,
+                     .presence = ParameterPresence::kDefault,
+                     .default_number = 0.0,
+                     .range = ParameterRange::nonNegative(),
+                     .unit = "rad/s",
                      .text = "the boundary layer; 0 is the pure sgn law"});
     return s;
   }();
@@ -54,8 +60,8 @@ TrackingLawEntry slidingModeEntry() {
       "a = q_r'' - c e' - k sgn(sigma), or with a boundary layer a = q_r'' - c e' - k "
       "sat(sigma / phi).";
   e.schema = SlidingModeGains::schema().schema();
-  e.make = [](std::unique_ptr<model::DynamicsModel> m, const ParameterValues& v)
-      -> std::unique_ptr<TrackingController> {
+  e.make = [](std::unique_ptr<model::DynamicsModel> m,
+              const ParameterValues& v) -> std::unique_ptr<TrackingController> {
     return std::make_unique<SlidingModeController>(std::move(m),
                                                    SlidingModeGains::schema().build(v));
   };

@@ -9,7 +9,6 @@
 namespace safetwist::model {
 namespace {
 
-
 // Throws unless bias_model is non-null; returns its dof for the base constructor.
 int checkedDof(const std::unique_ptr<DynamicsModel>& bias_model) {
   if (!bias_model) {

@@ -25,7 +25,8 @@ Planar3rLumped::Planar3rLumped(const std::array<double, 6>& theta,
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(viscous_friction[i]) || viscous_friction[i] < 0.0) {
       throw ConfigError("planar3r_lumped.viscous_friction[" + std::to_string(i + 1) +
-                        "]: expected a finite value >= 0, got " + formatNumber(viscous_friction[i]));
+                        "]: expected a finite value >= 0, got " +
+                        formatNumber(viscous_friction[i]));
     }
   }
   // M(q) = S^T K(q) S is positive definite for every q iff K = K(0) is (header): Sylvester's
@@ -75,8 +76,8 @@ Eigen::Vector3d Planar3rLumped::computeBias(const Trig& t, ConstVectorRef v) con
   const auto& th = theta_;
   const double a2 = th[3] * t.s2, a3 = th[4] * t.s3, a23 = th[5] * t.s23;
   const double v1 = v[0], v2 = v[1], v3 = v[2];
-  const double b12 = a2 + a23;        // -dM12/dq2 = -dM11/dq2 / 2
-  const double b13 = a3 + a23;        // -dM13/dq3 = -dM11/dq3 / 2
+  const double b12 = a2 + a23;         // -dM12/dq2 = -dM11/dq2 / 2
+  const double b13 = a3 + a23;         // -dM13/dq3 = -dM11/dq3 / 2
   const double b123 = 2.0 * a3 + a23;  // -dM12/dq3
   // M' entries (symmetric; m33' = 0).
   const double md11 = -2.0 * (b12 * v2 + b13 * v3);
@@ -88,8 +89,7 @@ Eigen::Vector3d Planar3rLumped::computeBias(const Trig& t, ConstVectorRef v) con
   const double half_grad2 = -(b12 * v1 * v1 + b12 * v1 * v2 + a23 * v1 * v3);
   const double half_grad3 =
       -(b13 * v1 * v1 + b123 * v1 * v2 + b13 * v1 * v3 + a3 * v2 * v2 + a3 * v2 * v3);
-  return {md11 * v1 + md12 * v2 + md13 * v3,
-          md12 * v1 + md22 * v2 + md23 * v3 - half_grad2,
+  return {md11 * v1 + md12 * v2 + md13 * v3, md12 * v1 + md22 * v2 + md23 * v3 - half_grad2,
           md13 * v1 + md23 * v2 - half_grad3};
 }
 
@@ -281,8 +281,8 @@ PlanarArmParameters planarArmFromLumped(const std::array<double, 6>& theta,
   }
   for (int i = 0; i < 3; ++i) {
     require(std::isfinite(choices.masses[i]) && choices.masses[i] > 0.0,
-            "expected choices.masses[" + std::to_string(i + 1) + "] finite and > 0", choices.masses[i],
-            "");
+            "expected choices.masses[" + std::to_string(i + 1) + "] finite and > 0",
+            choices.masses[i], "");
   }
   require(std::isfinite(choices.length2) && choices.length2 > 0.0,
           "expected choices.length2 finite and > 0", choices.length2, "");
@@ -334,11 +334,18 @@ ModelEntry planar3rLumpedEntry() {
       "definite for every q (include/safetwist/model/planar3r_lumped.hpp gives the exact "
       "condition).";
   e.schema = ParameterSchema({
-      {.key = "theta", .shape = ParameterShape::kFixedList, .size = 6, .unit = "kg m^2",
+      {.key = "theta",
+       .shape = ParameterShape::kFixedList,
+       .size = 6,
+       .unit = "kg m^2",
        .text = "th1..th6 of the lumped inertia; th1, th2, th3 > 0"},
-      {.key = "viscous_friction", .shape = ParameterShape::kPerJoint,
-       .presence = ParameterPresence::kDefault, .default_number = 0.0,
-       .range = ParameterRange::nonNegative(), .unit = "N m s/rad", .text = "f_v: F = f_v q'"},
+      {.key = "viscous_friction",
+       .shape = ParameterShape::kPerJoint,
+       .presence = ParameterPresence::kDefault,
+       .default_number = 0.0,
+       .range = ParameterRange::nonNegative(),
+       .unit = "N m s/rad",
+       .text = "f_v: F = f_v q'"},
   });
   e.dof_source = DofSource::kFixed;
   e.fixed_dof = 3;
@@ -349,9 +356,9 @@ ModelEntry planar3rLumpedEntry() {
     for (int i = 0; i < 6; ++i) {
       // th1..th3 are sums of inertias; th4..th6 may have any sign (the constructor checks K).
       if (i < 3 && !(theta[i] > 0.0)) {
-        throw ParameterError("theta", i + 1,
-                             "expected > 0 (th1..th3 are sums of inertias), got " +
-                                 formatNumber(theta[i]));
+        throw ParameterError(
+            "theta", i + 1,
+            "expected > 0 (th1..th3 are sums of inertias), got " + formatNumber(theta[i]));
       }
       th[static_cast<std::size_t>(i)] = theta[i];
     }

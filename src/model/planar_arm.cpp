@@ -19,7 +19,6 @@ inline double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) noexcept
 // e rotated by +90 degrees: d/dphi (cos phi, sin phi) = (-sin phi, cos phi).
 inline Eigen::Vector2d perpendicular(const Eigen::Vector2d& e) noexcept { return {-e.y(), e.x()}; }
 
-
 void checkLinkVector(const std::string& what, const Vector& values, long n) {
   checkSize("planar_arm." + what, values.size(), n, "one per link");
 }
@@ -36,8 +35,8 @@ void checkEntries(const std::string& what, const Vector& values, Sign sign) {
       const char* expected = sign == Sign::kPositive      ? "a finite value > 0"
                              : sign == Sign::kNonNegative ? "a finite value >= 0"
                                                           : "a finite value";
-      throw ConfigError("planar_arm." + what + "[" + std::to_string(i + 1) + "]: expected " + expected +
-                        ", got " + formatNumber(x));
+      throw ConfigError("planar_arm." + what + "[" + std::to_string(i + 1) + "]: expected " +
+                        expected + ", got " + formatNumber(x));
     }
   }
 }
@@ -296,25 +295,47 @@ ModelEntry planarArmEntry() {
       "). q_i is the angle of link i relative to link i-1; F_i = f_v,i q_i' + f_c,i sgn(q_i'), "
       "with sgn(0) = 0.";
   e.schema = ParameterSchema({
-      {.key = "masses", .shape = ParameterShape::kList, .range = ParameterRange::positive(),
-       .size = kMaxPlanarArmJoints, .unit = "kg", .text = "m_i; their number is n"},
-      {.key = "lengths", .shape = ParameterShape::kJointList,
-       .range = ParameterRange::positive(), .unit = "m", .text = "l_i, from joint i to joint i+1"},
-      {.key = "com_distances", .shape = ParameterShape::kJointList, .unit = "m",
+      {.key = "masses",
+       .shape = ParameterShape::kList,
+       .range = ParameterRange::positive(),
+       .size = kMaxPlanarArmJoints,
+       .unit = "kg",
+       .text = "m_i; their number is n"},
+      {.key = "lengths",
+       .shape = ParameterShape::kJointList,
+       .range = ParameterRange::positive(),
+       .unit = "m",
+       .text = "l_i, from joint i to joint i+1"},
+      {.key = "com_distances",
+       .shape = ParameterShape::kJointList,
+       .unit = "m",
        .text = "lc_i: the centre of mass along link i, measured from joint i"},
-      {.key = "inertias", .shape = ParameterShape::kJointList,
-       .range = ParameterRange::positive(), .unit = "kg m^2",
+      {.key = "inertias",
+       .shape = ParameterShape::kJointList,
+       .range = ParameterRange::positive(),
+       .unit = "kg m^2",
        .text = "I_i, about the centre of mass"},
-      {.key = "gravity", .shape = ParameterShape::kFixedList,
-       .presence = ParameterPresence::kDefault, .default_list = Eigen::Vector2d::Zero(),
-       .size = 2, .unit = "m/s^2",
+      {.key = "gravity",
+       .shape = ParameterShape::kFixedList,
+       .presence = ParameterPresence::kDefault,
+       .default_list = Eigen::Vector2d::Zero(),
+       .size = 2,
+       .unit = "m/s^2",
        .text = "x and y in the arm's plane; [0, -9.81] is a vertical plane with y up"},
-      {.key = "viscous_friction", .shape = ParameterShape::kPerJoint,
-       .presence = ParameterPresence::kDefault, .default_number = 0.0,
-       .range = ParameterRange::nonNegative(), .unit = "N m s/rad", .text = "f_v,i"},
-      {.key = "coulomb_friction", .shape = ParameterShape::kPerJoint,
-       .presence = ParameterPresence::kDefault, .default_number = 0.0,
-       .range = ParameterRange::nonNegative(), .unit = "N m", .text = "f_c,i"},
+      {.key = "viscous_friction",
+       .shape = ParameterShape::kPerJoint,
+       .presence = ParameterPresence::kDefault,
+       .default_number = 0.0,
+       .range = ParameterRange::nonNegative(),
+       .unit = "N m s/rad",
+       .text = "f_v,i"},
+      {.key = "coulomb_friction",
+       .shape = ParameterShape::kPerJoint,
+       .presence = ParameterPresence::kDefault,
+       .default_number = 0.0,
+       .range = ParameterRange::nonNegative(),
+       .unit = "N m",
+       .text = "f_c,i"},
   });
   e.dof_source = DofSource::kListLength;
   e.dof_key = "masses";

@@ -1,12 +1,12 @@
 #include "engine_guard.hpp"
 
-#include <mujoco/mujoco.h>
-
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+
+#include <mujoco/mujoco.h>
 
 namespace safetwist::mujoco::detail {
 namespace {

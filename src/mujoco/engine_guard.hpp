@@ -53,8 +53,8 @@ bool guardedCall(void (*call)(void* context), void* context,
 template <class F>
 bool guarded(char (&message)[kEngineMessageSize], F f) noexcept {
   static_assert(std::is_trivially_destructible_v<F>, "a longjmp may leave the lambda's frame");
-  return guardedCall([](void* context) { (*static_cast<F*>(context))(); },
-                     static_cast<void*>(&f), message);
+  return guardedCall([](void* context) { (*static_cast<F*>(context))(); }, static_cast<void*>(&f),
+                     message);
 }
 
 }  // namespace safetwist::mujoco::detail

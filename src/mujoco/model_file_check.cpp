@@ -15,8 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include "loading.hpp"
 #include "safetwist/common/error.hpp"
+
+#include "loading.hpp"
 
 namespace safetwist::mujoco::detail {
 namespace {
@@ -70,8 +71,8 @@ std::string position(const std::string& file, const std::string& text, std::size
 }
 
 bool isNameChar(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-         c == '_' || c == ':' || c == '-' || c == '.';
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == ':' || c == '-' || c == '.';
 }
 
 // The value of the attribute whose name starts at text[at] (name, optional blanks, '=',
@@ -140,10 +141,10 @@ void checkOne(const std::string& file, const fs::path& model_dir, int depth,
       char* end = nullptr;
       const double v = std::strtod(value.c_str(), &end);
       if (end == value.c_str()) continue;  // not a number: MuJoCo's own message
-      if (!(v <= limit.limit)) {            // also catches inf, nan and ERANGE's HUGE_VAL
+      if (!(v <= limit.limit)) {           // also catches inf, nan and ERANGE's HUGE_VAL
         throw ConfigError(position(file, text, value_at) + ": " + std::string(limit.attribute) +
-                          "=\"" + value + "\": expected at most " + limitText(limit.limit) +
-                          " (" + limit.why + "); safetwist bounds MuJoCo's sizes so that " +
+                          "=\"" + value + "\": expected at most " + limitText(limit.limit) + " (" +
+                          limit.why + "); safetwist bounds MuJoCo's sizes so that " +
                           "loading cannot allocate gigabytes");
       }
     }

@@ -22,7 +22,8 @@ model::ModelEntry mujocoEntry() {
       "integrator, or stepped by MuJoCo itself with `integrator: {method: mujoco}`. n is the "
       "file's number of joints.";
   e.schema = ParameterSchema({
-      {.key = "file", .shape = ParameterShape::kText,
+      {.key = "file",
+       .shape = ParameterShape::kText,
        .text = "the model file (MJCF or URDF), relative to the scenario file; "
                "`models/planar3r_paper.xml` is the paper's arm, `models/panda.xml` and "
                "`models/panda.urdf` a 7-DoF Franka Panda (models/README.md)"},
@@ -47,8 +48,10 @@ model::ModelEntry mujocoEntry() {
     }
     return {std::move(model), "mujoco " + file.filename().string(), file.string()};
   };
-  e.plant_stepper = [](const model::DynamicsModel&, const std::string& file)
-      -> std::unique_ptr<model::PlantStepper> { return std::make_unique<MujocoPlant>(file); };
+  e.plant_stepper = [](const model::DynamicsModel&,
+                       const std::string& file) -> std::unique_ptr<model::PlantStepper> {
+    return std::make_unique<MujocoPlant>(file);
+  };
   return e;
 }
 

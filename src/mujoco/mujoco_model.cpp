@@ -1,17 +1,17 @@
 #include "safetwist/mujoco/mujoco_model.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <string>
 #include <utility>
 
+#include "safetwist/common/error.hpp"
+
 #include "engine_guard.hpp"
 #include "loading.hpp"
-
-#include "safetwist/common/error.hpp"
 
 namespace safetwist::mujoco {
 namespace {
@@ -189,8 +189,7 @@ void biasInMujoco(const mjModel* m, mjData* d) noexcept {
 
 }  // namespace
 
-bool MujocoModel::engineCall(void (*call)(const mjModel*, mjData*, double*),
-                             double* out) noexcept {
+bool MujocoModel::engineCall(void (*call)(const mjModel*, mjData*, double*), double* out) noexcept {
   static_assert(sizeof(engine_error_) >= detail::kEngineMessageSize);
   const mjModel* m = model_.get();
   mjData* d = data_.get();

@@ -7,12 +7,12 @@
 #include "safetwist/control/computed_torque_pd.hpp"
 #include "safetwist/control/shtessel_adaptive_super_twisting.hpp"
 #include "safetwist/control/sliding_mode_controller.hpp"
+#include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/model/planar_arm.hpp"
 #include "safetwist/safety/cbf_qp_filter.hpp"
 #include "safetwist/safety/reference_clamp.hpp"
 #include "safetwist/safety/reference_governor.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
-#include "safetwist/model/planar3r_lumped.hpp"
-#include "safetwist/model/planar_arm.hpp"
 #if SAFETWIST_WITH_MUJOCO
 #include "safetwist/mujoco/mujoco_model.hpp"
 #endif
@@ -78,8 +78,7 @@ std::vector<const safety::StagePreset*> stagePresets() {
   // The order of compare's messages and documentation, kept from before the registry: the
   // paper's layer first, the baselines last. A preset not listed here follows them.
   static const std::vector<std::string> kCompareOrder = {
-      "reference_shaping", "reference_governor", "cbf_qp", "cbf_qp_acceleration", "clamp",
-      "none"};
+      "reference_shaping", "reference_governor", "cbf_qp", "cbf_qp_acceleration", "clamp", "none"};
   std::vector<const safety::StagePreset*> all, out;
   for (const safety::SafetyStageEntry& stage : safetyStages().entries()) {
     for (const safety::StagePreset& p : stage.presets) all.push_back(&p);

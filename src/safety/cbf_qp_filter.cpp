@@ -38,38 +38,54 @@ const StructSchema<CbfQpSettings>& CbfQpSettings::schema() {
   using Presence = ParameterPresence;
   static const StructSchema<S> schema = [] {
     StructSchema<S> s;
-    s.number(&S::k0, {.key = "k0", .presence = Presence::kDefault, .default_number = 100.0,
-                      .range = ParameterRange::positive(), .unit = "1/s^2",
+    s.number(&S::k0, {.key = "k0",
+                      .presence = Presence::kDefault,
+                      .default_number = 100.0,
+                      .range = ParameterRange::positive(),
+                      .unit = "1/s^2",
                       .text = "h'' + k1 h' + k0 h >= 0 for every constraint"});
-    s.number(&S::k1, {.key = "k1", .presence = Presence::kDefault, .default_number = 20.0,
-                      .range = ParameterRange::positive(), .unit = "1/s",
+    s.number(&S::k1, {.key = "k1",
+                      .presence = Presence::kDefault,
+                      .default_number = 20.0,
+                      .range = ParameterRange::positive(),
+                      .unit = "1/s",
                       .text = "with k1^2 >= 4 k0 (real roots, so h does not oscillate through "
                               "0); the defaults put both roots at -10/s"});
     s.number(&S::relaxation_weight,
-             {.key = "relaxation_weight", .presence = Presence::kDefault,
-              .default_number = 1e6, .range = ParameterRange::positive(),
+             {.key = "relaxation_weight",
+              .presence = Presence::kDefault,
+              .default_number = 1e6,
+              .range = ParameterRange::positive(),
               .text = "when the conditions cannot all hold, the filter solves min ||tau - "
                       "tau_nom||^2 + relaxation_weight ||s||^2 with every condition relaxed "
                       "by s >= 0, returns that torque, and counts a warning"});
     s.choice(&S::metric,
-             {.key = "metric", .shape = Shape::kChoice, .presence = Presence::kDefault,
-              .default_word = "torque", .choices = {"torque", "acceleration"},
+             {.key = "metric",
+              .shape = Shape::kChoice,
+              .presence = Presence::kDefault,
+              .default_word = "torque",
+              .choices = {"torque", "acceleration"},
               .text = "torque: minimise ||tau - tau_nom||^2. acceleration: minimise ||a - "
                       "a_nom||^2 with a = M^^-1 (tau - bias^), so that the correction changes "
                       "the acceleration only along the constraint normals (what reference "
                       "shaping does to q_r''). Same conditions, different torque"},
              std::vector<CbfQpMetric>{CbfQpMetric::kTorque, CbfQpMetric::kAcceleration});
     s.list(&S::velocity_limit,
-           {.key = "velocity_limit", .shape = Shape::kPerJoint, .presence = Presence::kOptional,
-            .range = ParameterRange::positive(), .unit = "rad/s",
+           {.key = "velocity_limit",
+            .shape = Shape::kPerJoint,
+            .presence = Presence::kOptional,
+            .range = ParameterRange::positive(),
+            .unit = "rad/s",
             .text = "|q_i'| <= limit on the measured velocity: h' + k1 h >= 0 on h = v_max -+ "
                     "q_i'",
             .hint = "omit the key for no limit"});
-    s.list(&S::acceleration_limit,
-           {.key = "acceleration_limit", .shape = Shape::kPerJoint,
-            .presence = Presence::kOptional, .range = ParameterRange::positive(),
-            .unit = "rad/s^2", .text = "|q_i''| <= limit",
-            .hint = "omit the key for no limit"});
+    s.list(&S::acceleration_limit, {.key = "acceleration_limit",
+                                    .shape = Shape::kPerJoint,
+                                    .presence = Presence::kOptional,
+                                    .range = ParameterRange::positive(),
+                                    .unit = "rad/s^2",
+                                    .text = "|q_i''| <= limit",
+                                    .hint = "omit the key for no limit"});
     return s;
   }();
   return schema;
@@ -115,8 +131,9 @@ CbfQpFilter::CbfQpFilter(ReferenceConstraintSet constraints,
   // compute() sizes factor 0 and the copy below factor 1. (Not `= Eigen::LLT<Matrix>(n)`:
   // Eigen 3.4's LLT(size) leaves its ComputationInfo uninitialised, and moving it is UB.)
   if (!mass_.allFinite() || mass_factors_[0].compute(mass_).info() != Eigen::Success) {
-    throw ConfigError("CbfQpFilter: the model's mass matrix M(0) is not positive definite; "
-                      "expected a model with M(q) symmetric positive definite");
+    throw ConfigError(
+        "CbfQpFilter: the model's mass matrix M(0) is not positive definite; "
+        "expected a model with M(q) symmetric positive definite");
   }
   mass_factors_[1] = mass_factors_[0];
 }
@@ -199,7 +216,8 @@ Status CbfQpFilter::filter(ConstVectorRef q, ConstVectorRef q_dot, ConstVectorRe
   int row = 0;
   for (int i = 0; i < linear.size(); ++i, ++row) {
     barrier_(i) = -(normals.row(i).dot(q) + tightened(i));
-    const double barrier_terms = -settings_.k1 * normals.row(i).dot(q_dot) + settings_.k0 * barrier_(i);
+    const double barrier_terms =
+        -settings_.k1 * normals.row(i).dot(q_dot) + settings_.k0 * barrier_(i);
     gradient_ = normals.row(i).transpose();  // a contiguous copy: no temporary in the Ref
     setAccelerationRow(row, gradient_, barrier_terms);
   }
@@ -208,12 +226,14 @@ Status CbfQpFilter::filter(ConstVectorRef q, ConstVectorRef q_dot, ConstVectorRe
     const double h = b.value(q);
     barrier_(linear.size() + j) = h;
     b.gradient(q, gradient_);
-    const double beta = b.curvature(q, q_dot) + settings_.k1 * gradient_.dot(q_dot) + settings_.k0 * h;
+    const double beta =
+        b.curvature(q, q_dot) + settings_.k1 * gradient_.dot(q_dot) + settings_.k0 * h;
     gradient_ = -gradient_;
     setAccelerationRow(row, gradient_, beta);
   }
   for (int pass = 0; pass < 2; ++pass) {  // velocity limits, then acceleration limits
-    const Vector& limits = pass == 0 ? constraints_.velocityLimits() : constraints_.accelerationLimits();
+    const Vector& limits =
+        pass == 0 ? constraints_.velocityLimits() : constraints_.accelerationLimits();
     for (int i = 0; i < n; ++i) {
       if (!std::isfinite(limits[i])) continue;
       for (double sign : {1.0, -1.0}) {
@@ -298,8 +318,8 @@ SafetyStageEntry cbfQpEntry() {
   e.constraint_parameters = {"velocity_limit", "acceleration_limit"};
   e.make = [](const ParameterValues& v, const StageContext& c) {
     BuiltStage out;
-    out.torque = std::make_unique<CbfQpFilter>(c.general, c.model.clone(),
-                                               CbfQpSettings::schema().build(v));
+    out.torque =
+        std::make_unique<CbfQpFilter>(c.general, c.model.clone(), CbfQpSettings::schema().build(v));
     return out;
   };
   e.presets = {

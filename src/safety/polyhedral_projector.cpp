@@ -67,7 +67,8 @@ PolyhedralProjector::PolyhedralProjector(Matrix normals, Vector offsets)
   conflict_weights_.assign(dof_ + 1, 0.0);
 }
 
-Status PolyhedralProjector::setConstraints(ConstMatrixRef normals, ConstVectorRef offsets) noexcept {
+Status PolyhedralProjector::setConstraints(ConstMatrixRef normals,
+                                           ConstVectorRef offsets) noexcept {
   const int r = size();
   if (normals.rows() != r || normals.cols() != dof_ || offsets.size() != r) {
     return Status::kSizeMismatch;

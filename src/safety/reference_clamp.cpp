@@ -5,8 +5,7 @@
 
 namespace safetwist::safety {
 
-ReferenceClamp::ReferenceClamp(LinearConstraintSet constraints)
-    : shaper_(std::move(constraints)) {}
+ReferenceClamp::ReferenceClamp(LinearConstraintSet constraints) : shaper_(std::move(constraints)) {}
 
 Status ReferenceClamp::shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstVectorRef qd_ddot,
                              VectorRef qr, VectorRef qr_dot, VectorRef qr_ddot) noexcept {
@@ -57,8 +56,8 @@ SafetyStageEntry clampEntry() {
     out.reference = std::make_unique<ReferenceClamp>(c.constraints);
     return out;
   };
-  e.presets = {{"clamp", "the naive saturation, the baseline of reference shaping",
-                "{method: clamp}"}};
+  e.presets = {
+      {"clamp", "the naive saturation, the baseline of reference shaping", "{method: clamp}"}};
   return e;
 }
 

@@ -24,9 +24,9 @@ bool isWithin(const Vector& a, const Vector& b, double tolerance) noexcept {
 void requireRate(const std::string& key, double rate, double max_rate_times_dt, double dt) {
   if (rate * dt > max_rate_times_dt) {
     throw ParameterError("safety." + key, 0,
-                         "expected " + key + " * control_period <= " +
-                             formatNumber(max_rate_times_dt) + ", got " + formatNumber(rate) +
-                             " (control_period " + formatNumber(dt) + " s)",
+                         "expected " + key +
+                             " * control_period <= " + formatNumber(max_rate_times_dt) + ", got " +
+                             formatNumber(rate) + " (control_period " + formatNumber(dt) + " s)",
                          "lower " + key + " or raise control_rate");
   }
 }
@@ -69,38 +69,59 @@ const StructSchema<ReferenceGovernorSettings>& ReferenceGovernorSettings::schema
   static const StructSchema<S> schema = [] {
     StructSchema<S> s;
     s.list(&S::stiffness,
-           {.key = "stiffness", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
-            .default_number = 400.0, .range = ParameterRange::nonNegative(), .unit = "1/s^2",
+           {.key = "stiffness",
+            .shape = Shape::kPerJoint,
+            .presence = Presence::kDefault,
+            .default_number = 400.0,
+            .range = ParameterRange::nonNegative(),
+            .unit = "1/s^2",
             .text = "Kp of the nominal acceleration q_d'' + Kp (q_d - q_r) + Kd (q_d' - q_r')"});
     s.list(&S::damping,
-           {.key = "damping", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
-            .default_number = 40.0, .range = ParameterRange::nonNegative(), .unit = "1/s",
+           {.key = "damping",
+            .shape = Shape::kPerJoint,
+            .presence = Presence::kDefault,
+            .default_number = 40.0,
+            .range = ParameterRange::nonNegative(),
+            .unit = "1/s",
             .text = "Kd of the nominal acceleration (400 and 40: critically damped at 20/s)"});
-    s.number(&S::position_rate,
-             {.key = "position_rate", .presence = Presence::kDefault, .default_number = 10.0,
-              .range = ParameterRange::positive(), .unit = "1/s",
-              .text = "lambda of the barrier conditions; lambda dt <= 2"});
-    s.number(&S::braking_rate,
-             {.key = "braking_rate", .presence = Presence::kDefault, .default_number = 10.0,
-              .range = ParameterRange::positive(), .unit = "1/s",
-              .text = "mu of the barrier conditions; mu dt <= 1"});
+    s.number(&S::position_rate, {.key = "position_rate",
+                                 .presence = Presence::kDefault,
+                                 .default_number = 10.0,
+                                 .range = ParameterRange::positive(),
+                                 .unit = "1/s",
+                                 .text = "lambda of the barrier conditions; lambda dt <= 2"});
+    s.number(&S::braking_rate, {.key = "braking_rate",
+                                .presence = Presence::kDefault,
+                                .default_number = 10.0,
+                                .range = ParameterRange::positive(),
+                                .unit = "1/s",
+                                .text = "mu of the barrier conditions; mu dt <= 1"});
     s.number(&S::velocity_recovery,
-             {.key = "velocity_recovery", .presence = Presence::kDefault, .default_number = 1.0,
+             {.key = "velocity_recovery",
+              .presence = Presence::kDefault,
+              .default_number = 1.0,
               .range = ParameterRange::leftOpen(0.0, 1.0),
               .text = "how fast an excess over the velocity limit is removed (1: in one tick)"});
     s.list(&S::velocity_limit,
-           {.key = "velocity_limit", .shape = Shape::kPerJoint, .presence = Presence::kOptional,
-            .range = ParameterRange::positive(), .unit = "rad/s",
+           {.key = "velocity_limit",
+            .shape = Shape::kPerJoint,
+            .presence = Presence::kOptional,
+            .range = ParameterRange::positive(),
+            .unit = "rad/s",
             .text = "|q_r,i'| <= limit (the paper's Problem 2, relative degree one)",
             .hint = "omit the key for no limit"});
-    s.list(&S::acceleration_limit,
-           {.key = "acceleration_limit", .shape = Shape::kPerJoint,
-            .presence = Presence::kOptional, .range = ParameterRange::positive(),
-            .unit = "rad/s^2", .text = "|q_r,i''| <= limit",
-            .hint = "omit the key for no limit"});
+    s.list(&S::acceleration_limit, {.key = "acceleration_limit",
+                                    .shape = Shape::kPerJoint,
+                                    .presence = Presence::kOptional,
+                                    .range = ParameterRange::positive(),
+                                    .unit = "rad/s^2",
+                                    .text = "|q_r,i''| <= limit",
+                                    .hint = "omit the key for no limit"});
     s.number(&S::relaxation_weight,
-             {.key = "relaxation_weight", .presence = Presence::kDefault,
-              .default_number = 1e8, .range = ParameterRange::positive(),
+             {.key = "relaxation_weight",
+              .presence = Presence::kDefault,
+              .default_number = 1e8,
+              .range = ParameterRange::positive(),
               .text = "the slack weight of the fallback QP when the conditions conflict"});
     return s;
   }();

@@ -1,16 +1,16 @@
 #include "safetwist/scenario/comparison.hpp"
 
-#include "safetwist/common/error.hpp"
-
 #include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <map>
 #include <set>
 
+#include "safetwist/common/error.hpp"
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/registry/builtin.hpp"
 #include "safetwist/sim/csv_number.hpp"
+
 #include "yaml_reader.hpp"
 
 namespace safetwist::scenario {
@@ -183,15 +183,16 @@ std::string comparisonCsv(const std::vector<ComparisonRow>& rows) {
 }
 
 std::string comparisonMarkdown(const std::vector<ComparisonRow>& rows, const Scenario& base) {
-  std::string out = "Comparison on `" + base.source_path + "` (" + base.name + "): " +
-                    base.robot_description + "; controller model: " +
-                    base.controller_model_description + "; disturbance: " +
-                    base.disturbance_description + ". Errors in rad over t >= " +
-                    shortNumber(rows.empty() ? 1.0 : rows.front().metrics.settle_time) +
-                    " s, torques in N m; definitions in docs/scenario.md.\n\n";
-  out += "| method | max_constraint_value | violation_time [s] | rms_tracking_error | "
-         "max_tracking_error | rms_safe_tracking_error | rms_torque | torque_variation [N m/s] | "
-         "torque_high_frequency_share | status |\n";
+  std::string out =
+      "Comparison on `" + base.source_path + "` (" + base.name + "): " + base.robot_description +
+      "; controller model: " + base.controller_model_description +
+      "; disturbance: " + base.disturbance_description + ". Errors in rad over t >= " +
+      shortNumber(rows.empty() ? 1.0 : rows.front().metrics.settle_time) +
+      " s, torques in N m; definitions in docs/scenario.md.\n\n";
+  out +=
+      "| method | max_constraint_value | violation_time [s] | rms_tracking_error | "
+      "max_tracking_error | rms_safe_tracking_error | rms_torque | torque_variation [N m/s] | "
+      "torque_high_frequency_share | status |\n";
   out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const auto& r : rows) {
     const sim::Metrics& m = r.metrics;
@@ -216,8 +217,8 @@ const std::vector<OutcomeColumn>& sweepColumns() {
       const std::string name = c.name;
       if (name == "max_constraint_value" || name == "violation_time" ||
           name == "rms_tracking_error" || name == "rms_safe_tracking_error" ||
-          name == "max_safe_tracking_error" || name == "rms_torque" ||
-          name == "torque_variation" || name == "torque_high_frequency_share") {
+          name == "max_safe_tracking_error" || name == "rms_torque" || name == "torque_variation" ||
+          name == "torque_high_frequency_share") {
         out.push_back(c);
       }
     }
@@ -228,7 +229,8 @@ const std::vector<OutcomeColumn>& sweepColumns() {
 
 std::vector<double> column(const ComparisonSweepRow& row, const OutcomeColumn& c) {
   std::vector<double> out;
-  for (const SweepRun& r : row.runs) out.push_back(c.get(r.stopped_at, r.safety_warnings, r.metrics));
+  for (const SweepRun& r : row.runs)
+    out.push_back(c.get(r.stopped_at, r.safety_warnings, r.metrics));
   return out;
 }
 
@@ -269,10 +271,12 @@ std::string comparisonSweepMarkdown(const std::vector<ComparisonSweepRow>& rows,
                     std::to_string(runs) + " runs of a sweep with seed " + std::to_string(seed) +
                     " (the same draws and noise for every method). Errors in rad, torques in "
                     "N m; definitions in docs/scenario.md.\n\n";
-  out += "| method | held | max_constraint_value p50 / p95 / max | rms_safe_tracking_error p50 / "
-         "p95 / max | torque_variation p50 / p95 | torque_high_frequency_share p95 |\n";
+  out +=
+      "| method | held | max_constraint_value p50 / p95 / max | rms_safe_tracking_error p50 / "
+      "p95 / max | torque_variation p50 / p95 | torque_high_frequency_share p95 |\n";
   out += "|---|---:|---:|---:|---:|---:|\n";
-  auto stats = [&](const ComparisonSweepRow& r, const char* name, std::initializer_list<double> qs) {
+  auto stats = [&](const ComparisonSweepRow& r, const char* name,
+                   std::initializer_list<double> qs) {
     for (const OutcomeColumn& c : sweepColumns()) {
       if (std::string(c.name) != name) continue;
       const std::vector<double> v = column(r, c);

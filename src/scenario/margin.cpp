@@ -19,7 +19,8 @@ MarginStep testDelta(const Scenario& scenario, const MarginOptions& o, double de
   step.worst_constraint_value = -INFINITY;
   for (const SweepRun& r : step.runs) {
     step.held += r.metrics.max_constraint_value <= 0.0;
-    step.worst_constraint_value = std::max(step.worst_constraint_value, r.metrics.max_constraint_value);
+    step.worst_constraint_value =
+        std::max(step.worst_constraint_value, r.metrics.max_constraint_value);
   }
   return step;
 }
@@ -36,14 +37,16 @@ MarginResult findMargin(const Scenario& scenario, const MarginOptions& o) {
     throw ConfigError("--high: expected a number > --low, got " + formatNumber(o.high));
   }
   if (o.steps < 0 || o.steps > 60) {
-    throw ConfigError("--steps: expected a whole number in [0, 60], got " + std::to_string(o.steps));
+    throw ConfigError("--steps: expected a whole number in [0, 60], got " +
+                      std::to_string(o.steps));
   }
   if (scenario.constraints.empty()) {
     throw ConfigError("margin: the scenario has no constraints");
   }
   MarginResult result;
   result.runs = o.sweep.runs;
-  result.violation_probability_upper_95 = 1.0 - std::pow(0.05, 1.0 / static_cast<double>(o.sweep.runs));
+  result.violation_probability_upper_95 =
+      1.0 - std::pow(0.05, 1.0 / static_cast<double>(o.sweep.runs));
   result.steps.push_back(testDelta(scenario, o, o.high));
   if (!allHeld(result.steps.back())) {
     result.failed_below = o.high;

@@ -92,8 +92,7 @@ void readMeasurement(const Context& ctx, const YAML::Node& node, int n,
         in.boundedVector("position_resolution", n, "rad, one per joint", true);
   }
   if (in.has("encoder_counts")) {  // counts per revolution: quantum 2 pi / counts
-    const Vector counts =
-        in.boundedVector("encoder_counts", n, "counts per revolution", true);
+    const Vector counts = in.boundedVector("encoder_counts", n, "counts per revolution", true);
     out.position_resolution = (2.0 * M_PI) * counts.cwiseInverse();
   }
   out.velocity_from_differences = in.boolean("velocity_from_differences", false);
@@ -115,8 +114,8 @@ void readActuation(const Context& ctx, const YAML::Node& node, int n, sim::Actua
   in.finish();
 }
 
-void readUncertainty(const Context& ctx, const YAML::Node& node,
-                     const model::DynamicsModel& model, UncertaintySpec& out) {
+void readUncertainty(const Context& ctx, const YAML::Node& node, const model::DynamicsModel& model,
+                     UncertaintySpec& out) {
   if (!node.IsDefined() || node.IsNull()) return;
   MapReader in(ctx, node, "uncertainty");
   if (in.has("controller_model")) {
@@ -169,9 +168,9 @@ void readUncertainty(const Context& ctx, const YAML::Node& node,
     const double lo = d.number("min");
     const double hi = d.number("max");
     if (!(lo >= 0.0) || !(hi >= lo)) {
-      ctx.fail(d.node(), "uncertainty.disturbance_scale",
-               "expected 0 <= min <= max, got min " + formatNumber(lo) + ", max " +
-                   formatNumber(hi));
+      ctx.fail(
+          d.node(), "uncertainty.disturbance_scale",
+          "expected 0 <= min <= max, got min " + formatNumber(lo) + ", max " + formatNumber(hi));
     }
     d.finish();
     out.disturbance_scale = std::make_pair(lo, hi);

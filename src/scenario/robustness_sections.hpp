@@ -6,6 +6,7 @@
 
 #include "safetwist/model/dynamics_model.hpp"
 #include "safetwist/scenario/scenario.hpp"
+
 #include "yaml_reader.hpp"
 
 namespace safetwist::scenario::detail {
@@ -20,7 +21,7 @@ void readMeasurement(const Context& ctx, const YAML::Node& node, int n,
 void readActuation(const Context& ctx, const YAML::Node& node, int n, sim::ActuationSettings& out);
 /// `uncertainty`: the draws of a sweep; parameter names are checked against `model` (the
 /// controller's model).
-void readUncertainty(const Context& ctx, const YAML::Node& node,
-                     const model::DynamicsModel& model, UncertaintySpec& out);
+void readUncertainty(const Context& ctx, const YAML::Node& node, const model::DynamicsModel& model,
+                     UncertaintySpec& out);
 
 }  // namespace safetwist::scenario::detail

@@ -25,9 +25,8 @@ void writeParameters(sim::JsonWriter& j, const ParameterSchema& schema,
   j.endObject();
 }
 
-std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
-                        double stopped_at, const std::string& stop_reason,
-                        long mujoco_warnings) {
+std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status, double stopped_at,
+                        const std::string& stop_reason, long mujoco_warnings) {
   sim::JsonWriter j;
   j.beginObject();
   j.key("scenario").value(s.name);
@@ -45,8 +44,9 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   j.key("duration").value(s.settings.duration);
   j.key("control_rate").value(s.settings.control_rate);
   j.key("integrator")
-      .value(s.mujoco_plant ? s.robot_type->name
-                            : s.settings.integrator == sim::Integrator::kRk4 ? "rk4" : "euler");
+      .value(s.mujoco_plant                                   ? s.robot_type->name
+             : s.settings.integrator == sim::Integrator::kRk4 ? "rk4"
+                                                              : "euler");
   j.key("substeps").value(s.settings.substeps);
   // MuJoCo's warnings over the run (contact or constraint buffer full, ...): MuJoCo plant only.
   if (mujoco_warnings >= 0) j.key("mujoco_warnings").value(mujoco_warnings);
@@ -87,7 +87,8 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   j.key("uncertainty").beginObject();
   j.key("controller_model_relative").value(u.model_relative);
   j.key("controller_model_distribution")
-      .value(u.model_distribution == UncertaintySpec::Distribution::kUniform ? "uniform" : "normal");
+      .value(u.model_distribution == UncertaintySpec::Distribution::kUniform ? "uniform"
+                                                                             : "normal");
   j.key("controller_model_parameters").beginArray();
   for (const auto& name : u.model_parameters) j.value(name);
   j.endArray();

@@ -14,15 +14,16 @@
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
+#include "safetwist/common/input_file.hpp"
 #include "safetwist/model/constant_inertia_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+#include "safetwist/registry/builtin.hpp"
 #include "safetwist/safety/position_barrier.hpp"
 #include "safetwist/safety/reference_clamp.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
-#include "safetwist/common/input_file.hpp"
-#include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/comparison.hpp"
+
 #include "robustness_sections.hpp"
 #include "yaml_reader.hpp"
 
@@ -38,8 +39,8 @@ constexpr long kMaxSubsteps = 10000;
 constexpr std::uintmax_t kMaxScenarioBytes = std::uintmax_t{1} << 20;
 
 using detail::Context;
-using detail::MapReader;
 using detail::describe;
+using detail::MapReader;
 using detail::readActuation;
 using detail::readDisturbance;
 using detail::readMeasurement;
@@ -95,7 +96,8 @@ BuiltModel buildRobot(MapReader& in, const model::ModelEntry& entry, int expecte
       }
       break;
     }
-    case model::DofSource::kFile: break;  // the factory checks expected_dof
+    case model::DofSource::kFile:
+      break;  // the factory checks expected_dof
   }
   const ParameterValues values = detail::readParameters(in, entry.schema, n);
   in.finish();
@@ -162,12 +164,15 @@ BuiltModel buildControllerModel(const Context& ctx, const YAML::Node& node,
       Matrix m = Matrix::Zero(n, n);
       if (inertia.IsSequence() && inertia.size() > 0 && inertia[0].IsSequence()) {
         if (static_cast<int>(inertia.size()) != n) {
-          ctx.fail(inertia, "controller_model.inertia",
-                   "expected " + std::to_string(n) + " rows, got " + std::to_string(inertia.size()));
+          ctx.fail(
+              inertia, "controller_model.inertia",
+              "expected " + std::to_string(n) + " rows, got " + std::to_string(inertia.size()));
         }
         for (int i = 0; i < n; ++i) {
-          m.row(i) = in.toVector(inertia[i], "controller_model.inertia[" + std::to_string(i + 1) + "]",
-                                 n, false, "one per joint").transpose();
+          m.row(i) =
+              in.toVector(inertia[i], "controller_model.inertia[" + std::to_string(i + 1) + "]", n,
+                          false, "one per joint")
+                  .transpose();
         }
       } else {
         m.diagonal() = in.toVector(inertia, "controller_model.inertia", n, false,
@@ -233,8 +238,8 @@ void readController(const Context& ctx, const YAML::Node& node, int n, Scenario&
 void readWorkspace(const Context& ctx, const YAML::Node& node, int n, Scenario& s) {
   if (!node.IsDefined() || node.IsNull()) return;
   if (!node.IsSequence()) {
-    ctx.fail(node, "workspace", "expected a list of {normal, offset, tolerance, lengths}, got " +
-             describe(node));
+    ctx.fail(node, "workspace",
+             "expected a list of {normal, offset, tolerance, lengths}, got " + describe(node));
   }
   const auto* arm = dynamic_cast<const model::PlanarArm*>(s.robot.get());
   for (std::size_t i = 0; i < node.size(); ++i) {
@@ -362,7 +367,8 @@ void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
                     std::map<std::string, std::string>& into) {
     if (!in.has(key)) return;
     const YAML::Node map = in.optional(key);
-    if (!map.IsMap()) ctx.fail(map, "compare." + key, "expected a map NAME: {block}, got " + describe(map));
+    if (!map.IsMap())
+      ctx.fail(map, "compare." + key, "expected a map NAME: {block}, got " + describe(map));
     for (const auto& entry : map) {
       const std::string name = entry.first.Scalar();
       const std::string problem = detail::nameProblem(name);
@@ -386,8 +392,8 @@ void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
   if (in.has("methods")) {
     const YAML::Node methods = in.optional("methods");
     if (!methods.IsSequence()) {
-      ctx.fail(methods, "compare.methods", "expected a list of CONTROLLER+SAFETY names, got " +
-               describe(methods));
+      ctx.fail(methods, "compare.methods",
+               "expected a list of CONTROLLER+SAFETY names, got " + describe(methods));
     }
     for (std::size_t i = 0; i < methods.size(); ++i) {
       const YAML::Node m = methods[i];
@@ -396,9 +402,10 @@ void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
       const std::string& name = m.Scalar();
       const auto& listed = s.comparison.methods;
       if (const auto first = std::find(listed.begin(), listed.end(), name); first != listed.end()) {
-        ctx.fail(m, key, "method '" + detail::printable(name) +
-                             "' is listed twice (first as compare.methods[" +
-                             std::to_string(first - listed.begin() + 1) + "])");
+        ctx.fail(m, key,
+                 "method '" + detail::printable(name) +
+                     "' is listed twice (first as compare.methods[" +
+                     std::to_string(first - listed.begin() + 1) + "])");
       }
       if (const std::string problem = methodProblem(s.comparison, name); !problem.empty()) {
         ctx.fail(m, key, "method '" + detail::printable(name) + "': " + problem,
@@ -409,7 +416,6 @@ void readComparison(const Context& ctx, const YAML::Node& node, Scenario& s) {
   }
   in.finish();
 }
-
 
 // ---- --set overrides -------------------------------------------------------------------
 
@@ -464,8 +470,8 @@ YAML::Node parseOverrideValue(const std::string& assignment, std::size_t eq,
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': the value is not valid YAML: " +
-                        e.msg);
+    throw ScenarioError(file + ": --set '" + detail::printable(assignment) +
+                        "': the value is not valid YAML: " + e.msg);
   }
 }
 
@@ -482,20 +488,22 @@ detail::Override applyOverride(YAML::Node& root, const std::string& assignment,
   std::stringstream in(dotted);
   for (std::string part; std::getline(in, part, '.');) {
     if (part.empty()) {
-      throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': empty key in '" + dotted + "'");
+      throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': empty key in '" +
+                          dotted + "'");
     }
     parts.push_back(part);
   }
   if (dotted.back() == '.') {
-    throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': empty key in '" + dotted + "'");
+    throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': empty key in '" +
+                        dotted + "'");
   }
   // yaml-cpp nodes are handles: walk down with reset() so assignment edits the document.
   YAML::Node cursor;
   cursor.reset(root);
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     if (!cursor.IsMap()) {
-      throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': cannot set a key inside " +
-                          describe(cursor));
+      throw ScenarioError(file + ": --set '" + detail::printable(assignment) +
+                          "': cannot set a key inside " + describe(cursor));
     }
     YAML::Node next = cursor[parts[i]];
     // Assigning to the handle of a missing key inserts it into the parent map.
@@ -503,8 +511,8 @@ detail::Override applyOverride(YAML::Node& root, const std::string& assignment,
     cursor.reset(next);
   }
   if (!cursor.IsMap()) {
-    throw ScenarioError(file + ": --set '" + detail::printable(assignment) + "': cannot set a key inside " +
-                        describe(cursor));
+    throw ScenarioError(file + ": --set '" + detail::printable(assignment) +
+                        "': cannot set a key inside " + describe(cursor));
   }
   cursor[parts.back()] = value;
   return {assignment, dotted, value};
@@ -531,7 +539,8 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   s.robot_description = robot.description;
   s.robot_file = robot.file;
   s.robot_type = robot.type;
-  BuiltModel controller_model = buildControllerModel(ctx, top.optional("controller_model"), *robot.model);
+  BuiltModel controller_model =
+      buildControllerModel(ctx, top.optional("controller_model"), *robot.model);
   s.controller_model_description = controller_model.description;
   s.robot = std::move(robot.model);
   s.controller_model = std::move(controller_model.model);
@@ -573,10 +582,10 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
         for (const ParameterSpec& spec : registry::models().at(method).schema.specs()) {
           if (spec.presence == ParameterPresence::kRequired) keys += ", " + spec.key + ": ...";
         }
-        ctx.fail(integrator.node()["method"], "integrator.method",
-                 method + " steps a robot of type " + method + ", the robot is " +
-                     s.robot_description,
-                 "use robot: {type: " + method + keys + "}, or method rk4");
+        ctx.fail(
+            integrator.node()["method"], "integrator.method",
+            method + " steps a robot of type " + method + ", the robot is " + s.robot_description,
+            "use robot: {type: " + method + keys + "}, or method rk4");
       }
       s.mujoco_plant = true;
     }
@@ -646,8 +655,8 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
     for (int i = 0; i < set.size(); ++i) {
       if (phi[i] > 0.0) {
         ctx.fail(root["initial_state"], "initial_state.q",
-                 "violates constraint " + std::to_string(i + 1) + " (w^T q + b = " +
-                     formatNumber(phi[i]) + " > 0)",
+                 "violates constraint " + std::to_string(i + 1) +
+                     " (w^T q + b = " + formatNumber(phi[i]) + " > 0)",
                  "start inside the constraint set, or set initial_state.allow_outside: true");
       }
     }
@@ -656,8 +665,8 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
     const double h = s.settings.measured_barriers[i]->value(s.settings.q0);
     if (!(h >= 0.0)) {  // h(q) >= 0 is inside (position_barrier.hpp)
       ctx.fail(root["initial_state"], "initial_state.q",
-               "puts the tip outside workspace[" + std::to_string(i + 1) + "] (h(q) = " +
-                   formatNumber(h) + " < 0)",
+               "puts the tip outside workspace[" + std::to_string(i + 1) +
+                   "] (h(q) = " + formatNumber(h) + " < 0)",
                "start inside the workspace, or set initial_state.allow_outside: true");
     }
   }
@@ -672,8 +681,9 @@ std::vector<std::tuple<std::string, YAML::Node, std::string>> comparisonBlocks(
   if (!root.IsMap()) return out;
   const YAML::Node compare = root["compare"];
   if (!compare.IsDefined() || !compare.IsMap()) return out;
-  for (const auto& [section, key] : {std::pair<std::string, std::string>{"controllers", "controller"},
-                                     std::pair<std::string, std::string>{"safety", "safety"}}) {
+  for (const auto& [section, key] :
+       {std::pair<std::string, std::string>{"controllers", "controller"},
+        std::pair<std::string, std::string>{"safety", "safety"}}) {
     const YAML::Node blocks = compare[section];
     if (!blocks.IsDefined() || !blocks.IsMap()) continue;
     for (const auto& entry : blocks) {
@@ -688,7 +698,8 @@ std::vector<std::tuple<std::string, YAML::Node, std::string>> comparisonBlocks(
 Scenario loadFromNode(YAML::Node root, const Context& ctx, const std::string& stem,
                       const std::vector<std::string>& overrides) {
   if (!root.IsDefined() || root.IsNull()) {
-    throw ScenarioError(ctx.file + ": the file has no content (empty, or not YAML text) "
+    throw ScenarioError(ctx.file +
+                        ": the file has no content (empty, or not YAML text) "
                         "(hint: see scenarios/paper.yaml)");
   }
   Context with_overrides = ctx;
@@ -710,7 +721,8 @@ Scenario loadFromNode(YAML::Node root, const Context& ctx, const std::string& st
 YAML::Node parseScenarioText(const std::string& text, const std::string& where) {
   detail::checkNesting(text, where);
   if (const std::size_t line = secondDocumentLine(text); line != 0) {
-    throw ScenarioError(where + ":" + std::to_string(line) + ":1: a second YAML document (after "
+    throw ScenarioError(where + ":" + std::to_string(line) +
+                        ":1: a second YAML document (after "
                         "'---'); a scenario file holds one (hint: remove the '---' line and "
                         "what follows it)");
   }
@@ -718,7 +730,8 @@ YAML::Node parseScenarioText(const std::string& text, const std::string& where) 
     return YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {  // not reached after checkNesting; kept as a guard
     throw ScenarioError(where + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": nesting too deep for the YAML "
+                        std::to_string(e.mark.column + 1) +
+                        ": nesting too deep for the YAML "
                         "parser");
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(where + ":" + std::to_string(e.mark.line + 1) + ":" +
@@ -732,13 +745,15 @@ YAML::Node parseScenarioText(const std::string& text, const std::string& where) 
 
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   switch (pathKind(path)) {
-    case PathKind::kMissing: throw ScenarioError(path + ": no such scenario file");
+    case PathKind::kMissing:
+      throw ScenarioError(path + ": no such scenario file");
     case PathKind::kDirectory:
       throw ScenarioError(path + ": is a directory, expected a scenario file (YAML)");
     case PathKind::kOther:
       throw ScenarioError(path + ": is " + describeNonRegular(path) +
                           ", expected a scenario file (YAML), a regular file");
-    case PathKind::kRegular: break;
+    case PathKind::kRegular:
+      break;
   }
   std::string text;
   try {
@@ -763,6 +778,5 @@ Scenario loadScenarioFromString(const std::string& yaml, const std::string& name
   Context ctx{name_for_messages, ".", {}};
   return loadFromNode(root, ctx, name_for_messages, overrides);
 }
-
 
 }  // namespace safetwist::scenario

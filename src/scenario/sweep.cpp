@@ -19,6 +19,7 @@
 #include "safetwist/sim/csv_number.hpp"
 #include "safetwist/sim/json_writer.hpp"
 #include "safetwist/sim/sha256.hpp"
+
 #include "text_checks.hpp"
 
 namespace safetwist::scenario {
@@ -48,7 +49,8 @@ std::vector<std::string> splitLines(const std::string& text, const std::string& 
   std::size_t start = 0;
   while (start < text.size()) {
     const std::size_t end = text.find('\n', start);
-    std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    std::string line =
+        text.substr(start, end == std::string::npos ? std::string::npos : end - start);
     const std::string at = where + ":" + std::to_string(lines.size() + 1) + ":";
     if (const auto cr = line.find('\r'); cr != std::string::npos) {
       throw ConfigError(at + std::to_string(cr + 1) +
@@ -67,7 +69,8 @@ std::vector<std::string> splitLines(const std::string& text, const std::string& 
 
 /// A whole number in 0..max written in decimal digits only, or nothing.
 std::optional<std::uint64_t> wholeNumber(const std::string& text, std::uint64_t max) {
-  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos) {
+  if (text.empty() || text.size() > 20 ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
     return std::nullopt;
   }
   std::uint64_t value = 0;
@@ -168,9 +171,10 @@ void checkSweepOptions(const SweepOptions& o) {
                       std::to_string(o.runs));
   }
   if (o.jobs < 1 || o.jobs > maxSweepJobs()) {
-    throw ConfigError("--jobs: expected a whole number from 1 to " + std::to_string(maxSweepJobs()) +
-                      " (4 x the " + std::to_string(maxSweepJobs() / 4) +
-                      " hardware threads), got " + std::to_string(o.jobs));
+    throw ConfigError("--jobs: expected a whole number from 1 to " +
+                      std::to_string(maxSweepJobs()) + " (4 x the " +
+                      std::to_string(maxSweepJobs() / 4) + " hardware threads), got " +
+                      std::to_string(o.jobs));
   }
   if (o.shard_count < 1 || o.shard_index < 1 || o.shard_index > o.shard_count) {
     throw ConfigError("--shard: expected K/M with 1 <= K <= M, got " +
@@ -257,7 +261,8 @@ std::vector<SweepRun> runSweep(const Scenario& scenario, const SweepOptions& o) 
       failed = true;
     }
   };
-  const int threads = std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(indices.size(), 1)));
+  const int threads =
+      std::min<int>(o.jobs, static_cast<int>(std::max<std::size_t>(indices.size(), 1)));
   std::vector<std::thread> pool;
   pool.reserve(static_cast<std::size_t>(threads - 1));
   for (int t = 1; t < threads; ++t) {
@@ -314,7 +319,8 @@ RunsTable parseRunsCsv(const std::string& text, const std::string& where) {
     return where + ":" + std::to_string(line) + ":" + std::to_string(offset + 1) + ": ";
   };
   if (lines.empty()) {
-    throw ConfigError(where + ":1:1: expected the header of a sweep's runs.csv (run,seed,...), "
+    throw ConfigError(where +
+                      ":1:1: expected the header of a sweep's runs.csv (run,seed,...), "
                       "got an empty file");
   }
   // The header: run, seed, the drawn columns, status, then outcomeColumns() in order.
@@ -347,13 +353,14 @@ RunsTable parseRunsCsv(const std::string& text, const std::string& where) {
     if (name.empty() || !drawn.insert(name).second || name == "run" || name == "seed") {
       throw ConfigError(at(1, header[status_column].offset) +
                         "expected a drawn column (mismatch.NAME, disturbance_scale, ...) or "
-                        "'status', got '" + detail::printable(name) + "'" +
-                        (name.empty() ? "" : " again"));
+                        "'status', got '" +
+                        detail::printable(name) + "'" + (name.empty() ? "" : " again"));
     }
     // The names become summary.json's keys: printable UTF-8 only.
     if (const std::string problem = detail::nameProblem(name); !problem.empty()) {
-      throw ConfigError(at(1, header[status_column].offset) + "expected a drawn column name, got '" +
-                        detail::printable(name) + "' (" + problem + ")");
+      throw ConfigError(at(1, header[status_column].offset) +
+                        "expected a drawn column name, got '" + detail::printable(name) + "' (" +
+                        problem + ")");
     }
   }
   expect_name(status_column, "status");
@@ -381,11 +388,11 @@ RunsTable parseRunsCsv(const std::string& text, const std::string& where) {
                           std::to_string(kMaxSweepRuns - 1) + "), got '" + c.text + "'");
       }
       if (j == 1 && !wholeNumber(c.text, UINT64_MAX)) {
-        throw ConfigError(prefix + "expected a seed (a whole number below 2^64), got '" +
-                          c.text + "'");
+        throw ConfigError(prefix + "expected a seed (a whole number below 2^64), got '" + c.text +
+                          "'");
       }
-      if (j == status_column && std::find(statusNames().begin(), statusNames().end(), c.text) ==
-                                    statusNames().end()) {
+      if (j == status_column &&
+          std::find(statusNames().begin(), statusNames().end(), c.text) == statusNames().end()) {
         throw ConfigError(prefix + "expected a status (" + joined(statusNames()) + "), got '" +
                           c.text + "'");
       }
@@ -434,7 +441,9 @@ std::string sweepSummaryJson(const SweepIdentity& id, const RunsTable& table) {
   long held = 0;
   for (const auto& row : table.rows) held += number(row, constraint_column) <= 0.0;
   j.key("constraint_held_share")
-      .value(table.rows.empty() ? 0.0 : static_cast<double>(held) / static_cast<double>(table.rows.size()));
+      .value(table.rows.empty()
+                 ? 0.0
+                 : static_cast<double>(held) / static_cast<double>(table.rows.size()));
   j.key("metrics").beginObject();
   for (std::size_t c = 2; c < table.header.size(); ++c) {
     if (c == status_column || table.rows.empty()) continue;
@@ -455,10 +464,10 @@ std::string sweepSummaryJson(const SweepIdentity& id, const RunsTable& table) {
 }
 
 std::string identityText(const SweepIdentity& id) {
-  std::string out = "scenario=" + id.scenario + "\nruns=" + std::to_string(id.runs) +
-                    "\nseed=" + std::to_string(id.seed) + "\nshard=" +
-                    std::to_string(id.shard_index) + "/" + std::to_string(id.shard_count) +
-                    "\nscenario_sha256=" + id.scenario_sha256 + "\n";
+  std::string out =
+      "scenario=" + id.scenario + "\nruns=" + std::to_string(id.runs) +
+      "\nseed=" + std::to_string(id.seed) + "\nshard=" + std::to_string(id.shard_index) + "/" +
+      std::to_string(id.shard_count) + "\nscenario_sha256=" + id.scenario_sha256 + "\n";
   for (const auto& [path, digest] : id.inputs) out += "input=" + digest + " " + path + "\n";
   return out;
 }
@@ -504,13 +513,15 @@ SweepIdentity parseIdentity(const std::string& text, const std::string& where) {
       id.runs = static_cast<long>(*runs);
     } else if (key == "seed") {
       const auto seed = wholeNumber(value, UINT64_MAX);
-      if (!seed) throw ConfigError(value_at + "expected a whole number below 2^64, got '" + value + "'");
+      if (!seed)
+        throw ConfigError(value_at + "expected a whole number below 2^64, got '" + value + "'");
       id.seed = *seed;
     } else if (key == "shard") {
       const auto slash = value.find('/');
       const auto index = wholeNumber(value.substr(0, slash), INT32_MAX);
-      const auto count =
-          slash == std::string::npos ? std::nullopt : wholeNumber(value.substr(slash + 1), INT32_MAX);
+      const auto count = slash == std::string::npos
+                             ? std::nullopt
+                             : wholeNumber(value.substr(slash + 1), INT32_MAX);
       if (!index || !count || *index < 1 || *index > *count) {
         throw ConfigError(value_at + "expected K/M with 1 <= K <= M, got '" + value + "'");
       }
@@ -518,14 +529,17 @@ SweepIdentity parseIdentity(const std::string& text, const std::string& where) {
       id.shard_count = static_cast<int>(*count);
     } else if (key == "scenario_sha256") {
       if (!isDigest(value)) {
-        throw ConfigError(value_at + "expected 64 lowercase hexadecimal digits, got '" + value + "'");
+        throw ConfigError(value_at + "expected 64 lowercase hexadecimal digits, got '" + value +
+                          "'");
       }
       id.scenario_sha256 = value;
     } else if (key == "input") {
       const std::string digest = value.substr(0, 64);
       if (!isDigest(digest) || value.size() < 66 || value[64] != ' ') {
-        throw ConfigError(value_at + "expected SHA256 PATH (64 lowercase hexadecimal digits, a "
-                          "space, the file's path), got '" + value + "'");
+        throw ConfigError(value_at +
+                          "expected SHA256 PATH (64 lowercase hexadecimal digits, a "
+                          "space, the file's path), got '" +
+                          value + "'");
       }
       id.inputs.emplace_back(value.substr(65), digest);
     } else {
@@ -566,14 +580,15 @@ RunsTable mergeShards(const std::vector<SweepIdentity>& ids, const std::vector<R
     }
     if (id.runs != first.runs || id.seed != first.seed || id.shard_count != first.shard_count) {
       throw ConfigError(another + "runs, seed, shard count " + std::to_string(id.runs) + ", " +
-                        std::to_string(id.seed) + ", " + std::to_string(id.shard_count) +
-                        ", not " + std::to_string(first.runs) + ", " + std::to_string(first.seed) +
-                        ", " + std::to_string(first.shard_count));
+                        std::to_string(id.seed) + ", " + std::to_string(id.shard_count) + ", not " +
+                        std::to_string(first.runs) + ", " + std::to_string(first.seed) + ", " +
+                        std::to_string(first.shard_count));
     }
     if (id.scenario_sha256 != first.scenario_sha256) {
-      throw ConfigError(another + "the scenario as run (its text after every --set) differs "
-                        "(scenario_sha256 " + id.scenario_sha256 + ", not " +
-                        first.scenario_sha256 + ")");
+      throw ConfigError(another +
+                        "the scenario as run (its text after every --set) differs "
+                        "(scenario_sha256 " +
+                        id.scenario_sha256 + ", not " + first.scenario_sha256 + ")");
     }
     if (id.inputs.size() != first.inputs.size()) {
       throw ConfigError(another + "it read " + std::to_string(id.inputs.size()) +
@@ -597,7 +612,8 @@ RunsTable mergeShards(const std::vector<SweepIdentity>& ids, const std::vector<R
       if (!index || static_cast<long>(*index) >= first.runs) {
         throw ConfigError(run + "expected a run index below runs = " + std::to_string(first.runs));
       }
-      if (static_cast<long>(*index % static_cast<std::uint64_t>(id.shard_count)) != id.shard_index - 1) {
+      if (static_cast<long>(*index % static_cast<std::uint64_t>(id.shard_count)) !=
+          id.shard_index - 1) {
         throw ConfigError(run + "not a run of shard " + std::to_string(id.shard_index) + "/" +
                           std::to_string(id.shard_count) + " (its runs i have i mod " +
                           std::to_string(id.shard_count) + " = " +
@@ -616,7 +632,8 @@ RunsTable mergeShards(const std::vector<SweepIdentity>& ids, const std::vector<R
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const long index = rows[i].first;
     if (index != static_cast<long>(i)) {
-      throw ConfigError("merge: run " + std::to_string(std::min<long>(index, static_cast<long>(i))) +
+      throw ConfigError("merge: run " +
+                        std::to_string(std::min<long>(index, static_cast<long>(i))) +
                         (index < static_cast<long>(i) ? " appears twice" : " is missing"));
     }
   }

@@ -113,8 +113,8 @@ RunVariation Scenario::drawVariation(std::uint64_t run_seed) const {
   }
   if (uncertainty.disturbance_scale) {
     std::mt19937_64 rng(subSeed(run_seed, SeedStream::kDisturbanceScale));
-    v.disturbance_scale =
-        uniformDraw(rng, uncertainty.disturbance_scale->first, uncertainty.disturbance_scale->second);
+    v.disturbance_scale = uniformDraw(rng, uncertainty.disturbance_scale->first,
+                                      uncertainty.disturbance_scale->second);
     v.drawn.emplace_back("disturbance_scale", v.disturbance_scale);
   }
   return v;
@@ -130,8 +130,8 @@ std::unique_ptr<sim::Simulator> Scenario::makeSimulator(const RunVariation& vari
       throw ConfigError("uncertainty: the run's model errors do not match the model's " +
                         std::to_string(p.size()) + " parameters");
     }
-    model = controller_model->withParameters(p.cwiseProduct(
-        (Vector::Ones(p.size()) + variation.model_errors)));
+    model = controller_model->withParameters(
+        p.cwiseProduct((Vector::Ones(p.size()) + variation.model_errors)));
   }
   std::vector<safety::LinearConstraint> run_constraints = constraints;
   if (variation.tolerance) {

@@ -21,6 +21,7 @@
 #include "safetwist/common/types.hpp"
 #include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/scenario.hpp"
+
 #include "text_checks.hpp"
 
 namespace safetwist::scenario::detail {
@@ -49,12 +50,16 @@ inline bool isQuoted(const YAML::Node& node) { return node.IsScalar() && node.Ta
 
 inline std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Null:
+      return "nothing";
     case YAML::NodeType::Scalar:
       return isQuoted(node) ? "the quoted text '" + node.Scalar() + "'" : "'" + node.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list of " + std::to_string(node.size());
-    case YAML::NodeType::Map: return "a map";
-    default: return "an undefined value";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(node.size());
+    case YAML::NodeType::Map:
+      return "a map";
+    default:
+      return "an undefined value";
   }
 }
 
@@ -138,7 +143,7 @@ inline YAML::Node nodeAtPath(const YAML::Node& node, std::string_view path) {
 /// Where a key is read from: the file, and the dotted path of the key.
 struct Context {
   std::string file;
-  std::string directory;  ///< for relative paths inside the scenario
+  std::string directory;            ///< for relative paths inside the scenario
   std::vector<Override> overrides;  ///< the --set assignments, in order
   /// Every file the scenario reads besides itself (models, CSV tables), in reading order;
   /// shared by the copies of the context so that a section can record what it opened.
@@ -165,8 +170,8 @@ struct Context {
     return nullptr;
   }
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key,
-                         const std::string& message, const std::string& hint = "") const {
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& message,
+                         const std::string& hint = "") const {
     std::ostringstream out;
     out << file;
     std::string shown_key = key;
@@ -176,8 +181,8 @@ struct Context {
       }
     };
     if (const Override* o = overrideFor(at, key)) {
-      const bool in_block = key == o->key || key.rfind(o->key + ".", 0) == 0 ||
-                            key.rfind(o->key + "[", 0) == 0;
+      const bool in_block =
+          key == o->key || key.rfind(o->key + ".", 0) == 0 || key.rfind(o->key + "[", 0) == 0;
       if (o->block.IsDefined() && in_block) {
         // A compared method's block: point at the key inside the block in the file.
         const std::string rest = key.substr(o->key.size());
@@ -228,20 +233,20 @@ inline void checkNesting(std::string_view text, const std::string& where, bool l
     int compact = 0;
     std::size_t i = 0;
     const auto fail = [&](std::size_t column) {
-      throw ScenarioError(where +
-                          (lines ? ":" + std::to_string(line) + ":" + std::to_string(column + 1)
-                                 : std::string()) +
-                          ": nesting too deep: more than " + std::to_string(kMaxNesting) +
-                          " levels of lists and maps (a scenario needs about 5)");
+      throw ScenarioError(
+          where +
+          (lines ? ":" + std::to_string(line) + ":" + std::to_string(column + 1) : std::string()) +
+          ": nesting too deep: more than " + std::to_string(kMaxNesting) +
+          " levels of lists and maps (a scenario needs about 5)");
     };
     const auto check = [&](std::size_t column) {
       if (static_cast<long>(indents.size()) + compact + flow > kMaxNesting) fail(column);
       if (values > kMaxValues) {
-        throw ScenarioError(
-            where +
-            (lines ? ":" + std::to_string(line) + ":" + std::to_string(column + 1) : std::string()) +
-            ": more than " + std::to_string(kMaxValues) +
-            " values (a scenario's lists have one entry per joint)");
+        throw ScenarioError(where +
+                            (lines ? ":" + std::to_string(line) + ":" + std::to_string(column + 1)
+                                   : std::string()) +
+                            ": more than " + std::to_string(kMaxValues) +
+                            " values (a scenario's lists have one entry per joint)");
       }
     };
     ++values;
@@ -356,8 +361,8 @@ inline void checkDocument(const Context& ctx, const YAML::Node& root) {
     check_scalar(entry.node, entry.key);
     if (entry.node.IsSequence()) {
       for (std::size_t i = entry.node.size(); i-- > 0;) {
-        stack.push_back({entry.node[i], entry.key + "[" + std::to_string(i + 1) + "]",
-                         entry.depth + 1});
+        stack.push_back(
+            {entry.node[i], entry.key + "[" + std::to_string(i + 1) + "]", entry.depth + 1});
       }
     } else if (entry.node.IsMap()) {
       const std::string prefix = entry.key == "scenario" ? "" : entry.key + ".";
@@ -390,16 +395,18 @@ class MapReader {
       const std::string name = entry.first.Scalar();
       const auto [first, inserted] = seen.emplace(name, entry.first.Mark());
       if (!inserted) {
-        context_.fail(entry.first, key(name),
-                      "duplicate key (first given on line " +
-                          std::to_string(first->second.line + 1) + ")",
-                      "keep one of the two");
+        context_.fail(
+            entry.first, key(name),
+            "duplicate key (first given on line " + std::to_string(first->second.line + 1) + ")",
+            "keep one of the two");
       }
     }
   }
   MapReader(const MapReader&) = delete;
 
-  std::string key(const std::string& name) const { return path_.empty() ? name : path_ + "." + name; }
+  std::string key(const std::string& name) const {
+    return path_.empty() ? name : path_ + "." + name;
+  }
   const Context& context() const { return context_; }
   const YAML::Node& node() const { return node_; }
 
@@ -439,7 +446,8 @@ class MapReader {
   }
   double positive(const std::string& name) {
     const double v = number(name);
-    if (!(v > 0.0)) context_.fail(node_[name], key(name), "expected a number > 0, got " + formatNumber(v));
+    if (!(v > 0.0))
+      context_.fail(node_[name], key(name), "expected a number > 0, got " + formatNumber(v));
     return v;
   }
   double nonNegative(const std::string& name, double fallback) {
@@ -484,8 +492,8 @@ class MapReader {
       if (const std::string missing = registry::missingFromBuild(v); !missing.empty()) {
         context_.fail(node_[name], key(name), missing, kMissingFromBuildHint);
       }
-      context_.fail(node_[name], key(name), "expected one of " + join(allowed) + ", got '" + v + "'",
-                    closest(v, allowed));
+      context_.fail(node_[name], key(name),
+                    "expected one of " + join(allowed) + ", got '" + v + "'", closest(v, allowed));
     }
     return v;
   }
@@ -498,10 +506,10 @@ class MapReader {
     Vector v = vector(name, size, true, unit_hint);  // not const: returned by move
     for (int i = 0; i < size; ++i) {
       if (strict ? !(v[i] > 0.0) : !(v[i] >= 0.0)) {
-        context_.fail(node_[name], key(name) + "[" + std::to_string(i + 1) + "]",
-                      std::string("expected ") + (strict ? "> 0" : ">= 0") + ", got " +
-                          formatNumber(v[i]),
-                      hint);
+        context_.fail(
+            node_[name], key(name) + "[" + std::to_string(i + 1) + "]",
+            std::string("expected ") + (strict ? "> 0" : ">= 0") + ", got " + formatNumber(v[i]),
+            hint);
       }
     }
     return v;
@@ -521,8 +529,9 @@ class MapReader {
       context_.fail(v, key(name), "expected a list of numbers, got " + describe(v));
     }
     if (v.size() > max_size) {
-      context_.fail(v, key(name), "expected at most " + std::to_string(max_size) +
-                                      " values, got " + std::to_string(v.size()));
+      context_.fail(v, key(name),
+                    "expected at most " + std::to_string(max_size) + " values, got " +
+                        std::to_string(v.size()));
     }
     return toVector(v, key(name), static_cast<int>(v.size()), false, "");
   }
@@ -545,7 +554,8 @@ class MapReader {
                         (unit_hint && *unit_hint ? std::string(" (") + unit_hint + ")" : "") +
                         ", got " + std::to_string(v.size()));
     }
-    for (int i = 0; i < size; ++i) out[i] = toNumber(v[i], where + "[" + std::to_string(i + 1) + "]");
+    for (int i = 0; i < size; ++i)
+      out[i] = toNumber(v[i], where + "[" + std::to_string(i + 1) + "]");
     return out;
   }
 
@@ -566,8 +576,10 @@ class MapReader {
     }
     if (used != s.size() || s.empty()) {
       double special = 0.0;  // YAML's .nan and .inf
-      if (YAML::convert<double>::decode(v, special) && !std::isfinite(special)) used = s.size(), value = special;
-      else context_.fail(v, where, "expected a number, got '" + s + "'");
+      if (YAML::convert<double>::decode(v, special) && !std::isfinite(special))
+        used = s.size(), value = special;
+      else
+        context_.fail(v, where, "expected a number, got '" + s + "'");
     }
     if (!std::isfinite(value)) context_.fail(v, where, "expected a finite number, got '" + s + "'");
     return value;
@@ -587,9 +599,8 @@ class MapReader {
       const std::string name = entry.first.Scalar();
       if (!known_.contains(name)) {
         context_.fail(entry.first, key(name), "unknown key",
-                      closest(name, allowed).empty()
-                          ? "known keys here: " + join(allowed)
-                          : closest(name, allowed));
+                      closest(name, allowed).empty() ? "known keys here: " + join(allowed)
+                                                     : closest(name, allowed));
       }
     }
   }
@@ -654,15 +665,27 @@ inline ParameterValues readParameters(MapReader& in, const ParameterSchema& sche
     v.present = true;
     switch (spec.shape) {
       case ParameterShape::kScalar:
-      case ParameterShape::kWholeNumber: v.numbers = Vector::Constant(1, in.number(key)); break;
-      case ParameterShape::kPerJoint: v.numbers = in.vector(key, n, true, "one per joint"); break;
-      case ParameterShape::kJointList: v.numbers = in.vector(key, n, false, "one per joint"); break;
-      case ParameterShape::kFixedList: v.numbers = in.vector(key, spec.size, false, ""); break;
+      case ParameterShape::kWholeNumber:
+        v.numbers = Vector::Constant(1, in.number(key));
+        break;
+      case ParameterShape::kPerJoint:
+        v.numbers = in.vector(key, n, true, "one per joint");
+        break;
+      case ParameterShape::kJointList:
+        v.numbers = in.vector(key, n, false, "one per joint");
+        break;
+      case ParameterShape::kFixedList:
+        v.numbers = in.vector(key, spec.size, false, "");
+        break;
       case ParameterShape::kList:
         v.numbers = in.anyVector(key, static_cast<std::size_t>(spec.size));
         break;
-      case ParameterShape::kChoice: v.word = in.choice(key, spec.choices); break;
-      case ParameterShape::kText: v.word = in.text(key); break;
+      case ParameterShape::kChoice:
+        v.word = in.choice(key, spec.choices);
+        break;
+      case ParameterShape::kText:
+        v.word = in.text(key);
+        break;
     }
     given.set(key, std::move(v));
   }

@@ -70,7 +70,10 @@ std::unique_ptr<Disturbance> StepDisturbance::clone() const {
 
 RandomTorqueDisturbance::RandomTorqueDisturbance(int dof, Vector rms, double bandwidth_hz,
                                                  std::uint64_t seed, int components)
-    : dof_(dof), rms_(std::move(rms)), bandwidth_(bandwidth_hz), seed_(seed),
+    : dof_(dof),
+      rms_(std::move(rms)),
+      bandwidth_(bandwidth_hz),
+      seed_(seed),
       components_(components) {
   checkSize("disturbance.random.rms", rms_.size(), dof, "one per joint");
   if (!rms_.allFinite() || (rms_.array() < 0.0).any()) {

@@ -79,8 +79,8 @@ class Fft {
 /// zero-padded signal. fft and its buffer x are reused across calls (x's size is set here):
 /// one allocation and one twiddle table for all joints.
 void accumulateSpectralPower(const double* signal, long rows, double period, double cutoff,
-                             Fft& fft, std::vector<std::complex<double>>& x,
-                             double& total_power, double& high_power) {
+                             Fft& fft, std::vector<std::complex<double>>& x, double& total_power,
+                             double& high_power) {
   std::size_t size = 1;
   while (size < static_cast<std::size_t>(rows)) size <<= 1;
   double mean = 0.0;
@@ -144,10 +144,10 @@ MetricsAccumulator::MetricsAccumulator(const SimulationLog& layout,
   m.rms_tracking_error_per_joint = Vector::Zero(s.n);
   m.max_tracking_error_per_joint = Vector::Zero(s.n);
   m.max_constraint_value = s.r > 0 ? -std::numeric_limits<double>::infinity() : 0.0;
-  m.max_desired_constraint_value =
-      s.r_linear > 0 ? -std::numeric_limits<double>::infinity() : 0.0;
+  m.max_desired_constraint_value = s.r_linear > 0 ? -std::numeric_limits<double>::infinity() : 0.0;
   m.gamma_min = std::numeric_limits<double>::infinity();  // 0 if no row comes (finish())
-  for (auto& column : s.torques) column.reserve(static_cast<std::size_t>(std::max(expected_rows, 0L)));
+  for (auto& column : s.torques)
+    column.reserve(static_cast<std::size_t>(std::max(expected_rows, 0L)));
 }
 
 MetricsAccumulator::~MetricsAccumulator() = default;
@@ -236,8 +236,8 @@ Metrics MetricsAccumulator::finish() {
     Fft fft;
     std::vector<std::complex<double>> buffer;
     for (auto& column : s.torques) {
-      accumulateSpectralPower(column.data(), rows, s.control_period, s.high_frequency_cutoff,
-                              fft, buffer, total, high);
+      accumulateSpectralPower(column.data(), rows, s.control_period, s.high_frequency_cutoff, fft,
+                              buffer, total, high);
       std::vector<double>().swap(column);  // done with it: its memory goes before the next
     }
     m.torque_high_frequency_share = total > 0.0 ? high / total : 0.0;

@@ -91,17 +91,26 @@ std::string valueText(double v) {
 // What a status means, said of the part that returned it.
 const char* statusMeaning(Status s) noexcept {
   switch (s) {
-    case Status::kNonFiniteInput: return "its input was not finite";
-    case Status::kNonFiniteOutput: return "a value it computed was not finite";
-    case Status::kSingularMatrix: return "a mass matrix was not positive definite or not finite";
-    case Status::kSizeMismatch: return "a vector had the wrong number of entries";
-    case Status::kInfeasible: return "its constraints had no feasible point";
-    case Status::kIterationLimit: return "its solver stopped at its iteration limit";
-    case Status::kInvalidPeriod: return "its period dt was not finite and > 0, or too long";
+    case Status::kNonFiniteInput:
+      return "its input was not finite";
+    case Status::kNonFiniteOutput:
+      return "a value it computed was not finite";
+    case Status::kSingularMatrix:
+      return "a mass matrix was not positive definite or not finite";
+    case Status::kSizeMismatch:
+      return "a vector had the wrong number of entries";
+    case Status::kInfeasible:
+      return "its constraints had no feasible point";
+    case Status::kIterationLimit:
+      return "its solver stopped at its iteration limit";
+    case Status::kInvalidPeriod:
+      return "its period dt was not finite and > 0, or too long";
     case Status::kNonFiniteState:
       return "its state update would not have been finite (it kept its state)";
-    case Status::kEngineError: return "the physics engine reported an error";
-    case Status::kOk: return "ok";
+    case Status::kEngineError:
+      return "the physics engine reported an error";
+    case Status::kOk:
+      return "ok";
   }
   return "unknown status";
 }
@@ -239,8 +248,7 @@ Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
   }
   saturated_ = (torque_limit_.array() < std::numeric_limits<double>::infinity()).any();
   if (a.delay_ticks < 0) {
-    throw ConfigError("actuation.delay_ticks: expected >= 0, got " +
-                      std::to_string(a.delay_ticks));
+    throw ConfigError("actuation.delay_ticks: expected >= 0, got " + std::to_string(a.delay_ticks));
   }
   dt_ = 1.0 / settings_.control_rate;
   ticks_ = sim::tickCount(settings_);

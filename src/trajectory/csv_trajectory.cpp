@@ -217,14 +217,16 @@ TabulatedTrajectory parseCsvTrajectory(std::istream& input, int dof,
 
 TabulatedTrajectory loadCsvTrajectory(const std::string& path, int dof) {
   switch (pathKind(path)) {
-    case PathKind::kMissing: throw ConfigError(path + ": trajectory file not found");
+    case PathKind::kMissing:
+      throw ConfigError(path + ": trajectory file not found");
     case PathKind::kDirectory:
       throw ConfigError(path + ": expected a CSV trajectory file, found a directory");
     case PathKind::kOther:
       // A FIFO would block the reader and /dev/zero never ends: refuse them unopened.
       throw ConfigError(path + ": expected a CSV trajectory file, found " +
                         describeNonRegular(path) + " (a regular file is needed)");
-    case PathKind::kRegular: break;
+    case PathKind::kRegular:
+      break;
   }
   std::istringstream input(readBoundedFile(path, "CSV trajectory file", kMaxCsvTrajectoryBytes));
   return parseCsvTrajectory(input, dof, path);
@@ -243,7 +245,8 @@ TrajectoryEntry csvTrajectoryEntry() {
       "acceleration. Errors name the file and line. The file must be a regular file of at most "
       "256 MiB with at most 2e7 data rows (include/safetwist/trajectory/csv_trajectory.hpp).";
   e.schema = ParameterSchema({
-      {.key = "file", .shape = ParameterShape::kText,
+      {.key = "file",
+       .shape = ParameterShape::kText,
        .text = "the CSV file, relative to the scenario file"},
   });
   e.example.setWord("file", "scenarios/data/panda_trajectory.csv");

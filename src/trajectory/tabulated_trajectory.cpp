@@ -24,8 +24,9 @@ void checkTable(const std::string& name, const Matrix& table, Eigen::Index rows,
   for (Eigen::Index k = 0; k < table.rows(); ++k) {
     for (Eigen::Index j = 0; j < table.cols(); ++j) {
       if (!std::isfinite(table(k, j))) {
-        throw ConfigError(kWhere + name + ": expected finite values, sample " + std::to_string(k + 1) +
-                          " joint " + std::to_string(j + 1) + " is " + formatNumber(table(k, j)));
+        throw ConfigError(kWhere + name + ": expected finite values, sample " +
+                          std::to_string(k + 1) + " joint " + std::to_string(j + 1) + " is " +
+                          formatNumber(table(k, j)));
       }
     }
   }

@@ -2,6 +2,8 @@
 // what is never an output, and that a process killed at any step of a replacement leaves DIR
 // the complete old output or the complete new one, and every file of the user's in place.
 
+#include "output_directory.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,8 +19,6 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-
-#include "output_directory.hpp"
 
 namespace safetwist::cli {
 namespace {
@@ -115,7 +115,8 @@ TEST_F(OutputDirectoryTest, CommitWritesAManifestListingEveryEntry) {
   for (const auto& [name, text] : kOld) {
     EXPECT_NE(manifest.find("f " + std::to_string(text.size()) + " " + name + "\n"),
               std::string::npos)
-        << name << " in:\n" << manifest;
+        << name << " in:\n"
+        << manifest;
   }
   EXPECT_NE(manifest.find("d figures\n"), std::string::npos);
   EXPECT_NE(manifest.find("d methods/pd\n"), std::string::npos);
@@ -310,8 +311,8 @@ TEST_F(OutputDirectoryTest, NamesTooLongForTheFileSystemAreRefused) {
   }
   // A name that leaves room for every derived name passes.
   const std::string pid = std::to_string(getpid());
-  const std::size_t fits = max - std::string(".").size() - std::string(".failed.replaced-").size() -
-                           pid.size();
+  const std::size_t fits =
+      max - std::string(".").size() - std::string(".failed.replaced-").size() - pid.size();
   EXPECT_EQ(OutputDirectory::check((root_ / std::string(fits, 'a')).string(), false), "");
   EXPECT_NE(OutputDirectory::check((root_ / std::string(fits + 1, 'a')).string(), false), "");
   // A whole path too long, of short components.
@@ -422,8 +423,8 @@ enum class Operation { kCommit, kFail };
 
 /// In a child process: writes `kNew` and commits it over DIR (or fails it over DIR.failed),
 /// raising `signal` at the `stop_at`-th step (never if 0). Returns the wait status.
-int runChild(const fs::path& out, Operation operation, bool exchange_unsupported,
-             int stop_at, int signal) {
+int runChild(const fs::path& out, Operation operation, bool exchange_unsupported, int stop_at,
+             int signal) {
   const pid_t pid = fork();
   if (pid == 0) {
     int steps = 0;
@@ -508,8 +509,7 @@ TEST_F(OutputDirectoryTest, AKilledReplacementLeavesTheOldOrTheNewOutputComplete
           std::vector<Files> hidden;
           for (const auto& entry : fs::directory_iterator(root_)) {
             const std::string name = entry.path().filename().string();
-            if (name == "out" || name == "out.failed" || name == "precious.txt" ||
-                name == "mine") {
+            if (name == "out" || name == "out.failed" || name == "precious.txt" || name == "mine") {
               continue;
             }
             // Anything else is a leftover whose name says it is not a finished output.

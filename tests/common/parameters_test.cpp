@@ -2,14 +2,15 @@
 // broadcasting, every bound at its edge, the structured errors, the struct binding in both
 // directions and the documentation table.
 
-#include <gtest/gtest.h>
+#include "safetwist/common/parameters.hpp"
 
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
 
-#include "safetwist/common/parameters.hpp"
+#include <gtest/gtest.h>
+
 #include "safetwist/common/registry.hpp"
 
 namespace safetwist {
@@ -20,19 +21,41 @@ using Presence = ParameterPresence;
 
 ParameterSchema exampleSchema() {
   return ParameterSchema({
-      {.key = "c", .shape = Shape::kPerJoint, .presence = Presence::kDefault,
-       .default_number = 50.0, .range = ParameterRange::positive(), .unit = "1/s",
+      {.key = "c",
+       .shape = Shape::kPerJoint,
+       .presence = Presence::kDefault,
+       .default_number = 50.0,
+       .range = ParameterRange::positive(),
+       .unit = "1/s",
        .text = "slope"},
-      {.key = "k", .shape = Shape::kScalar, .range = ParameterRange::nonNegative(),
+      {.key = "k",
+       .shape = Shape::kScalar,
+       .range = ParameterRange::nonNegative(),
        .text = "gain |k|"},
-      {.key = "limit", .shape = Shape::kPerJoint, .presence = Presence::kOptional,
-       .range = ParameterRange::positive(), .text = "limit", .hint = "omit it"},
-      {.key = "rate", .shape = Shape::kScalar, .presence = Presence::kDefault,
-       .default_number = 1.0, .range = ParameterRange::leftOpen(0.0, 1.0), .text = "rate"},
-      {.key = "cycles", .shape = Shape::kWholeNumber, .presence = Presence::kDefault,
-       .default_number = 6.0, .range = ParameterRange::closed(0.0, 10.0), .text = "cycles"},
-      {.key = "metric", .shape = Shape::kChoice, .presence = Presence::kDefault,
-       .default_word = "torque", .choices = {"torque", "acceleration"}, .text = "metric"},
+      {.key = "limit",
+       .shape = Shape::kPerJoint,
+       .presence = Presence::kOptional,
+       .range = ParameterRange::positive(),
+       .text = "limit",
+       .hint = "omit it"},
+      {.key = "rate",
+       .shape = Shape::kScalar,
+       .presence = Presence::kDefault,
+       .default_number = 1.0,
+       .range = ParameterRange::leftOpen(0.0, 1.0),
+       .text = "rate"},
+      {.key = "cycles",
+       .shape = Shape::kWholeNumber,
+       .presence = Presence::kDefault,
+       .default_number = 6.0,
+       .range = ParameterRange::closed(0.0, 10.0),
+       .text = "cycles"},
+      {.key = "metric",
+       .shape = Shape::kChoice,
+       .presence = Presence::kDefault,
+       .default_word = "torque",
+       .choices = {"torque", "acceleration"},
+       .text = "metric"},
   });
 }
 
@@ -136,7 +159,8 @@ TEST(ParameterSchema, ErrorsNameTheEntryAndTheBound) {
 
   v = withK(1.0);
   v.setWord("metric", "speed");
-  EXPECT_STREQ(errorOf(v).what(), "controller.metric: expected one of torque, acceleration, got 'speed'");
+  EXPECT_STREQ(errorOf(v).what(),
+               "controller.metric: expected one of torque, acceleration, got 'speed'");
 }
 
 struct Settings {
@@ -150,21 +174,33 @@ struct Settings {
 const StructSchema<Settings>& settingsSchema() {
   static const StructSchema<Settings> s = [] {
     StructSchema<Settings> out;
-    out.list(&Settings::c, {.key = "c", .shape = Shape::kPerJoint,
-                            .range = ParameterRange::positive(), .text = "c"});
-    out.number(&Settings::k, {.key = "k", .shape = Shape::kScalar,
-                              .presence = Presence::kDefault, .default_number = 5.0,
+    out.list(
+        &Settings::c,
+        {.key = "c", .shape = Shape::kPerJoint, .range = ParameterRange::positive(), .text = "c"});
+    out.number(&Settings::k, {.key = "k",
+                              .shape = Shape::kScalar,
+                              .presence = Presence::kDefault,
+                              .default_number = 5.0,
                               .text = "k"});
-    out.optionalNumber(&Settings::floor, {.key = "floor", .shape = Shape::kScalar,
-                                          .presence = Presence::kOptional, .text = "floor"});
-    out.choice(&Settings::metric,
-               {.key = "metric", .shape = Shape::kChoice, .presence = Presence::kDefault,
-                .default_word = "torque", .choices = {"torque", "acceleration"}, .text = "m"},
-               std::vector<Settings::Metric>{Settings::Metric::kTorque,
-                                             Settings::Metric::kAcceleration});
-    out.list(&Settings::phi, {.key = "phi", .shape = Shape::kPerJoint,
-                              .presence = Presence::kDefault, .default_number = 0.25,
-                              .range = ParameterRange::nonNegative(), .text = "phi"});
+    out.optionalNumber(&Settings::floor, {.key = "floor",
+                                          .shape = Shape::kScalar,
+                                          .presence = Presence::kOptional,
+                                          .text = "floor"});
+    out.choice(
+        &Settings::metric,
+        {.key = "metric",
+         .shape = Shape::kChoice,
+         .presence = Presence::kDefault,
+         .default_word = "torque",
+         .choices = {"torque", "acceleration"},
+         .text = "m"},
+        std::vector<Settings::Metric>{Settings::Metric::kTorque, Settings::Metric::kAcceleration});
+    out.list(&Settings::phi, {.key = "phi",
+                              .shape = Shape::kPerJoint,
+                              .presence = Presence::kDefault,
+                              .default_number = 0.25,
+                              .range = ParameterRange::nonNegative(),
+                              .text = "phi"});
     return out;
   }();
   return s;
@@ -232,11 +268,12 @@ TEST(ParameterSchema, MarkdownTableHasARowPerKeyWithPipesEscaped) {
 
 TEST(ParameterSchema, ExampleValuesAreValidAndInsideTheBounds) {
   EXPECT_EQ(exampleSchema().example(2).number("k"), 1.0);  // 1 is allowed
-  const ParameterSchema far({{.key = "x", .shape = Shape::kJointList,
-                              .range = ParameterRange::closed(5.0, 9.0)},
-                             {.key = "y", .shape = Shape::kScalar,
-                              .range = {-std::numeric_limits<double>::infinity(), -3.0}},
-                             {.key = "m", .shape = Shape::kChoice, .choices = {"a", "b"}}});
+  const ParameterSchema far(
+      {{.key = "x", .shape = Shape::kJointList, .range = ParameterRange::closed(5.0, 9.0)},
+       {.key = "y",
+        .shape = Shape::kScalar,
+        .range = {-std::numeric_limits<double>::infinity(), -3.0}},
+       {.key = "m", .shape = Shape::kChoice, .choices = {"a", "b"}}});
   const ParameterValues v = far.example(2);
   EXPECT_EQ(v.vector("x"), Vector::Constant(2, 6.0));  // the bound + 1
   EXPECT_EQ(v.number("y"), -4.0);

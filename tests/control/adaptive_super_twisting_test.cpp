@@ -6,12 +6,12 @@
 
 #include <gtest/gtest.h>
 
-#include "support/diagonal_model.hpp"
-
 #include "safetwist/common/error.hpp"
 #include "safetwist/control/gain_checks.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
+
 #include "support/allocation_counter.hpp"
+#include "support/diagonal_model.hpp"
 
 namespace safetwist::control {
 namespace {
@@ -265,8 +265,8 @@ TEST(AdaptiveSuperTwisting, NonFiniteModelOutputIsReplacedByZeroTorque) {
 
 TEST(AdaptiveSuperTwisting, ComputedTorqueUsesTheModelsInverseDynamics) {
   // On the paper's robot with e = 0 the sliding term vanishes and tau = RNEA(q, q', q_r'').
-  auto robot = std::make_unique<model::Planar3rLumped>(
-      model::Planar3rLumped::kPaperTheta, Eigen::Vector3d::Constant(2.6e-4));
+  auto robot = std::make_unique<model::Planar3rLumped>(model::Planar3rLumped::kPaperTheta,
+                                                       Eigen::Vector3d::Constant(2.6e-4));
   model::Planar3rLumped reference(model::Planar3rLumped::kPaperTheta,
                                   Eigen::Vector3d::Constant(2.6e-4));
   AdaptiveSuperTwisting controller(std::move(robot), AdaptiveSuperTwistingGains::defaults(3));
@@ -280,8 +280,8 @@ TEST(AdaptiveSuperTwisting, ComputedTorqueUsesTheModelsInverseDynamics) {
 }
 
 TEST(AdaptiveSuperTwisting, StepAllocatesNothing) {
-  auto robot = std::make_unique<model::Planar3rLumped>(
-      model::Planar3rLumped::kPaperTheta, Eigen::Vector3d::Constant(2.6e-4));
+  auto robot = std::make_unique<model::Planar3rLumped>(model::Planar3rLumped::kPaperTheta,
+                                                       Eigen::Vector3d::Constant(2.6e-4));
   auto gains = AdaptiveSuperTwistingGains::defaults(3);
   gains.gamma_min = 0.0;
   AdaptiveSuperTwisting controller(std::move(robot), gains);
@@ -289,7 +289,8 @@ TEST(AdaptiveSuperTwisting, StepAllocatesNothing) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<Vector> inputs;
   inputs.reserve(std::size_t{5} * 200);
-  for (int k = 0; k < 5 * 200; ++k) inputs.push_back(Vector::NullaryExpr(3, [&] { return u(rng); }));
+  for (int k = 0; k < 5 * 200; ++k)
+    inputs.push_back(Vector::NullaryExpr(3, [&] { return u(rng); }));
   Vector tau(3);
   std::size_t allocations = 0;
   {

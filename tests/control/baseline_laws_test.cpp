@@ -3,8 +3,6 @@
 // inverse dynamics is known in closed form. The contract shared by every law (reset, clone,
 // non-finite input, sizes, allocations) is in tracking_controller_test.cpp.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -14,12 +12,15 @@
 #include <utility>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
 #include "safetwist/control/computed_torque_pd.hpp"
 #include "safetwist/control/shtessel_adaptive_super_twisting.hpp"
 #include "safetwist/control/sliding_mode_controller.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+
 #include "support/random.hpp"
 
 namespace safetwist::control {
@@ -385,7 +386,8 @@ TEST(SlidingModeController, ConstructorRejectsBadGainsNamingTheKey) {
              g.phi[1] = -0.1;
            },
            "controller.phi[2]: expected >= 0, got -0.1"},
-          {[](G& g) { g.phi = Vector::Constant(2, 0.1); }, "controller.phi: expected 3 values (one per joint), got 2"},
+          {[](G& g) { g.phi = Vector::Constant(2, 0.1); },
+           "controller.phi: expected 3 values (one per joint), got 2"},
       });
 }
 

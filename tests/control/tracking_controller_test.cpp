@@ -4,8 +4,6 @@
 // in every entry of the model's output: issue 7), size checks and the no-allocation rule
 // of step().
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -14,12 +12,15 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/control/adaptive_super_twisting.hpp"
 #include "safetwist/control/computed_torque_pd.hpp"
 #include "safetwist/control/shtessel_adaptive_super_twisting.hpp"
 #include "safetwist/control/sliding_mode_controller.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/registry/builtin.hpp"
+
 #include "support/allocation_counter.hpp"
 #include "support/poisoned.hpp"
 #include "support/random.hpp"
@@ -160,8 +161,8 @@ TEST_P(TrackingControllerContract, InvalidPeriodIsRejectedAndTheNextCleanTickIsU
   // Not finite, <= 0, or above kMaxControlPeriod: dt = 1e308 used to return ok and leave the
   // adaptive gain at about 5e306, after which every clean tick overflowed to tau = 0.
   const double inf = std::numeric_limits<double>::infinity();
-  for (double dt : {std::nan(""), inf, -inf, 0.0, -0.0, -1e-3, 1e308,
-                    std::nextafter(kMaxControlPeriod, 2.0)}) {
+  for (double dt :
+       {std::nan(""), inf, -inf, 0.0, -0.0, -1e-3, 1e308, std::nextafter(kMaxControlPeriod, 2.0)}) {
     auto controller = GetParam().make();
     auto twin = GetParam().make();
     const Inputs inputs(3);
@@ -216,9 +217,8 @@ TEST_P(TrackingControllerContract, NonFiniteModelOutputGivesZeroTorqueAndDiscard
       auto poison = std::make_shared<testing::Poison>();
       poison->entry = entry;
       poison->value = bad;
-      auto controller = GetParam().build(
-          std::make_unique<testing::PoisonedModel>(robot(), poison,
-                                                   testing::PoisonedOutput::kInverseDynamics));
+      auto controller = GetParam().build(std::make_unique<testing::PoisonedModel>(
+          robot(), poison, testing::PoisonedOutput::kInverseDynamics));
       const Inputs inputs(4);
       run(*controller, inputs, 0, 1);
       const Vector gain = controller->gainUsed();

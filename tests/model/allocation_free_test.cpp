@@ -10,6 +10,7 @@
 #include "safetwist/model/constant_inertia_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+
 #include "support/allocation_counter.hpp"
 
 namespace safetwist::model {

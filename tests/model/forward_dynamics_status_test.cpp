@@ -15,6 +15,7 @@
 #include "safetwist/model/constant_inertia_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+
 #include "support/allocation_counter.hpp"
 
 namespace safetwist::model {
@@ -71,8 +72,7 @@ TEST(ForwardDynamicsStatus, NonFiniteTorqueIsNonFiniteInputForEveryModel) {
       }
     }
     // Finite inputs whose acceleration overflows: kNonFiniteOutput.
-    EXPECT_EQ(model->forwardDynamics(q, v, Vector::Constant(3, 1e308), a),
-              Status::kNonFiniteOutput)
+    EXPECT_EQ(model->forwardDynamics(q, v, Vector::Constant(3, 1e308), a), Status::kNonFiniteOutput)
         << c.name;
     EXPECT_EQ(toString(Status::kNonFiniteInput), "non_finite_input");
   }

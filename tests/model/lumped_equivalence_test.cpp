@@ -26,6 +26,7 @@
 #include "safetwist/common/error.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+
 #include "support/random.hpp"
 
 namespace safetwist::model {

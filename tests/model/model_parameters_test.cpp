@@ -2,10 +2,6 @@
 // round trips, the effect of each kind of parameter on M and the bias, and rejection of
 // wrong sizes and invalid values with the parameter named.
 
-#include <gtest/gtest.h>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,10 +13,15 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
 #include "safetwist/model/constant_inertia_model.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+
 #include "support/diagonal_model.hpp"
 #include "support/random.hpp"
 

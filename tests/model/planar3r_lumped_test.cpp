@@ -4,10 +4,11 @@
 #include <numbers>
 #include <random>
 
-#include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
 
 #include "safetwist/common/error.hpp"
+
 #include "support/random.hpp"
 
 namespace safetwist::model {

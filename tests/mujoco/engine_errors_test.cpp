@@ -3,7 +3,6 @@
 // exit(1); warnings are counted; nothing is printed; the handler is per thread. And the
 // model file checks that run before MuJoCo reads a file: a regular file, bounded sizes.
 
-#include <mujoco/mujoco.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -16,11 +15,13 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
-#include "../../src/mujoco/engine_guard.hpp"
 #include "safetwist/common/error.hpp"
 #include "safetwist/mujoco/mujoco_model.hpp"
 #include "safetwist/mujoco/mujoco_plant.hpp"
+
+#include "../../src/mujoco/engine_guard.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace safetwist::mujoco {
@@ -155,9 +156,8 @@ TEST(MujocoEngineGuard, AnErrorLeavesTheGuardedCallWithItsMessage) {
   // Nested: the innermost call is the target; the outer one goes on.
   char inner[detail::kEngineMessageSize];
   bool inner_failed = false;
-  EXPECT_TRUE(detail::guarded(message, [&] {
-    inner_failed = !detail::guarded(inner, [] { mju_error("inner"); });
-  }));
+  EXPECT_TRUE(detail::guarded(
+      message, [&] { inner_failed = !detail::guarded(inner, [] { mju_error("inner"); }); }));
   EXPECT_TRUE(inner_failed);
   EXPECT_STREQ(inner, "inner");
   // A long message is cut, NUL-terminated.
@@ -232,8 +232,7 @@ TEST(MujocoModelFile, APathThatIsNotARegularFileIsRefusedWithoutReadingIt) {
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   const std::string message = loadError(fifo.string());
   fs::remove(fifo);
-  EXPECT_EQ(message.rfind(fifo.string() + ": cannot load: not a regular file", 0), 0u)
-      << message;
+  EXPECT_EQ(message.rfind(fifo.string() + ": cannot load: not a regular file", 0), 0u) << message;
   EXPECT_NE(loadError("/dev/zero").find("not a regular file"), std::string::npos);
 }
 
@@ -243,9 +242,10 @@ TEST(MujocoModelFile, AModelMuJoCoRejectsNamesTheFile) {
   {
     std::FILE* f = std::fopen(bad.c_str(), "w");
     ASSERT_NE(f, nullptr);
-    std::fputs("<mujoco><worldbody><body><joint type=\"hinge\"/><geom size=\"-1\"/>"
-               "</body></worldbody></mujoco>\n",
-               f);
+    std::fputs(
+        "<mujoco><worldbody><body><joint type=\"hinge\"/><geom size=\"-1\"/>"
+        "</body></worldbody></mujoco>\n",
+        f);
     std::fclose(f);
   }
   const std::string message = loadError(bad.string());

@@ -14,6 +14,7 @@
 #include <kdl/chaindynparam.hpp>
 
 #include "safetwist/mujoco/mujoco_model.hpp"
+
 #include "support/random.hpp"
 
 namespace safetwist::mujoco {
@@ -40,8 +41,9 @@ KDL::Chain chainOf(const mjModel& m) {
       joint = KDL::Joint(p + r * at, r * axis, KDL::Joint::RotAxis);
     }
     const KDL::Rotation ri = rotationOf(m.body_iquat + 4 * b);
-    Eigen::Matrix3d principal = Eigen::Vector3d(m.body_inertia[3 * b], m.body_inertia[3 * b + 1],
-                                                m.body_inertia[3 * b + 2]).asDiagonal();
+    Eigen::Matrix3d principal =
+        Eigen::Vector3d(m.body_inertia[3 * b], m.body_inertia[3 * b + 1], m.body_inertia[3 * b + 2])
+            .asDiagonal();
     Eigen::Matrix3d rot;
     for (int i = 0; i < 3; ++i) {
       for (int k = 0; k < 3; ++k) rot(i, k) = ri(i, k);
@@ -61,7 +63,8 @@ TEST(KdlCrossCheck, PandaMassMatrixAndBiasAgreeWithKdl) {
   const mjModel& m = mujoco.mjModelRef();
   const KDL::Chain chain = chainOf(m);
   ASSERT_EQ(static_cast<int>(chain.getNrOfJoints()), 7);
-  KDL::ChainDynParam dynamics(chain, KDL::Vector(m.opt.gravity[0], m.opt.gravity[1], m.opt.gravity[2]));
+  KDL::ChainDynParam dynamics(chain,
+                              KDL::Vector(m.opt.gravity[0], m.opt.gravity[1], m.opt.gravity[2]));
   std::mt19937 rng(7);
   Matrix mass(7, 7);
   Vector bias(7);
@@ -83,8 +86,10 @@ TEST(KdlCrossCheck, PandaMassMatrixAndBiasAgreeWithKdl) {
       kdl_bias[i] = coriolis(i) + gravity(i);  // tau = H q'' + C q' + G
       for (int j = 0; j < 7; ++j) kdl_mass(i, j) = h(i, j);
     }
-    worst_mass = std::max(worst_mass, (mass - kdl_mass).cwiseAbs().maxCoeff() / kdl_mass.cwiseAbs().maxCoeff());
-    worst_bias = std::max(worst_bias, (bias - kdl_bias).cwiseAbs().maxCoeff() / kdl_bias.cwiseAbs().maxCoeff());
+    worst_mass = std::max(worst_mass,
+                          (mass - kdl_mass).cwiseAbs().maxCoeff() / kdl_mass.cwiseAbs().maxCoeff());
+    worst_bias = std::max(worst_bias,
+                          (bias - kdl_bias).cwiseAbs().maxCoeff() / kdl_bias.cwiseAbs().maxCoeff());
   }
   std::cout << "Panda, MuJoCo against KDL: max relative difference M " << worst_mass << ", bias "
             << worst_bias << "\n";

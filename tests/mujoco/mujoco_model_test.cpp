@@ -6,10 +6,6 @@
 
 #include "safetwist/mujoco/mujoco_model.hpp"
 
-#include <gtest/gtest.h>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -17,9 +13,14 @@
 #include <random>
 #include <string>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/model/planar_arm.hpp"
+
 #include "support/allocation_counter.hpp"
 #include "support/random.hpp"
 

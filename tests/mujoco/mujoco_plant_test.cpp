@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "safetwist/common/error.hpp"
+
 #include "support/allocation_counter.hpp"
 
 namespace safetwist::mujoco {

@@ -8,6 +8,7 @@
 
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/mujoco/mujoco_model.hpp"
+
 #include "support/random.hpp"
 
 namespace safetwist::mujoco {

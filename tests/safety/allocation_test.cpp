@@ -5,15 +5,16 @@
 // sanity tests below show it catches both a plain `new` and an Eigen::VectorXd temporary, so
 // a zero count is meaningful.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
+
 #include "support/allocation_counter.hpp"
 
 namespace {

@@ -5,8 +5,6 @@
 
 #include "safetwist/safety/cbf_qp_filter.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,12 +13,15 @@
 #include <ostream>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/safety/position_barrier.hpp"
 #include "safetwist/safety/reference_constraint_set.hpp"
-#include "support/diagonal_model.hpp"
+
 #include "safety/safety_test_support.hpp"
+#include "support/diagonal_model.hpp"
 
 namespace safetwist::safety {
 namespace {
@@ -220,8 +221,8 @@ TEST(CbfQpFilter, VelocityLimitAndBarrierRowsByHand) {
                                   Vector::Constant(1, 50.0), tau),
             Status::kOk);
   // cos q q'' <= sin q v^2 - 20 cos q v + 100 (0.5 - sin q); q'' = (tau - 0.5 v) / 2.
-  const double a_max = (std::sin(q) * v * v - 20.0 * std::cos(q) * v + 100.0 * (0.5 - std::sin(q))) /
-                       std::cos(q);
+  const double a_max =
+      (std::sin(q) * v * v - 20.0 * std::cos(q) * v + 100.0 * (0.5 - std::sin(q))) / std::cos(q);
   EXPECT_NEAR(tau(0), 2.0 * a_max + 0.5 * v, 1e-10);
   EXPECT_NEAR(barrier_filter.barrierValues()(0), 0.5 - std::sin(q), 1e-15);
 }
@@ -265,8 +266,7 @@ TEST(CbfQpFilter, NonFiniteAndWrongSizedInputsGiveFiniteDocumentedOutputs) {
   EXPECT_EQ(tau(0), 0.0);
   // bias = damping * v overflows: kNonFiniteOutput, tau = tau_nom.
   model->damping(0) = 1e308;
-  EXPECT_EQ(filter.filter(one, Vector::Constant(1, 10.0), tau_nom, tau),
-            Status::kNonFiniteOutput);
+  EXPECT_EQ(filter.filter(one, Vector::Constant(1, 10.0), tau_nom, tau), Status::kNonFiniteOutput);
   EXPECT_EQ(tau(0), 100.0);
   model->damping(0) = 0.5;
   // Huge but finite state: the bound g overflows.
@@ -311,11 +311,11 @@ TEST(CbfQpFilter, CloneIsIndependentAndUsableThroughTheInterface) {
 //     h_i(t) >= -D / k0,   D = max_k max_i max(0, L_ki dt - E_i(t_k)).
 // L_ki is taken as the largest |E_i(t_{j+1}) - E_i(t_j)| / (dt/4) between the substeps.
 struct LoopResult {
-  double min_barrier = std::numeric_limits<double>::infinity();  // min_t min_i h_i(q(t))
+  double min_barrier = std::numeric_limits<double>::infinity();            // min_t min_i h_i(q(t))
   double min_sampled_condition = std::numeric_limits<double>::infinity();  // min_k E(t_k)
-  double max_deficit = 0.0;     // max_t max(0, -E(t)) on the substep grid
-  double deficit_bound = 0.0;   // D
-  double final_barrier = 0.0;   // h_0(q(T))
+  double max_deficit = 0.0;    // max_t max(0, -E(t)) on the substep grid
+  double deficit_bound = 0.0;  // D
+  double final_barrier = 0.0;  // h_0(q(T))
   long infeasible = 0;
 };
 
@@ -393,9 +393,10 @@ TEST(CbfQpFilterClosedLoop, KeepsTheBarrierOnThePaperArmWithinTheSamplingBound) 
   EXPECT_EQ(filtered.infeasible, 0);
   // Not conservative: the arm settles on the boundary of S (h -> 0), not far inside it.
   EXPECT_LT(filtered.final_barrier, 1e-2);
-  std::printf("[ info ] filtered: min h = %.3g, bound -D/k0 = %.3g, max deficit %.3g, "
-              "final h = %.3g\n",
-              filtered.min_barrier, -bound, filtered.max_deficit, filtered.final_barrier);
+  std::printf(
+      "[ info ] filtered: min h = %.3g, bound -D/k0 = %.3g, max deficit %.3g, "
+      "final h = %.3g\n",
+      filtered.min_barrier, -bound, filtered.max_deficit, filtered.final_barrier);
 
   const LoopResult unfiltered = runPaperLoop(false);
   EXPECT_LT(unfiltered.min_barrier, -1.0);  // q1+q2+q3 -> 6: h -> 2.9 - 6 = -3.1

@@ -5,8 +5,6 @@
 
 #include "safetwist/safety/cbf_qp.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,11 +13,14 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
 #include "safetwist/safety/polyhedral_projector.hpp"
-#include "support/random.hpp"
+
 #include "safety/safety_test_support.hpp"
 #include "safety/slsqp_qp.hpp"
+#include "support/random.hpp"
 
 namespace safetwist::safety {
 namespace {
@@ -75,9 +76,9 @@ KktResiduals kktResiduals(const QpProblem& p, const Vector& x, const Vector& lam
   KktResiduals res;
   const Vector s = slack.size() ? slack : Vector::Zero(p.g.size());
   constexpr double kTiny = std::numeric_limits<double>::min();
-  res.stationarity = (x - p.target + p.G.transpose() * lambda).lpNorm<Eigen::Infinity>() /
-                     (p.target.norm() + x.norm() + (p.G.cwiseAbs().transpose() * lambda).norm() +
-                      kTiny);
+  res.stationarity =
+      (x - p.target + p.G.transpose() * lambda).lpNorm<Eigen::Infinity>() /
+      (p.target.norm() + x.norm() + (p.G.cwiseAbs().transpose() * lambda).norm() + kTiny);
   const double lambda_scale = (lambda.size() ? lambda.lpNorm<Eigen::Infinity>() : 0.0) + kTiny;
   for (int i = 0; i < p.g.size(); ++i) {
     const double row_scale = p.G.row(i).cwiseAbs().dot(x.cwiseAbs()) + std::abs(p.g(i)) + s(i);
@@ -129,9 +130,10 @@ TEST(CbfQpRandom, KktConditionsHoldOnRandomFeasibleProblems) {
   const double worst_kkt = std::max({worst.stationarity, worst.primal, worst.complementarity});
   EXPECT_GE(worst_kkt, 0.5e-14);
   EXPECT_LE(worst_kkt, 1.5e-14);
-  std::printf("[ info ] %d solves; worst relative stationarity %.2g, primal %.2g, "
-              "complementarity %.2g\n",
-              solves, worst.stationarity, worst.primal, worst.complementarity);
+  std::printf(
+      "[ info ] %d solves; worst relative stationarity %.2g, primal %.2g, "
+      "complementarity %.2g\n",
+      solves, worst.stationarity, worst.primal, worst.complementarity);
 }
 
 TEST(CbfQpRandom, AgreesWithNloptSlsqp) {
@@ -148,8 +150,7 @@ TEST(CbfQpRandom, AgreesWithNloptSlsqp) {
         ASSERT_EQ(qp.solve(p.G, p.g, p.target), Status::kOk);
         ASSERT_GT(slsqp.solve(p.G, p.g, p.target), 0) << "SLSQP failed: n=" << n << " r=" << r;
         const Vector reference = slsqp.solution();
-        const double difference =
-            (qp.solution() - reference).norm() / (1.0 + reference.norm());
+        const double difference = (qp.solution() - reference).norm() / (1.0 + reference.norm());
         // README: "agrees with NLopt's SLSQP to 3e-13" (below 3.5e-13).
         EXPECT_LE(difference, 3.5e-13) << "n=" << n << " r=" << r << " trial " << trial;
         // The projector's objective is never worse than SLSQP's (both feasible to rounding).
@@ -164,8 +165,7 @@ TEST(CbfQpRandom, AgreesWithNloptSlsqp) {
   // with Debian 12's NLopt 2.7.1).
   EXPECT_GE(worst, 2.5e-13);
   EXPECT_LE(worst, 3.5e-13);
-  std::printf("[ info ] %d problems; worst relative difference to SLSQP %.2g\n", compared,
-              worst);
+  std::printf("[ info ] %d problems; worst relative difference to SLSQP %.2g\n", compared, worst);
 }
 
 TEST(PolyhedralProjectorSetConstraints, RejectsWrongSizesAndNonFiniteEntriesAndKeepsRows) {

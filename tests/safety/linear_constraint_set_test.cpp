@@ -3,11 +3,11 @@
 
 #include "safetwist/safety/linear_constraint_set.hpp"
 
-#include <gtest/gtest.h>
-
 #include <limits>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "safetwist/common/error.hpp"
 
@@ -74,8 +74,7 @@ TEST(LinearConstraintSetValidation, RejectsWrongSizeOfW) {
 
 TEST(LinearConstraintSetValidation, RejectsZeroW) {
   const std::string message = constructionError(3, {kValid, kValid, {Vector3d::Zero(), -1.0, 0.0}});
-  EXPECT_NE(message.find("constraint 3: w is the zero vector"), std::string::npos)
-      << message;
+  EXPECT_NE(message.find("constraint 3: w is the zero vector"), std::string::npos) << message;
 }
 
 TEST(LinearConstraintSetValidation, RejectsWWhoseNormUnderflows) {
@@ -86,8 +85,7 @@ TEST(LinearConstraintSetValidation, RejectsWWhoseNormUnderflows) {
 
 TEST(LinearConstraintSetValidation, RejectsNanInW) {
   const std::string message = constructionError(3, {{Vector3d(1, kNan, 0), 0.0, 0.0}});
-  EXPECT_NE(message.find("constraint 1: w[2] = nan; expected finite values"),
-            std::string::npos)
+  EXPECT_NE(message.find("constraint 1: w[2] = nan; expected finite values"), std::string::npos)
       << message;
 }
 
@@ -100,9 +98,9 @@ TEST(LinearConstraintSetValidation, RejectsNonFiniteB) {
   EXPECT_NE(constructionError(3, {{Vector3d(1, 0, 0), kNan, 0.0}})
                 .find("constraint 1: b = nan; expected a finite value"),
             std::string::npos);
-  EXPECT_NE(constructionError(3, {kValid, {Vector3d(1, 0, 0), kInf, 0.0}})
-                .find("constraint 2: b = inf"),
-            std::string::npos);
+  EXPECT_NE(
+      constructionError(3, {kValid, {Vector3d(1, 0, 0), kInf, 0.0}}).find("constraint 2: b = inf"),
+      std::string::npos);
 }
 
 TEST(LinearConstraintSetValidation, RejectsNegativeTolerance) {
@@ -113,12 +111,12 @@ TEST(LinearConstraintSetValidation, RejectsNegativeTolerance) {
 }
 
 TEST(LinearConstraintSetValidation, RejectsNonFiniteTolerance) {
-  EXPECT_NE(constructionError(3, {{Vector3d(1, 0, 0), -1.0, kNan}})
-                .find("constraint 1: tolerance = nan"),
-            std::string::npos);
-  EXPECT_NE(constructionError(3, {{Vector3d(1, 0, 0), -1.0, kInf}})
-                .find("constraint 1: tolerance = inf"),
-            std::string::npos);
+  EXPECT_NE(
+      constructionError(3, {{Vector3d(1, 0, 0), -1.0, kNan}}).find("constraint 1: tolerance = nan"),
+      std::string::npos);
+  EXPECT_NE(
+      constructionError(3, {{Vector3d(1, 0, 0), -1.0, kInf}}).find("constraint 1: tolerance = inf"),
+      std::string::npos);
 }
 
 TEST(LinearConstraintSetEmptySet, NamesExactlyTheTwoConflictingConstraints) {

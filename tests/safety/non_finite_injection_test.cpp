@@ -7,8 +7,6 @@
 // reference is a state, what its header documents (the (G1) advance from the failed
 // call's outputs, then the snap back onto q_d, after which it equals the twin again).
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -16,12 +14,15 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/model/planar3r_lumped.hpp"
 #include "safetwist/safety/cbf_qp_filter.hpp"
 #include "safetwist/safety/reference_clamp.hpp"
 #include "safetwist/safety/reference_constraint_set.hpp"
 #include "safetwist/safety/reference_governor.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
+
 #include "safety/safety_test_support.hpp"
 #include "support/poisoned.hpp"
 
@@ -88,9 +89,7 @@ struct ReferenceCase {
   std::function<std::unique_ptr<ReferenceStage>(std::shared_ptr<Poison>, PoisonedOutput)> make;
 };
 
-ReferenceGovernorSettings governorSettings() {
-  return ReferenceGovernorSettings::defaults(kDt);
-}
+ReferenceGovernorSettings governorSettings() { return ReferenceGovernorSettings::defaults(kDt); }
 
 std::vector<ReferenceCase> referenceCases() {
   // Outside S (q1 + q2 + q3 about 3.5 > 2.9): the projection is active at every tick.
@@ -257,8 +256,8 @@ TEST(NonFiniteInjection, GovernorBarrierReturningNonFiniteValuesHolds) {
   for (const Output& output : outputs) {
     for (int entry = 0; entry < output.entries; ++entry) {
       for (double bad_value : kBadValues) {
-        SCOPED_TRACE(std::string(output.name) + "[" + std::to_string(entry) + "] = " +
-                     valueName(bad_value));
+        SCOPED_TRACE(std::string(output.name) + "[" + std::to_string(entry) +
+                     "] = " + valueName(bad_value));
         auto poison = std::make_shared<Poison>();
         poison->entry = entry;
         poison->value = bad_value;
@@ -327,8 +326,7 @@ struct TorqueCase {
   bool barrier;
 };
 
-std::unique_ptr<CbfQpFilter> makeFilter(const TorqueCase& c,
-                                        const std::shared_ptr<Poison>& poison,
+std::unique_ptr<CbfQpFilter> makeFilter(const TorqueCase& c, const std::shared_ptr<Poison>& poison,
                                         PoisonedOutput which) {
   ReferenceConstraintSet set(testing::paperConstraints());
   if (c.barrier) set.addBarrier(PoisonedBarrier(3, 1.5, poison, which));  // q1 <= 1.5
@@ -341,10 +339,11 @@ std::unique_ptr<CbfQpFilter> makeFilter(const TorqueCase& c,
       settings);
 }
 
-const TorqueCase kTorqueCases[] = {{"cbf_qp/torque", CbfQpMetric::kTorque, false},
-                                   {"cbf_qp/acceleration", CbfQpMetric::kAcceleration, false},
-                                   {"cbf_qp/torque+barrier", CbfQpMetric::kTorque, true},
-                                   {"cbf_qp/acceleration+barrier", CbfQpMetric::kAcceleration, true}};
+const TorqueCase kTorqueCases[] = {
+    {"cbf_qp/torque", CbfQpMetric::kTorque, false},
+    {"cbf_qp/acceleration", CbfQpMetric::kAcceleration, false},
+    {"cbf_qp/torque+barrier", CbfQpMetric::kTorque, true},
+    {"cbf_qp/acceleration+barrier", CbfQpMetric::kAcceleration, true}};
 
 /// Runs kWarmUp clean ticks on both, one tick with the poison on (stage) or the input
 /// changed by `corrupt`, then checks the status, the output, the counters and recovery.
@@ -424,8 +423,8 @@ TEST(NonFiniteInjection, TorqueStageModelAndBarrierReturningNonFiniteValues) {
       if (output.needs_barrier && !c.barrier) continue;
       for (int entry = 0; entry < output.entries; ++entry) {
         for (double bad_value : kBadValues) {
-          SCOPED_TRACE(c.name + ": " + output.name + "[" + std::to_string(entry) + "] = " +
-                       valueName(bad_value));
+          SCOPED_TRACE(c.name + ": " + output.name + "[" + std::to_string(entry) +
+                       "] = " + valueName(bad_value));
           auto poison = std::make_shared<Poison>();
           poison->entry = entry;
           poison->value = bad_value;

@@ -3,16 +3,17 @@
 
 #include "safetwist/safety/position_barrier.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
 #include "safetwist/safety/reference_constraint_set.hpp"
+
 #include "support/random.hpp"
 
 namespace safetwist::safety {

@@ -3,10 +3,6 @@
 // constraints meet: feasibility, the KKT conditions, agreement with a brute-force projection
 // over all active subsets, and q_r == q_d inside S.
 
-#include <gtest/gtest.h>
-
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,9 +11,14 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <gtest/gtest.h>
+
 #include "safetwist/safety/polyhedral_projector.hpp"
-#include "support/random.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
+
+#include "support/random.hpp"
 
 namespace safetwist {
 // Readable Status values in gtest failure messages.
@@ -36,7 +37,8 @@ struct RandomProblem {
 };
 
 Vector randomNormal(std::mt19937& rng, int n) {
-  return testing::standardNormal(rng, n) * std::exp(testing::uniform(rng, -1.0, 1.0));  // norms between ~0.4 and ~2.7 times sqrt(n)
+  return testing::standardNormal(rng, n) *
+         std::exp(testing::uniform(rng, -1.0, 1.0));  // norms between ~0.4 and ~2.7 times sqrt(n)
 }
 
 // Every constraint holds at q0; ~40% pass through q0 (margin 0), which makes corners where

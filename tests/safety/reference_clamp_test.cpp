@@ -4,15 +4,16 @@
 
 #include "safetwist/safety/reference_clamp.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <ostream>
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/safety/reference_shaper.hpp"
+
 #include "safety/safety_test_support.hpp"
 #include "support/random.hpp"
 
@@ -70,9 +71,9 @@ TEST(ReferenceClamp, FallbacksHoldTheReferenceAndOutputsMayAliasInputs) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Vector qr(3), qr_dot(3), qr_ddot(3);
   // A first good call sets the held reference to q_r = (2.9/3, 2.9/3, 2.9/3).
-  ASSERT_EQ(clamp.shape(Vector3d(2, 2, 2), Vector3d(1, 1, 1), Vector3d(1, 1, 1), qr, qr_dot,
-                        qr_ddot),
-            Status::kOk);
+  ASSERT_EQ(
+      clamp.shape(Vector3d(2, 2, 2), Vector3d(1, 1, 1), Vector3d(1, 1, 1), qr, qr_dot, qr_ddot),
+      Status::kOk);
   const Vector held = qr;
   EXPECT_EQ(clamp.projection().heldReference(), held);
   for (int which = 0; which < 3; ++which) {
@@ -103,8 +104,9 @@ TEST(ReferenceClamp, FallbacksHoldTheReferenceAndOutputsMayAliasInputs) {
 }
 
 TEST(ReferenceStages, BothWorkThroughTheInterfaceAndClone) {
-  std::unique_ptr<ReferenceStage> stages[2] = {std::make_unique<ReferenceShaper>(paperConstraints()),
-                                               std::make_unique<ReferenceClamp>(paperConstraints())};
+  std::unique_ptr<ReferenceStage> stages[2] = {
+      std::make_unique<ReferenceShaper>(paperConstraints()),
+      std::make_unique<ReferenceClamp>(paperConstraints())};
   for (const auto& stage : stages) {
     const std::unique_ptr<ReferenceStage> copy = stage->clone();
     EXPECT_STREQ(copy->typeName(), stage->typeName());

@@ -7,8 +7,6 @@
 
 #include "safetwist/safety/reference_governor.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -17,10 +15,13 @@
 #include <random>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
 #include "safetwist/safety/position_barrier.hpp"
 #include "safetwist/safety/reference_constraint_set.hpp"
 #include "safetwist/safety/reference_shaper.hpp"
+
 #include "safety/safety_test_support.hpp"
 #include "safety/sine_trajectory.hpp"
 #include "support/allocation_counter.hpp"

@@ -3,13 +3,13 @@
 
 #include "safetwist/safety/reference_shaper.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <ostream>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace safetwist {
 // Readable Status values in gtest failure messages.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "safetwist/common/types.hpp"
+
 #include "support/random.hpp"
 
 namespace safetwist::testing {

@@ -5,25 +5,26 @@
 // builds it from its schema's defaults. Counted with the shared counter of tests/support
 // (its sanity tests are in allocation_test.cpp).
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <random>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/model/planar3r_lumped.hpp"
+#include "safetwist/registry/builtin.hpp"
 #include "safetwist/safety/cbf_qp.hpp"
 #include "safetwist/safety/cbf_qp_filter.hpp"
 #include "safetwist/safety/polyhedral_projector.hpp"
-#include "safetwist/registry/builtin.hpp"
 #include "safetwist/safety/position_barrier.hpp"
 #include "safetwist/safety/reference_clamp.hpp"
 #include "safetwist/safety/stage_entry.hpp"
-#include "support/diagonal_model.hpp"
+
 #include "safety/safety_test_support.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/diagonal_model.hpp"
 #include "support/random.hpp"
 
 namespace safetwist::safety {
@@ -138,8 +139,8 @@ TEST(SafetyStagesRealTime, EveryRegisteredStageBuildsFromItsDefaultsAndNeverAllo
   const LinearConstraintSet linear = paperConstraints();
   ReferenceConstraintSet general(linear);
   // The tip of a 3-link arm (links 1, 0.8, 0.5 m) below y = 2 m, 1 cm margin.
-  general.addBarrier(PlanarTipHalfPlaneBarrier(Vector3d(1.0, 0.8, 0.5), Eigen::Vector2d(0, 1),
-                                               2.0, 0.01));
+  general.addBarrier(
+      PlanarTipHalfPlaneBarrier(Vector3d(1.0, 0.8, 0.5), Eigen::Vector2d(0, 1), 2.0, 0.01));
   const model::Planar3rLumped model = model::Planar3rLumped::paper();
   constexpr double kDt = 1e-3;
   constexpr int kTicks = 2000;

@@ -4,11 +4,11 @@
 // (or a comment here) prints, both sides of that figure at the precision it is printed: the
 // runs are deterministic.
 
-#include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/comparison.hpp"
 
 #include <gtest/gtest.h>
 
+#include "safetwist/registry/builtin.hpp"
 #include "safetwist/sim/metrics.hpp"
 
 namespace safetwist::scenario {
@@ -48,14 +48,13 @@ TEST(ComparisonMethods, EveryDefaultMethodLoadsAsNamed) {
   ASSERT_EQ(names.size(), controllerPresets().size() + 5);
   for (const ComparisonMethod& m : resolveMethods(base, names)) {
     const Scenario s = methodScenario(kPaper, m.name);
-    const std::string expected_type =
-        m.controller == "sliding_mode_boundary_layer" ? "sliding_mode"
-        : m.controller == "adaptive_super_twisting_guarded" ? "adaptive_super_twisting"
-                                                             : m.controller;
+    const std::string expected_type = m.controller == "sliding_mode_boundary_layer" ? "sliding_mode"
+                                      : m.controller == "adaptive_super_twisting_guarded"
+                                          ? "adaptive_super_twisting"
+                                          : m.controller;
     EXPECT_EQ(s.controller.type(), expected_type) << m.name;
     EXPECT_EQ(s.controller.build(s.controller_model->clone())->typeName(), expected_type) << m.name;
-    EXPECT_EQ(s.safety.method(), m.safety == "cbf_qp_acceleration" ? "cbf_qp" : m.safety)
-        << m.name;
+    EXPECT_EQ(s.safety.method(), m.safety == "cbf_qp_acceleration" ? "cbf_qp" : m.safety) << m.name;
   }
 }
 
@@ -218,9 +217,8 @@ TEST(ComparisonClosedLoop, ClampEatsTheMarginWhereShapingDoesNot) {
   // (README table: +0.546, against -0.0084 with shaping).
   expectWithin(runMethod(kPaper, "adaptive_super_twisting+clamp").max_constraint_value, 0.5455,
                0.5465, "adaptive_super_twisting+clamp: max phi");
-  expectWithin(
-      runMethod(kPaper, "adaptive_super_twisting+reference_shaping").max_constraint_value,
-      -0.00845, -0.00835, "adaptive_super_twisting+reference_shaping: max phi");
+  expectWithin(runMethod(kPaper, "adaptive_super_twisting+reference_shaping").max_constraint_value,
+               -0.00845, -0.00835, "adaptive_super_twisting+reference_shaping: max phi");
 }
 
 TEST(ComparisonClosedLoop, PureSignSlidingModeChattersAndTheBoundaryLayerRemovesIt) {

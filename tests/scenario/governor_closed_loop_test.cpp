@@ -88,11 +88,10 @@ TEST(GovernorClosedLoop, KeepsTheConstraintUnderTorqueLimitsWhereTheShaperBreaks
     std::string controller;
     double shaped_low, shaped_high, governed_low, governed_high;  // the printed intervals
   };
-  for (const Case& c : {Case{kGuard, 0.0175, 0.0185, -0.0915, -0.0905},
-                        Case{"controller={type: pd, kp: 2500, kd: 100}", 0.00775, 0.00785,
-                             -0.09955, -0.09945}}) {
-    const double shaped =
-        run("robust-delay-saturation.yaml", {c.controller}).max_constraint_value;
+  for (const Case& c :
+       {Case{kGuard, 0.0175, 0.0185, -0.0915, -0.0905},
+        Case{"controller={type: pd, kp: 2500, kd: 100}", 0.00775, 0.00785, -0.09955, -0.09945}}) {
+    const double shaped = run("robust-delay-saturation.yaml", {c.controller}).max_constraint_value;
     const double governed =
         run("robust-delay-saturation.yaml", {c.controller, kGovernor}).max_constraint_value;
     EXPECT_GT(shaped, 0.0) << c.controller;
@@ -115,8 +114,9 @@ TEST(GovernorClosedLoop, VelocityLimitOnTheReferenceHolds) {
   for (long k = 1; k < log.rows(); ++k) {
     for (int j = 0; j < 3; ++j) {
       fastest = std::max(fastest, std::abs(log.at(k, log.qrDot() + j)));
-      fastest_desired = std::max(
-          fastest_desired, std::abs(log.at(k, log.qd() + j) - log.at(k - 1, log.qd() + j)) * 1000.0);
+      fastest_desired =
+          std::max(fastest_desired,
+                   std::abs(log.at(k, log.qd() + j) - log.at(k - 1, log.qd() + j)) * 1000.0);
     }
   }
   expectWithin(fastest_desired, 1.175, 1.185, "max |q_d'| by differences");
@@ -158,14 +158,15 @@ TEST(CbfQpClosedLoop, KeepsAJointVelocityLimitOnThePlant) {
     EXPECT_EQ(simulator->run(), Status::kOk);
     double v = 0.0;
     for (long k = 0; k < simulator->log().rows(); ++k) {
-      for (int j = 0; j < 3; ++j) v = std::max(v, std::abs(simulator->log().at(k, simulator->log().qDot() + j)));
+      for (int j = 0; j < 3; ++j)
+        v = std::max(v, std::abs(simulator->log().at(k, simulator->log().qDot() + j)));
     }
     return v;
   };
   const std::string pd = "controller={type: pd, kp: 2500, kd: 100}";
   expectWithin(fastest({pd, "safety.method=none"}), 1.175, 1.185, "open loop");
-  expectWithin(fastest({pd, "safety={method: cbf_qp, velocity_limit: 0.3}"}) - 0.3, 2.5e-5,
-               3.5e-5, "cbf_qp: excess over the limit");
+  expectWithin(fastest({pd, "safety={method: cbf_qp, velocity_limit: 0.3}"}) - 0.3, 2.5e-5, 3.5e-5,
+               "cbf_qp: excess over the limit");
 }
 
 }  // namespace

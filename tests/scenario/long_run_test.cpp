@@ -40,8 +40,6 @@
 // ramp-down and at rest, where the error is smaller). Measured, the ratios are about 1.0
 // (0.0137 / 0.0132 and 0.0115 / 0.0124).
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -50,9 +48,12 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/control/adaptive_super_twisting.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/simulator.hpp"
+
 #include "support/allocation_counter.hpp"
 
 namespace safetwist::scenario {
@@ -116,8 +117,8 @@ HourRun runHour(const std::vector<std::string>& overrides) {
   }
   const double dt = simulator->controlPeriod();
   Vector phi(simulator->constraints().size());
-  Window* windows[] = {&run.first70, &run.last70, &run.first_periods,
-                       &run.last_periods, &run.start, &run.hour};
+  Window* windows[] = {&run.first70,      &run.last70, &run.first_periods,
+                       &run.last_periods, &run.start,  &run.hour};
 
   run.rss_before = residentKilobytes();
   {
@@ -131,7 +132,8 @@ HourRun runHour(const std::vector<std::string>& overrides) {
       }
       const double t = static_cast<double>(k) * dt;
       // e = q - q_r of this tick (the measured state is exact in this scenario)
-      for (Window* w : windows) w->add(t, law->trackingError(), law->gainUsed(), law->signIntegral());
+      for (Window* w : windows)
+        w->add(t, law->trackingError(), law->gainUsed(), law->signIntegral());
       simulator->constraints().hardValues(simulator->position(), phi);  // the next tick's q
       run.max_constraint = std::max(run.max_constraint, phi.maxCoeff());
     }
@@ -180,11 +182,11 @@ HourRun runHour(const std::vector<std::string>& overrides) {
             << run.hour.max_xi << "; final gamma " << law->gamma().transpose() << "\n"
             << "[ long run ] rms ||e|| [rad]: [1, 70] s " << run.first70.rmsError()
             << ", [3530, 3600] s " << run.last70.rmsError() << "; [11, 59] s "
-            << run.first_periods.rmsError() << ", [3531, 3579] s "
-            << run.last_periods.rmsError() << "\n"
+            << run.first_periods.rmsError() << ", [3531, 3579] s " << run.last_periods.rmsError()
+            << "\n"
             << "[ long run ] max phi(q) " << run.max_constraint << "; VmRSS " << run.rss_before
-            << " -> " << run.rss_after << " kB; " << run.allocations
-            << " allocations in the loop; " << run.warnings << " safety warnings\n";
+            << " -> " << run.rss_after << " kB; " << run.allocations << " allocations in the loop; "
+            << run.warnings << " safety warnings\n";
   ::testing::Test::RecordProperty("wall_seconds", std::to_string(run.wall));
   ::testing::Test::RecordProperty("max_gamma_first_70s", std::to_string(run.start.max_gamma));
   ::testing::Test::RecordProperty("max_gamma_hour", std::to_string(run.hour.max_gamma));

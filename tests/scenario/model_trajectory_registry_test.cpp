@@ -17,10 +17,10 @@
 
 #include <gtest/gtest.h>
 
-#include "support/mujoco.hpp"
-
 #include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/scenario.hpp"
+
+#include "support/mujoco.hpp"
 
 namespace safetwist::scenario {
 namespace {
@@ -83,10 +83,12 @@ Block exampleBlock(const ParameterSchema& schema, const ParameterValues& example
 /// the file's (the model built through the entry).
 int exampleDof(const model::ModelEntry& entry) {
   switch (entry.dof_source) {
-    case model::DofSource::kFixed: return entry.fixed_dof;
+    case model::DofSource::kFixed:
+      return entry.fixed_dof;
     case model::DofSource::kListLength:
       return static_cast<int>(entry.example.vector(entry.dof_key).size());
-    case model::DofSource::kFile: break;
+    case model::DofSource::kFile:
+      break;
   }
   ParameterValues v;
   for (const auto& [key, value] : entry.example.entries()) {
@@ -347,9 +349,9 @@ TEST(ModelRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
 }
 
 TEST(ModelRegistry, LumpedThetaSumsOfInertiasArePositiveAtTheirEntry) {
-  const Text t = scenarioText(
-      "planar3r_lumped", {{"theta", "[1.0425, 0, 0.1788, 0.1742, 0.02809, 0.04047]"}}, "paper",
-      paperBlock(3));
+  const Text t =
+      scenarioText("planar3r_lumped", {{"theta", "[1.0425, 0, 0.1788, 0.1742, 0.02809, 0.04047]"}},
+                   "paper", paperBlock(3));
   const std::string message = loadError(t.yaml);
   // Entry 2 of the flow list "[1.0425, 0, ...": 9 characters after the '['.
   EXPECT_NE(message.find(at(t, "robot.theta", 9) + "robot.theta[2]: expected > 0"),
@@ -363,9 +365,9 @@ TEST(ModelRegistry, AFixedOrFileGivenJointCountOtherThanTheRobotsIsRefused) {
                       {"lengths", "[0.5, 0.5]"},
                       {"com_distances", "[0.25, 0.25]"},
                       {"inertias", "[0.02, 0.02]"}};
-  const Text t = scenarioText("planar_arm", arm2, "paper", {{"amplitude", "[0.1, 0.1]"}},
-                              "controller_model:\n  type: planar3r_lumped\n  theta: " +
-                                  kLumped.front().second + "\n");
+  const Text t = scenarioText(
+      "planar_arm", arm2, "paper", {{"amplitude", "[0.1, 0.1]"}},
+      "controller_model:\n  type: planar3r_lumped\n  theta: " + kLumped.front().second + "\n");
   const int line = t.line.at("trajectory.amplitude") + 2;  // controller_model.type
   EXPECT_NE(loadError(t.yaml).find("t.yaml:" + std::to_string(line) +
                                    ":9: controller_model.type: planar3r_lumped has 3 joints, the "
@@ -446,8 +448,8 @@ TEST(TrajectoryRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
     return scenarioText("planar3r_lumped", kLumped, "paper", b);
   };
   const Text omega = with("omega", "0");
-  EXPECT_NE(loadError(omega.yaml).find(at(omega, "trajectory.omega") +
-                                       "trajectory.omega: expected > 0, got 0"),
+  EXPECT_NE(loadError(omega.yaml)
+                .find(at(omega, "trajectory.omega") + "trajectory.omega: expected > 0, got 0"),
             std::string::npos)
       << loadError(omega.yaml);
   const Text big = with("half_cycles", "1000002");
@@ -457,8 +459,9 @@ TEST(TrajectoryRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
             std::string::npos)
       << loadError(big.yaml);
   const Text fraction = with("half_cycles", "2.5");
-  EXPECT_NE(loadError(fraction.yaml).find(at(fraction, "trajectory.half_cycles") +
-                                          "trajectory.half_cycles: expected a whole number"),
+  EXPECT_NE(loadError(fraction.yaml)
+                .find(at(fraction, "trajectory.half_cycles") +
+                      "trajectory.half_cycles: expected a whole number"),
             std::string::npos)
       << loadError(fraction.yaml);
   // An odd count (the ramp-down would start 2 q0 away from the ramp's value): at the key.
@@ -484,9 +487,9 @@ TEST(TrajectoryRegistry, SchemaErrorsLandAtTheKeysLineAndColumn) {
 TEST(ModelParameterNames, EveryModelSpellsThemNameUnderscoreIndex) {
   for (const auto& [type, example] : minimalModels()) {
     const auto& [block, n] = example;
-    const Text t = scenarioText(type, block, "paper", paperBlock(n),
-                                "controller_model: {type: constant_inertia, inertia: " +
-                                    listOf(n, "1") + "}\n");
+    const Text t = scenarioText(
+        type, block, "paper", paperBlock(n),
+        "controller_model: {type: constant_inertia, inertia: " + listOf(n, "1") + "}\n");
     const Scenario s = loadScenarioFromString(t.yaml, "t.yaml");
     for (const model::DynamicsModel* m : {s.robot.get(), s.controller_model.get()}) {
       for (const std::string& name : m->parameterNames()) {

@@ -4,11 +4,11 @@
 // README prints it (a figure printed as 0.0329 must lie in [0.03285, 0.03295]); a change
 // that moves any printed figure fails here, and the README is updated with it.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
@@ -44,10 +44,10 @@ void expectPrinted(double value, const char* printed, const char* what) {
 /// One row of the README's table, as printed there.
 struct Row {
   const char* max_phi;
-  const char* violation_time;  // [s]
-  const char* rms_error;       // [rad], t >= 1 s
-  const char* max_error;       // [rad], t >= 1 s
-  const char* rms_torque;      // [N m]
+  const char* violation_time;    // [s]
+  const char* rms_error;         // [rad], t >= 1 s
+  const char* max_error;         // [rad], t >= 1 s
+  const char* rms_torque;        // [N m]
   const char* torque_variation;  // [N m/s]
   const char* gamma_min;
   const char* gamma_max;  // max |gamma_i|

@@ -18,6 +18,7 @@
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
+
 #include "support/mujoco.hpp"
 
 namespace safetwist::scenario {
@@ -71,9 +72,10 @@ TEST(ScenarioLoader, LoadsTheBaseScenario) {
   EXPECT_EQ(s.name, "small");
   EXPECT_EQ(s.robot->dof(), 3);
   EXPECT_EQ(s.settings.q0, Vector::Zero(3));
-  EXPECT_EQ(s.controller.parameters.vector("rho"), Vector::Constant(3, 50.0));  // a scalar stands for every joint
-  EXPECT_EQ(s.controller.parameters.vector("gamma0"), Vector::Zero(3));         // default gamma(0) = 0
-  EXPECT_FALSE(s.controller.parameters.has("gamma_min"));        // the law as printed by default
+  EXPECT_EQ(s.controller.parameters.vector("rho"),
+            Vector::Constant(3, 50.0));  // a scalar stands for every joint
+  EXPECT_EQ(s.controller.parameters.vector("gamma0"), Vector::Zero(3));  // default gamma(0) = 0
+  EXPECT_FALSE(s.controller.parameters.has("gamma_min"));  // the law as printed by default
   EXPECT_EQ(s.safety.method(), "reference_shaping");
   EXPECT_EQ(s.constraints.size(), 1u);
   EXPECT_EQ(s.disturbance, nullptr);
@@ -88,15 +90,18 @@ TEST(ScenarioLoader, MissingKeyIsNamed) {
 
 TEST(ScenarioLoader, InitialVelocityReadsInTheOldSpellingToo) {
   // q' is q_dot everywhere; `qdot`, as older scenario files spell it, still reads.
-  const Scenario now = loadScenarioFromString(kBase, "test.yaml", {"initial_state.q_dot=[0.1, 0, 0]"});
-  const Scenario old = loadScenarioFromString(kBase, "test.yaml", {"initial_state.qdot=[0.1, 0, 0]"});
+  const Scenario now =
+      loadScenarioFromString(kBase, "test.yaml", {"initial_state.q_dot=[0.1, 0, 0]"});
+  const Scenario old =
+      loadScenarioFromString(kBase, "test.yaml", {"initial_state.qdot=[0.1, 0, 0]"});
   EXPECT_EQ(now.settings.q_dot0, Vector::Unit(3, 0) * 0.1);
   EXPECT_EQ(old.settings.q_dot0, now.settings.q_dot0);
 }
 
 TEST(ScenarioLoader, OmittedGainsTakeTheirSchemaDefaults) {
   // The paper's Section 5 gains are the defaults of adaptive_super_twisting.
-  const Scenario s = loadScenarioFromString(kBase, "test.yaml", {"controller={type: adaptive_super_twisting}"});
+  const Scenario s =
+      loadScenarioFromString(kBase, "test.yaml", {"controller={type: adaptive_super_twisting}"});
   const ParameterValues& p = s.controller.parameters;
   EXPECT_EQ(p.vector("c"), Vector::Constant(3, 50.0));
   EXPECT_EQ(p.vector("alpha"), Vector::Constant(3, 2.0));
@@ -132,7 +137,8 @@ TEST(ScenarioLoader, WrongTypesAndRangesAreNamed) {
   expectError(replace(kBase, "type: paper", "type: papr"),
               {"trajectory.type", "expected one of", "did you mean 'paper'"});
   expectError(replace(kBase, "method: reference_shaping", "method: magic"), {"safety.method"});
-  expectError(replace(kBase, "control_rate: 1000", "control_rate: .nan"), {"control_rate", "finite"});
+  expectError(replace(kBase, "control_rate: 1000", "control_rate: .nan"),
+              {"control_rate", "finite"});
 }
 
 TEST(ScenarioLoader, EmptyConstraintSetIsRejected) {
@@ -156,7 +162,8 @@ TEST(ScenarioLoader, OverridesApplyBeforeValidation) {
   EXPECT_EQ(guarded.controller.parameters.number("gamma_min"), 0.0);
   EXPECT_EQ(guarded.settings.duration, 2.0);
   // A new nested key is created.
-  const Scenario moved = loadScenarioFromString(kBase, "test.yaml", {"initial_state.q=[0.1, 0, 0]"});
+  const Scenario moved =
+      loadScenarioFromString(kBase, "test.yaml", {"initial_state.q=[0.1, 0, 0]"});
   EXPECT_EQ(moved.settings.q0[0], 0.1);
   expectError(kBase, {"--set", "KEY=VALUE"}, {"safety.method"});
   expectError(kBase, {"test.yaml: --set controller.c=-5: controller.c: expected > 0"},
@@ -165,22 +172,26 @@ TEST(ScenarioLoader, OverridesApplyBeforeValidation) {
 }
 
 TEST(ScenarioLoader, EveryControllerTypeLoadsAndNamesItsBadGains) {
-  const std::string ast_block = "controller:\n  type: adaptive_super_twisting\n  c: 50\n"
-                                "  alpha: [2, 2, 2]\n  rho: 50\n  kappa: 0.01\n  sigma0: 0.2\n";
+  const std::string ast_block =
+      "controller:\n  type: adaptive_super_twisting\n  c: 50\n"
+      "  alpha: [2, 2, 2]\n  rho: 50\n  kappa: 0.01\n  sigma0: 0.2\n";
   auto with = [&](const std::string& block) { return replace(kBase, ast_block, block); };
   const Scenario pd = loadScenarioFromString(
       with("controller: {type: pd, kp: [2500, 2500, 2500], kd: 100}\n"), "test.yaml");
   EXPECT_EQ(pd.controller.type(), "pd");
   EXPECT_EQ(pd.controller.build(pd.controller_model->clone())->typeName(), std::string("pd"));
-  EXPECT_EQ(pd.controller.parameters.entries()[1].second.numbers, Vector::Constant(3, 100.0));  // broadcast
+  EXPECT_EQ(pd.controller.parameters.entries()[1].second.numbers,
+            Vector::Constant(3, 100.0));  // broadcast
   const Scenario smc = loadScenarioFromString(
       with("controller: {type: sliding_mode, c: 50, k: 5, phi: 0.05}\n"), "test.yaml");
-  EXPECT_EQ(smc.controller.build(smc.controller_model->clone())->typeName(), std::string("sliding_mode"));
+  EXPECT_EQ(smc.controller.build(smc.controller_model->clone())->typeName(),
+            std::string("sliding_mode"));
   const Scenario stp = loadScenarioFromString(
       with("controller: {type: shtessel_adaptive_super_twisting, c: 50, alpha0: 2, omega1: 20,"
            " gamma1: 2, mu: 0.05, epsilon: 1, alpha_m: 1, eta: 1}\n"),
       "test.yaml");
-  EXPECT_EQ(stp.controller.build(stp.controller_model->clone())->typeName(), std::string("shtessel_adaptive_super_twisting"));
+  EXPECT_EQ(stp.controller.build(stp.controller_model->clone())->typeName(),
+            std::string("shtessel_adaptive_super_twisting"));
   // A gain the controller rejects is reported at its own key, with line and column.
   expectError(with("controller:\n  type: pd\n  kp: 2500\n  kd: -1\n"),
               {"test.yaml:14:7", "controller.kd", "> 0"});
@@ -273,8 +284,8 @@ TEST(ScenarioLoader, ReferenceGovernorKeys) {
   // Limits alone are enough without constraints; a bad setting is named.
   const std::string no_constraints =
       replace(kBase, "constraints:\n  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n", "");
-  EXPECT_NO_THROW(loadScenarioFromString(no_constraints, "test.yaml",
-                                         {"safety={method: reference_governor, velocity_limit: 1}"}));
+  EXPECT_NO_THROW(loadScenarioFromString(
+      no_constraints, "test.yaml", {"safety={method: reference_governor, velocity_limit: 1}"}));
   expectError(no_constraints, {"safety.method", "needs"}, {"safety={method: reference_governor}"});
   expectError(kBase, {"safety", "position_rate"},
               {"safety={method: reference_governor, position_rate: -1}"});
@@ -283,16 +294,17 @@ TEST(ScenarioLoader, ReferenceGovernorKeys) {
 }
 
 TEST(ScenarioLoader, FaultKeysReachTheSimulator) {
-  const Scenario s = loadScenarioFromString(
-      std::string(kBase) +
-          "measurement: {position_noise: 1.0e-4, encoder_counts: 4096, velocity_from_differences: true}\n"
-          "actuation: {torque_limit: [10, 5, 2], delay_ticks: 2}\n"
-          "seed: 42\n"
-          "disturbance:\n"
-          "  steps: [{time: 0.1, amplitude: [1, 0, 0]}]\n"
-          "  random: {rms: 0.2, bandwidth: 4}\n"
-          "  bound: 3\n",
-      "test.yaml");
+  const Scenario s =
+      loadScenarioFromString(std::string(kBase) +
+                                 "measurement: {position_noise: 1.0e-4, encoder_counts: 4096, "
+                                 "velocity_from_differences: true}\n"
+                                 "actuation: {torque_limit: [10, 5, 2], delay_ticks: 2}\n"
+                                 "seed: 42\n"
+                                 "disturbance:\n"
+                                 "  steps: [{time: 0.1, amplitude: [1, 0, 0]}]\n"
+                                 "  random: {rms: 0.2, bandwidth: 4}\n"
+                                 "  bound: 3\n",
+                             "test.yaml");
   EXPECT_EQ(s.settings.measurement.position_noise, Vector::Constant(3, 1e-4));
   EXPECT_EQ(s.settings.measurement.position_resolution, Vector::Constant(3, 2.0 * M_PI / 4096));
   EXPECT_TRUE(s.settings.measurement.velocity_from_differences);
@@ -344,7 +356,8 @@ TEST(ScenarioLoader, FaultKeysReachTheSimulator) {
   expectError(std::string(kBase) + "measurement: {position_resolution: 1, encoder_counts: 8}\n",
               {"measurement", "not both"});
   expectError(std::string(kBase) + "actuation: {delay_ticks: -1}\n", {"actuation.delay_ticks"});
-  expectError(std::string(kBase) + "actuation: {torque_limit: 0}\n", {"actuation.torque_limit", "> 0"});
+  expectError(std::string(kBase) + "actuation: {torque_limit: 0}\n",
+              {"actuation.torque_limit", "> 0"});
   expectError(std::string(kBase) + "disturbance: {random: {rms: 1}}\n",
               {"disturbance.random.bandwidth", "missing"});
   expectError(std::string(kBase) + "disturbance: {bound: 0}\n", {"disturbance.bound", "> 0"});
@@ -354,7 +367,8 @@ TEST(ScenarioLoader, FaultKeysReachTheSimulator) {
 TEST(ScenarioLoader, ControllerModelVariants) {
   // The authors' crude model: constant diagonal M^ with the robot's bias.
   const Scenario crude = loadScenarioFromString(
-      std::string(kBase) + "controller_model: {type: constant_inertia, inertia: [0.8, 0.5, 0.35]}\n",
+      std::string(kBase) +
+          "controller_model: {type: constant_inertia, inertia: [0.8, 0.5, 0.35]}\n",
       "test.yaml");
   Matrix m(3, 3);
   crude.controller_model->massMatrix(Vector::Constant(3, 0.4), m);
@@ -373,10 +387,12 @@ TEST(ScenarioLoader, ControllerModelVariants) {
   scaled.controller_model->massMatrix(q, m_scaled);
   EXPECT_LT((m_scaled - 1.3 * m_robot).norm(), 1e-12);
 
-  expectError(std::string(kBase) + "controller_model: {type: constant_inertia, inertia: [0.8, 0.5]}\n",
-              {"controller_model.inertia", "expected 3 values"});
+  expectError(
+      std::string(kBase) + "controller_model: {type: constant_inertia, inertia: [0.8, 0.5]}\n",
+      {"controller_model.inertia", "expected 3 values"});
   expectError(std::string(kBase) +
-                  "controller_model: {type: constant_inertia, inertia: [[1, 2, 0], [0, 1, 0], [0, 0, 1]]}\n",
+                  "controller_model: {type: constant_inertia, inertia: [[1, 2, 0], [0, 1, 0], [0, "
+                  "0, 1]]}\n",
               {"controller_model"});
 }
 
@@ -430,15 +446,14 @@ TEST(ScenarioLoader, DocumentsAreCountedWithoutYamlCppsLoadAll) {
   // yaml-cpp's LoadAll makes empty documents from a lone "," until memory runs out (the
   // --set fuzzer found `--set robot=,`, which took 21 GB); the loader scans for markers.
   expectError(",\n", {"test.yaml", "no content"});
-  expectError(kBase, {"test.yaml: --set robot=,: robot: required key is missing"},
-              {"robot=,"});
+  expectError(kBase, {"test.yaml: --set robot=,: robot: required key is missing"}, {"robot=,"});
   expectError(std::string(kBase) + "---\nname: b\n", {"test.yaml:22:1: a second YAML document"});
   expectError(std::string(kBase) + "...\nname: b\n", {"test.yaml:23:1: a second YAML document"});
   expectError(kBase, {"--set controller.rho=1\\x0a---\\x0a2", "more than one YAML document"},
               {"controller.rho=1\n---\n2"});
   // One document, with its optional markers and directives, loads.
-  EXPECT_NO_THROW(loadScenarioFromString(std::string("%YAML 1.2\n---\n") + kBase + "...\n",
-                                         "test.yaml"));
+  EXPECT_NO_THROW(
+      loadScenarioFromString(std::string("%YAML 1.2\n---\n") + kBase + "...\n", "test.yaml"));
   EXPECT_NO_THROW(loadScenarioFromString(std::string("# c\n--- # start\n") + kBase, "test.yaml"));
 }
 
@@ -513,7 +528,8 @@ TEST(ScenarioLoaderResources, AFifoIsRefusedUnopenedAsScenarioTrajectoryOrModel)
     EXPECT_EQ(::write(fifo.writer, csv.data(), csv.size()), static_cast<ssize_t>(csv.size()));
     const std::string yaml = replace(kBase, "  type: paper\n  amplitude: [1.5, 0.6, 0.9]\n",
                                      "  type: csv\n  file: " + fifo.path.string() + "\n");
-    const std::string message = loadMessage(fifo, [&] { return loadScenarioFromString(yaml, "t.yaml"); });
+    const std::string message =
+        loadMessage(fifo, [&] { return loadScenarioFromString(yaml, "t.yaml"); });
     EXPECT_NE(message.find("t.yaml:9:3: trajectory: " + fifo.path.string() +
                            ": expected a CSV trajectory file, found a FIFO"),
               std::string::npos)
@@ -526,7 +542,8 @@ TEST(ScenarioLoaderResources, AFifoIsRefusedUnopenedAsScenarioTrajectoryOrModel)
         "  type: planar3r_lumped\n  theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]\n"
         "  viscous_friction: 2.6e-4\n",
         "  type: mujoco\n  file: " + fifo.path.string() + "\n");
-    const std::string message = loadMessage(fifo, [&] { return loadScenarioFromString(yaml, "t.yaml"); });
+    const std::string message =
+        loadMessage(fifo, [&] { return loadScenarioFromString(yaml, "t.yaml"); });
     EXPECT_NE(message.find("t.yaml:6:9: robot.file: " + fifo.path.string() + " is a FIFO"),
               std::string::npos)
         << message;
@@ -549,7 +566,7 @@ TEST(ScenarioLoaderResources, DevicesAndOversizedFilesAreRefusedWithTheLimit) {
   std::string big = kBase;
   big += "# " + std::string(std::size_t{1} << 20, 'x') + "\n";
   expectError(big, {"test.yaml: scenario text is " + std::to_string(big.size()) +
-                        " bytes, larger than the limit of 1 MiB"});
+                    " bytes, larger than the limit of 1 MiB"});
 }
 
 TEST(ScenarioLoaderResources, AHugeVectorIsRefusedBeforeItIsBuilt) {
@@ -569,19 +586,22 @@ TEST(ScenarioLoaderResources, AHugeVectorIsRefusedBeforeItIsBuilt) {
 }
 
 TEST(ScenarioLoaderMessages, SetErrorsPointAtTheSetAndNumbersAreExact) {
-  expectError(kBase, {"test.yaml: --set controller.rho=abc: controller.rho: expected a number, got 'abc'"},
+  expectError(kBase,
+              {"test.yaml: --set controller.rho=abc: controller.rho: expected a number, got 'abc'"},
               {"controller.rho=abc"});
   // A bad key inside a --set block: the --set (its marks are in the --set text, line 1).
   expectError(kBase, {"test.yaml: --set controller={type: pd, kp: 1, kd: [1, 2]}: controller.kd"},
               {"controller={type: pd, kp: 1, kd: [1, 2]}"});
-  expectError(kBase, {"test.yaml: --set integrator.substeps=1.0000000001: integrator.substeps: "
-                      "expected a whole number, got 1.0000000001"},
+  expectError(kBase,
+              {"test.yaml: --set integrator.substeps=1.0000000001: integrator.substeps: "
+               "expected a whole number, got 1.0000000001"},
               {"integrator.substeps=1.0000000001"});
   expectError(replace(kBase, "duration: 0.5", "duration: -1.0000000000000002"),
               {"duration: expected a number > 0, got -1.0000000000000002"});
   // Numbered from 1 as in the file: the second constraint conflicts with the first.
   expectError(replace(kBase, "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n",
-                      "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n  - {w: [-1, -1, -1], b: -3, tolerance: 6.5}\n"),
+                      "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n  - {w: [-1, -1, -1], b: -3, "
+                      "tolerance: 6.5}\n"),
               {"constraints 1 and 2 conflict"});
   expectError(replace(kBase, "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n",
                       "  - {w: [1, 1, 1], b: -3, tolerance: 0.1}\n  - {w: [0, 0, 0], b: -3}\n"),
@@ -647,8 +667,9 @@ TEST(ScenarioLoaderCompare, CheckValidatesTheCompareBlockAtItsLines) {
                                      },
                                      {}));
   // An unknown method fails at load, at its entry.
-  expectError(std::string(kBase) + "compare: {methods: [pd+none, nosuch]}\n",
-              {"test.yaml:22:30: compare.methods[2]: method 'nosuch': unknown controller 'nosuch'"});
+  expectError(
+      std::string(kBase) + "compare: {methods: [pd+none, nosuch]}\n",
+      {"test.yaml:22:30: compare.methods[2]: method 'nosuch': unknown controller 'nosuch'"});
 }
 
 TEST(ScenarioLoaderMujoco, TheMujocoPaperArmRunsThePaperScenarioToRounding) {
@@ -725,7 +746,9 @@ TEST(ScenarioLoaderMujoco, ThePandaKeepsItsJointLimitsAndTheCoupledConstraint) {
 
 TEST(ScenarioLoaderMujoco, LoadingErrorsNameTheFile) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
-  expectError(replace(kBase, "robot:\n  type: planar3r_lumped\n  theta: [1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047]\n  viscous_friction: 2.6e-4\n",
+  expectError(replace(kBase,
+                      "robot:\n  type: planar3r_lumped\n  theta: [1.0425, 0.4398, 0.1788, 0.1742, "
+                      "0.02809, 0.04047]\n  viscous_friction: 2.6e-4\n",
                       "robot: {type: mujoco, file: nosuch.xml}\n"),
               {"nosuch.xml", "cannot load"});
   // A 7-joint controller model for the 3-joint robot.

@@ -13,8 +13,8 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-#include <system_error>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -25,6 +25,7 @@
 #include "safetwist/scenario/sweep.hpp"
 #include "safetwist/sim/metrics.hpp"
 #include "safetwist/sim/sha256.hpp"
+
 #include "support/mujoco.hpp"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -75,8 +76,7 @@ TEST(Sha256, Fips180TestVectors) {
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(sim::sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(sim::sha256Hex(""),
-            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(sim::sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   // A million 'a' given in uneven pieces (the block buffer's edges: 1, 63, 64, 65 bytes).
   const std::string a(1000000, 'a');
   sim::Sha256 hash;
@@ -89,8 +89,7 @@ TEST(Sha256, Fips180TestVectors) {
   const auto digest = hash.digest();
   char hex[65];
   for (std::size_t i = 0; i < 32; ++i) std::snprintf(hex + 2 * i, 3, "%02x", digest[i]);
-  EXPECT_EQ(std::string(hex),
-            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(std::string(hex), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
 TEST(Sha256, FileDigestIsTheDigestOfItsContentsAndAMissingFileIsAnError) {
@@ -172,8 +171,8 @@ TEST(MergeInput, MalformedRunsCsvNamesFileLineColumnAndWhatWasExpected) {
   const std::string no_max = withoutColumn(good, "max_constraint_value");
   check(no_max, "1:" + std::to_string(no_max.find("violation_time") + 1),
         "expected the column 'max_constraint_value' of a sweep's runs.csv, got 'violation_time'");
-  check(edited(good, "gamma_min\n", "gamma_min,extra\n"), "1:" + std::to_string(
-            good.find("gamma_min") + 11), "expected the end of the header");
+  check(edited(good, "gamma_min\n", "gamma_min,extra\n"),
+        "1:" + std::to_string(good.find("gamma_min") + 11), "expected the end of the header");
   check("seed,run\n", "1:1", "expected the column 'run'");
   check("", "1:1", "got an empty file");
   // Cells that are not what the column holds (today: "stod", "stol", or accepted).
@@ -206,12 +205,15 @@ TEST(MergeInput, SummaryOfATableWithoutItsColumnsIsAnErrorNotACrash) {
   RunsTable table;  // made by hand, not by parseRunsCsv
   table.header = {"run", "seed", "stopped_at"};
   table.rows = {{"0", "1", "2"}};
-  EXPECT_TRUE(contains(errorOf([&] { sweepSummaryJson({"x", 1, 0, 1, 1, "", {}}, table); }),
+  EXPECT_TRUE(contains(errorOf([&] {
+                         sweepSummaryJson({"x", 1, 0, 1, 1, "", {}}, table);
+                       }),
                        "no column 'status'"));
 }
 
 TEST(MergeInput, MalformedSweepTxtNamesFileLineColumnAndWhatWasExpected) {
-  SweepIdentity id{"paper", 3, 9, 1, 2, sim::sha256Hex("text"), {{"/m/a.xml", sim::sha256Hex("a")}}};
+  SweepIdentity id{
+      "paper", 3, 9, 1, 2, sim::sha256Hex("text"), {{"/m/a.xml", sim::sha256Hex("a")}}};
   const std::string good = identityText(id);
   // It reads back as written.
   const SweepIdentity back = parseIdentity(good, "d/sweep.txt");
@@ -228,16 +230,16 @@ TEST(MergeInput, MalformedSweepTxtNamesFileLineColumnAndWhatWasExpected) {
   check(edited(good, "seed=9", "seed=-9"), ":3:6: ", "seed: expected a whole number below 2^64");
   check(edited(good, "shard=1/2", "shard=3/2"), ":4:7: ", "expected K/M with 1 <= K <= M");
   check(edited(good, "shard=1/2", "shard=1"), ":4:7: ", "expected K/M with 1 <= K <= M");
-  check(edited(good, "scenario_sha256=", "scenario_sha256=x"), ":5:17: ",
-        "expected 64 lowercase hexadecimal digits");
+  check(edited(good, "scenario_sha256=", "scenario_sha256=x"),
+        ":5:17: ", "expected 64 lowercase hexadecimal digits");
   check(edited(good, "input=", "input=zz"), ":6:7: ", "expected SHA256 PATH");
   check(edited(good, "runs=3\n", "runs=3\nruns=3\n"), ":3:1: ", "'runs' appears twice");
   check(edited(good, "runs=3\n", "runs=3\ncolour=red\n"), ":3:1: ", "unknown key 'colour'");
   check(edited(good, "runs=3\n", "runs=3\njunk\n"), ":3:1: ", "expected KEY=VALUE");
   check(edited(good, "runs=3\n", "runs=3\r\n"), ":2:7: ", "carriage return");
   // The name reaches summary.json and messages: the loader's rule for names.
-  check(edited(good, "scenario=paper", "scenario=pa\xffper"), ":1:10: ",
-        "expected the scenario's name, got 'pa\\xffper' (byte 3 (0xff) is not UTF-8)");
+  check(edited(good, "scenario=paper", "scenario=pa\xffper"),
+        ":1:10: ", "expected the scenario's name, got 'pa\\xffper' (byte 3 (0xff) is not UTF-8)");
   check(edited(good, "scenario=paper", "scenario=.."), ":1:10: ", "'.' and '..' name directories");
   // A sweep.txt without the digests (an older safetwist) is refused, not merged blindly.
   check("scenario=paper\nruns=3\nseed=9\nshard=1/2\n", ": ", "'scenario_sha256' is missing");
@@ -280,8 +282,8 @@ TEST(MergeIdentity, ShardsOfAnotherSetOrAnotherInputFileAreRefusedSayingWhatDiff
 
   SAFETWIST_SKIP_WITHOUT_MUJOCO();  // the rest runs the Panda scenario
   // Another input file of the same name: a CSV trajectory whose contents changed.
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("safetwist-identity-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("safetwist-identity-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   std::string yaml;
@@ -291,7 +293,8 @@ TEST(MergeIdentity, ShardsOfAnotherSetOrAnotherInputFileAreRefusedSayingWhatDiff
   }
   const std::string source = std::string(SAFETWIST_SOURCE_DIR) + "/scenarios/";
   const std::string model = "file: " + source + "../models/panda.xml";
-  yaml = edited(edited(yaml, "file: ../models/panda.xml", model), "file: ../models/panda.xml", model);
+  yaml =
+      edited(edited(yaml, "file: ../models/panda.xml", model), "file: ../models/panda.xml", model);
   std::filesystem::copy_file(source + "data/panda_trajectory.csv", dir / "t.csv");
   yaml = edited(yaml, "file: data/panda_trajectory.csv", "file: t.csv");
   {
@@ -317,8 +320,7 @@ TEST(MergeIdentity, ShardsOfAnotherSetOrAnotherInputFileAreRefusedSayingWhatDiff
   SweepIdentity fewer = after;
   fewer.inputs.clear();
   twoShards(before, fewer, ids, tables);
-  EXPECT_TRUE(contains(errorOf([&] { mergeShards(ids, tables, merged); }),
-                       "input files, not"));
+  EXPECT_TRUE(contains(errorOf([&] { mergeShards(ids, tables, merged); }), "input files, not"));
 }
 
 TEST(MergeIdentity, RowsThatDoNotBelongToTheirShardAreRefused) {
@@ -334,8 +336,8 @@ TEST(MergeIdentity, RowsThatDoNotBelongToTheirShardAreRefused) {
   // Shard 2's rows in shard 1's directory.
   twoShards(id, id, ids, tables);
   std::swap(tables[0], tables[1]);
-  EXPECT_TRUE(contains(errorOf([&] { mergeShards(ids, tables, merged); }),
-                       "not a run of shard 1/2"));
+  EXPECT_TRUE(
+      contains(errorOf([&] { mergeShards(ids, tables, merged); }), "not a run of shard 1/2"));
   // An index beyond N (today: "run 4 is missing").
   twoShards(id, id, ids, tables);
   tables[1].rows[0][0] = "5";
@@ -353,8 +355,8 @@ TEST(SweepBounds, JobsAboveTheLimitAreRefusedNamingTheLimit) {
   const int limit = maxSweepJobs();
   EXPECT_EQ(limit, 4 * static_cast<int>(std::max(std::thread::hardware_concurrency(), 1U)));
   std::string message = errorOf([&] { runSweep(s, o); });
-  EXPECT_TRUE(contains(message, "--jobs: expected a whole number from 1 to " +
-                                    std::to_string(limit)))
+  EXPECT_TRUE(
+      contains(message, "--jobs: expected a whole number from 1 to " + std::to_string(limit)))
       << message;
   EXPECT_TRUE(contains(message, "got 40000")) << message;
   o.jobs = limit + 1;
@@ -428,8 +430,8 @@ TEST(SweepBounds, ThreadsThatCannotBeStartedLeaveTheRunsToThoseThatCould) {
   o.seed = 4;
   const std::string expected = runsCsv(runSweep(s, o));
   o.jobs = 4;
-  EXPECT_EXIT(std::_Exit(sweepWithoutRoomForThreads(s, o, expected)),
-              ::testing::ExitedWithCode(0), "");
+  EXPECT_EXIT(std::_Exit(sweepWithoutRoomForThreads(s, o, expected)), ::testing::ExitedWithCode(0),
+              "");
 }
 #endif
 
@@ -498,8 +500,8 @@ TEST(SweepPromises, ARunThatStopsIsThatRunsResultNotAnAbortOfTheSweep) {
   for (const auto& row : table.rows) {
     EXPECT_EQ(row[static_cast<std::size_t>(status - table.header.begin())], "non_finite_output");
   }
-  EXPECT_TRUE(contains(sweepSummaryJson({"x", 3, 0, 1, 1, "", {}}, table),
-                       "\"non_finite_output\": 3"));
+  EXPECT_TRUE(
+      contains(sweepSummaryJson({"x", 3, 0, 1, 1, "", {}}, table), "\"non_finite_output\": 3"));
 }
 
 TEST(SweepPromises, AMethodThatStopsInCompareIsThatMethodsRowAndTheOthersRun) {
@@ -519,8 +521,9 @@ TEST(SweepPromises, AMethodThatStopsInCompareIsThatMethodsRowAndTheOthersRun) {
   EXPECT_EQ(rows[1].status, Status::kOk);
   EXPECT_DOUBLE_EQ(rows[1].stopped_at, 1.5);
   const std::string csv = comparisonCsv(rows);
-  EXPECT_TRUE(contains(csv, "\nadaptive_super_twisting+reference_shaping,adaptive_super_twisting,"
-                            "reference_shaping,non_finite_output,"))
+  EXPECT_TRUE(contains(csv,
+                       "\nadaptive_super_twisting+reference_shaping,adaptive_super_twisting,"
+                       "reference_shaping,non_finite_output,"))
       << csv;
   EXPECT_TRUE(contains(csv, "\npd+reference_shaping,pd,reference_shaping,ok,")) << csv;
 }

@@ -86,7 +86,8 @@ TEST(SweepDraws, ModelErrorsAndDisturbanceScaleStayInTheirRangesAndChangeTheRun)
   ASSERT_EQ(nominal->run(), Status::kOk);
   ASSERT_EQ(drawn->run(), Status::kOk);
   const long last = nominal->log().rows() - 1;
-  EXPECT_NE(nominal->log().at(last, nominal->log().tau()), drawn->log().at(last, drawn->log().tau()));
+  EXPECT_NE(nominal->log().at(last, nominal->log().tau()),
+            drawn->log().at(last, drawn->log().tau()));
   // A subset of parameters draws only those.
   const Scenario subset = shortUncertain(
       {"uncertainty.controller_model={relative: 0.2, parameters: [" + names[1] + "]}"});

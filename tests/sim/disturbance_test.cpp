@@ -4,14 +4,15 @@
 
 #include "safetwist/sim/disturbance.hpp"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
+
 #include "support/allocation_counter.hpp"
 
 namespace safetwist::sim {

@@ -2,14 +2,15 @@
 // it is exact, statistically (with stated bounds) where it is random, and each is shown to
 // change the run, so that a simulator that ignored it fails here.
 
-#include <gtest/gtest.h>
-
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/sim/simulator.hpp"
+
 #include "sim/loop_setup.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/diagonal_model.hpp"

@@ -7,6 +7,7 @@
 
 #include "safetwist/common/error.hpp"
 #include "safetwist/sim/metrics.hpp"
+
 #include "sim/loop_setup.hpp"
 #include "support/allocation_counter.hpp"
 
@@ -67,8 +68,7 @@ TEST(Simulator, WithoutShapingTheReferenceIsTheDesiredTrajectory) {
   auto sim2 = makeSimulator(shaped);
   ASSERT_EQ(sim2.run(), Status::kOk);
   for (long k = 0; k < sim2.log().rows(); ++k) {
-    EXPECT_LE(std::abs(sim2.log().at(k, log.qr()) + sim2.log().at(k, log.qr() + 1)),
-              0.95 + 1e-12);
+    EXPECT_LE(std::abs(sim2.log().at(k, log.qr()) + sim2.log().at(k, log.qr() + 1)), 0.95 + 1e-12);
   }
 }
 
@@ -247,7 +247,7 @@ TEST(Metrics, HandMadeLog) {
   safety::LinearConstraintSet constraints(2, {{Eigen::Vector2d(1.0, 0.0), -10.0, 0.0}});
   const Metrics m = computeMetrics(log, constraints, 0.001, 0.002);
   EXPECT_DOUBLE_EQ(m.max_constraint_value, 0.2);
-  EXPECT_DOUBLE_EQ(m.violation_time, 0.002);           // ticks 1 and 2
+  EXPECT_DOUBLE_EQ(m.violation_time, 0.002);  // ticks 1 and 2
   EXPECT_DOUBLE_EQ(m.rms_tracking_error, std::sqrt((9.0 + 16.0) / 2.0));
   EXPECT_DOUBLE_EQ(m.max_tracking_error, 4.0);
   EXPECT_DOUBLE_EQ(m.rms_tracking_error_per_joint[0], std::sqrt(9.0 / 2.0));

@@ -3,12 +3,12 @@
 // why (StopReason, describe()), keeps a log that is finite up to there, and does nothing
 // more. Also: log decimation for long runs.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "safetwist/common/error.hpp"
 #include "safetwist/control/adaptive_super_twisting.hpp"
@@ -19,6 +19,7 @@
 #include "safetwist/safety/reference_shaper.hpp"
 #include "safetwist/sim/simulator.hpp"
 #include "safetwist/trajectory/paper_trajectory.hpp"
+
 #include "sim/loop_setup.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/poisoned.hpp"
@@ -72,8 +73,8 @@ struct PoisonedLoop {
     SafetyStages stages;
     switch (f.stage) {
       case Stage::kShaper:
-        stages.reference = std::make_unique<safety::ReferenceShaper>(
-            safety::LinearConstraintSet(2, constraints));
+        stages.reference =
+            std::make_unique<safety::ReferenceShaper>(safety::LinearConstraintSet(2, constraints));
         break;
       case Stage::kGovernor: {
         safety::ReferenceConstraintSet set(safety::LinearConstraintSet(2, constraints));
@@ -93,10 +94,9 @@ struct PoisonedLoop {
     settings.q_dot0 = Eigen::Vector2d::Zero();
     sim = std::make_unique<Simulator>(
         arm(Target::kPlant),
-        std::make_unique<PoisonedTrajectory>(
-            std::make_unique<trajectory::PaperTrajectory>(Eigen::Vector2d(0.5, 0.3), 0.2,
-                                                          M_PI / 2, 2),
-            poisonFor(Target::kTrajectory), f.output),
+        std::make_unique<PoisonedTrajectory>(std::make_unique<trajectory::PaperTrajectory>(
+                                                 Eigen::Vector2d(0.5, 0.3), 0.2, M_PI / 2, 2),
+                                             poisonFor(Target::kTrajectory), f.output),
         safety::LinearConstraintSet(2, constraints), std::move(stages),
         std::make_unique<control::AdaptiveSuperTwisting>(
             arm(Target::kController), control::AdaptiveSuperTwistingGains::defaults(2)),
@@ -255,7 +255,8 @@ TEST(SimulatorStop, ANonFiniteTorqueStageModelStopsAtThatTick) {
 }
 
 TEST(SimulatorStop, ANonFiniteReferenceStageBarrierStopsAtThatTick) {
-  PoisonedLoop loop({Target::kReferenceStage, PoisonedOutput::kPosition, Stage::kGovernor, 0, kNaN});
+  PoisonedLoop loop(
+      {Target::kReferenceStage, PoisonedOutput::kPosition, Stage::kGovernor, 0, kNaN});
   EXPECT_EQ(loop.runToTheFault(), Status::kNonFiniteOutput);
   EXPECT_EQ(loop.sim->referenceStage()->nonFiniteEvents(), 1);
   expectStopped(loop, Status::kNonFiniteOutput, LoopPart::kReferenceStage, kBadTick);
@@ -293,8 +294,8 @@ TEST(SimulatorLogDecimation, KeepsEveryMthRowOfTheFullLogAndOnlyThoseRows) {
     Simulator decimated(
         std::make_unique<model::PlanarArm>(test::twoLinkArm()),
         std::make_unique<trajectory::PaperTrajectory>(Eigen::Vector2d(0.5, 0.3), 0.2, M_PI / 2, 2),
-        safety::LinearConstraintSet(2, setup.constraints), std::move(stages),
-        std::move(controller), std::make_unique<SineDisturbance>(2, terms), settings);
+        safety::LinearConstraintSet(2, setup.constraints), std::move(stages), std::move(controller),
+        std::make_unique<SineDisturbance>(2, terms), settings);
     ASSERT_EQ(decimated.run(), Status::kOk);
     const long rows = 2000 / m + 1;
     EXPECT_EQ(decimated.log().rows(), rows);

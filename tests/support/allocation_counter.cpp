@@ -23,9 +23,9 @@
 #else
 // GCC ships no allocator_interface.h; its libasan and libtsan export the same function as
 // clang's.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t),
-    void (*free_hook)(const volatile void*));
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 #endif
 #else
 // glibc's own entry points, which the interposed functions forward to.

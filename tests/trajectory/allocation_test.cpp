@@ -9,8 +9,6 @@
 //     temporary.
 // The sanity tests show that each counter does catch the allocations it is meant for.
 
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -18,8 +16,11 @@
 #include <new>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/trajectory/paper_trajectory.hpp"
 #include "safetwist/trajectory/tabulated_trajectory.hpp"
+
 #include "support/allocation_counter.hpp"
 
 namespace {

@@ -1,17 +1,18 @@
 #include "safetwist/trajectory/csv_trajectory.hpp"
 
 #include <fcntl.h>
-#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
-#include <future>
 #include <fstream>
+#include <future>
 #include <initializer_list>
 #include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "safetwist/common/error.hpp"
 #include "safetwist/common/input_file.hpp"
@@ -205,7 +206,8 @@ namespace {
 
 // A character device never ends (/dev/zero read 4 GB before failing): refused unopened.
 TEST_F(CsvTrajectoryTest, ADeviceIsRefusedBeforeReading) {
-  expectError("/dev/zero", 1, {"/dev/zero", "expected a CSV trajectory file, found a character device"});
+  expectError("/dev/zero", 1,
+              {"/dev/zero", "expected a CSV trajectory file, found a character device"});
 }
 
 // A FIFO would block the reader in open() and read(): refused unopened, at once.

@@ -1,12 +1,13 @@
 #include "safetwist/trajectory/paper_trajectory.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
+
 #include "support/trajectory_sample.hpp"
 
 namespace safetwist::trajectory {

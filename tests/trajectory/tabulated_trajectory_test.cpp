@@ -1,7 +1,5 @@
 #include "safetwist/trajectory/tabulated_trajectory.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -10,7 +8,10 @@
 #include <random>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "safetwist/common/error.hpp"
+
 #include "support/trajectory_sample.hpp"
 
 namespace safetwist::trajectory {

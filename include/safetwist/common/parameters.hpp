@@ -79,8 +79,12 @@ struct ParameterRange {
   bool max_open = false;
 
   static ParameterRange any() { return {}; }
-  static ParameterRange positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static ParameterRange nonNegative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+  static ParameterRange positive() {
+    return {0.0, std::numeric_limits<double>::infinity(), true, false};
+  }
+  static ParameterRange nonNegative() {
+    return {0.0, std::numeric_limits<double>::infinity(), false, false};
+  }
   static ParameterRange closed(double lo, double hi) { return {lo, hi, false, false}; }
   static ParameterRange leftOpen(double lo, double hi) { return {lo, hi, true, false}; }
   bool contains(double v) const noexcept;
@@ -94,15 +98,15 @@ struct ParameterSpec {
   std::string key;
   ParameterShape shape = ParameterShape::kScalar;
   ParameterPresence presence = ParameterPresence::kRequired;
-  double default_number = 0.0;     ///< kDefault numbers (a per-joint default is broadcast)
-  Vector default_list = {};        ///< kDefault kFixedList
-  std::string default_word = {};   ///< kDefault kChoice / kText
-  ParameterRange range = {};       ///< every number's bound
+  double default_number = 0.0;            ///< kDefault numbers (a per-joint default is broadcast)
+  Vector default_list = {};               ///< kDefault kFixedList
+  std::string default_word = {};          ///< kDefault kChoice / kText
+  ParameterRange range = {};              ///< every number's bound
   std::vector<std::string> choices = {};  ///< kChoice
-  int size = 0;                    ///< kFixedList: the count; kList: the most
-  std::string unit = {};           ///< e.g. "1/s", "rad/s^2"; "" for none
-  std::string text = {};           ///< one line for the documentation (Markdown)
-  std::string hint = {};           ///< shown with a bound violation, e.g. "omit the key for no limit"
+  int size = 0;                           ///< kFixedList: the count; kList: the most
+  std::string unit = {};                  ///< e.g. "1/s", "rad/s^2"; "" for none
+  std::string text = {};                  ///< one line for the documentation (Markdown)
+  std::string hint = {};  ///< shown with a bound violation, e.g. "omit the key for no limit"
 
   bool isNumeric() const noexcept {
     return shape != ParameterShape::kChoice && shape != ParameterShape::kText;
@@ -203,64 +207,71 @@ template <class T>
 class StructSchema {
  public:
   StructSchema& number(double T::*member, ParameterSpec spec) {
-    bind(std::move(spec),
-         [member](T& t, const ParameterValue& v) { t.*member = v.numbers[0]; },
-         [member](const T& t, int) {
-           return ParameterValue{Vector::Constant(1, t.*member), {}, true};
-         });
+    bind(
+        std::move(spec), [member](T& t, const ParameterValue& v) { t.*member = v.numbers[0]; },
+        [member](const T& t, int) {
+          return ParameterValue{Vector::Constant(1, t.*member), {}, true};
+        });
     return *this;
   }
   StructSchema& wholeNumber(int T::*member, ParameterSpec spec) {
-    bind(std::move(spec),
-         [member](T& t, const ParameterValue& v) { t.*member = static_cast<int>(v.numbers[0]); },
-         [member](const T& t, int) {
-           return ParameterValue{Vector::Constant(1, static_cast<double>(t.*member)), {}, true};
-         });
+    bind(
+        std::move(spec),
+        [member](T& t, const ParameterValue& v) { t.*member = static_cast<int>(v.numbers[0]); },
+        [member](const T& t, int) {
+          return ParameterValue{Vector::Constant(1, static_cast<double>(t.*member)), {}, true};
+        });
     return *this;
   }
   StructSchema& optionalNumber(std::optional<double> T::*member, ParameterSpec spec) {
-    bind(std::move(spec),
-         [member](T& t, const ParameterValue& v) {
-           t.*member = v.present ? std::optional<double>(v.numbers[0]) : std::nullopt;
-         },
-         [member](const T& t, int) {
-           return (t.*member) ? ParameterValue{Vector::Constant(1, *(t.*member)), {}, true}
-                              : ParameterValue{};
-         });
+    bind(
+        std::move(spec),
+        [member](T& t, const ParameterValue& v) {
+          t.*member = v.present ? std::optional<double>(v.numbers[0]) : std::nullopt;
+        },
+        [member](const T& t, int) {
+          return (t.*member) ? ParameterValue{Vector::Constant(1, *(t.*member)), {}, true}
+                             : ParameterValue{};
+        });
     return *this;
   }
   /// A list member; an optional list is absent when empty.
   StructSchema& list(Vector T::*member, ParameterSpec spec) {
     const bool optional = spec.presence == ParameterPresence::kOptional;
-    bind(std::move(spec),
-         [member](T& t, const ParameterValue& v) { t.*member = v.present ? v.numbers : Vector(); },
-         [member, optional](const T& t, int) {
-           if (optional && (t.*member).size() == 0) return ParameterValue{};
-           return ParameterValue{t.*member, {}, true};
-         });
+    bind(
+        std::move(spec),
+        [member](T& t, const ParameterValue& v) { t.*member = v.present ? v.numbers : Vector(); },
+        [member, optional](const T& t, int) {
+          if (optional && (t.*member).size() == 0) return ParameterValue{};
+          return ParameterValue{t.*member, {}, true};
+        });
     return *this;
   }
   /// A word member mapped to an enum by the spec's choices (same order as `values`).
   template <class E>
   StructSchema& choice(E T::*member, ParameterSpec spec, std::vector<E> values) {
     std::vector<std::string> words = spec.choices;
-    bind(std::move(spec),
-         [member, words, values](T& t, const ParameterValue& v) {
-           for (std::size_t i = 0; i < words.size(); ++i) {
-             if (words[i] == v.word) t.*member = values[i];
-           }
-         },
-         [member, words, values](const T& t, int) {
-           for (std::size_t i = 0; i < words.size(); ++i) {
-             if (values[i] == t.*member) return ParameterValue{{}, words[i], true};
-           }
-           return ParameterValue{};
-         });
+    bind(
+        std::move(spec),
+        [member, words, values](T& t, const ParameterValue& v) {
+          for (std::size_t i = 0; i < words.size(); ++i) {
+            if (words[i] == v.word) t.*member = values[i];
+          }
+        },
+        [member, words, values](const T& t, int) {
+          for (std::size_t i = 0; i < words.size(); ++i) {
+            if (values[i] == t.*member) return ParameterValue{{}, words[i], true};
+          }
+          return ParameterValue{};
+        });
     return *this;
   }
   StructSchema& text(std::string T::*member, ParameterSpec spec) {
-    bind(std::move(spec), [member](T& t, const ParameterValue& v) { t.*member = v.word; },
-         [member](const T& t, int) { return ParameterValue{{}, t.*member, true}; });
+    bind(
+        std::move(spec), [member](T& t, const ParameterValue& v) { t.*member = v.word; },
+        [member](const T& t, int) {
+          return ParameterValue{{}, t.*member, true};
+        });
     return *this;
   }
 
@@ -283,11 +294,11 @@ class StructSchema {
       // An empty list member with a default means the default (e.g. no boundary layer).
       if (v.present && spec.isList() && v.numbers.size() == 0 &&
           spec.presence == ParameterPresence::kDefault) {
-        v.numbers = spec.shape == ParameterShape::kFixedList ? spec.default_list
-                                                             : Vector::Constant(1, spec.default_number);
+        v.numbers = spec.shape == ParameterShape::kFixedList
+                        ? spec.default_list
+                        : Vector::Constant(1, spec.default_number);
       }
-      if (v.present && spec.shape == ParameterShape::kPerJoint && v.numbers.size() == 1 &&
-          n != 1) {
+      if (v.present && spec.shape == ParameterShape::kPerJoint && v.numbers.size() == 1 && n != 1) {
         v.numbers = Vector::Constant(n, v.numbers[0]);
       }
       out.set(specs_[i].key, std::move(v));

@@ -29,8 +29,8 @@ namespace safetwist::control {
 /// Gains of SlidingModeController, each declared once in schema() (keys controller.<name>).
 /// Each n entries, or one entry standing for every joint.
 struct SlidingModeGains {
-  Vector c;    ///< sliding-surface slopes c_i > 0 [1/s]
-  Vector k;    ///< switching gains k_i > 0 [rad/s^2]
+  Vector c;  ///< sliding-surface slopes c_i > 0 [1/s]
+  Vector k;  ///< switching gains k_i > 0 [rad/s^2]
   /// Boundary-layer widths phi_i >= 0 [rad/s]; phi_i = 0 is the pure sgn law on joint i.
   Vector phi = Vector::Zero(1);
 

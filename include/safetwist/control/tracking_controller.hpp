@@ -39,11 +39,11 @@ inline constexpr double kMaxControlPeriod = 1.0;
 /// The inputs of one control tick: measured state and reference, each n.
 struct TrackingInput {
   using Ref = Eigen::Ref<const Eigen::VectorXd>;  // a view, never a copy
-  Ref q;        ///< measured joint positions
-  Ref q_dot;    ///< measured joint velocities
-  Ref qr;       ///< reference position q_r
-  Ref qr_dot;   ///< reference velocity q_r'
-  Ref qr_ddot;  ///< reference acceleration q_r''
+  Ref q;                                          ///< measured joint positions
+  Ref q_dot;                                      ///< measured joint velocities
+  Ref qr;                                         ///< reference position q_r
+  Ref qr_dot;                                     ///< reference velocity q_r'
+  Ref qr_ddot;                                    ///< reference acceleration q_r''
 };
 
 class TrackingController {

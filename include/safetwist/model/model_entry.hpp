@@ -53,7 +53,7 @@ struct ModelEntry {
   std::string documentation;  ///< Markdown: the model's equations, before its key table
   ParameterSchema schema;     ///< its `robot.*` keys (besides `type`)
   DofSource dof_source = DofSource::kFixed;
-  int fixed_dof = 0;        ///< kFixed: n
+  int fixed_dof = 0;         ///< kFixed: n
   std::string dof_key = {};  ///< kListLength: the schema's kList key whose length is n
   /// The model from complete, valid values (ParameterSchema::complete() for n joints).
   /// Throws ParameterError naming a key of the schema (without the section) for what the

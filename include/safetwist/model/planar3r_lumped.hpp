@@ -60,8 +60,8 @@ ModelEntry planar3rLumpedEntry();
 class Planar3rLumped final : public DynamicsModel {
  public:
   /// The paper's lumped parameters th1..th6 [kg m^2].
-  static constexpr std::array<double, 6> kPaperTheta = {
-      1.0425, 0.4398, 0.1788, 0.1742, 0.02809, 0.04047};
+  static constexpr std::array<double, 6> kPaperTheta = {1.0425, 0.4398,  0.1788,
+                                                        0.1742, 0.02809, 0.04047};
   /// The paper's viscous friction, the same on every joint [N m s/rad].
   static constexpr double kPaperViscousFriction = 2.6e-4;
 

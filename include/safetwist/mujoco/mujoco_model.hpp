@@ -52,10 +52,10 @@
 /// nkey <= 1000; includes nested at most 8 deep. The shipped models use MuJoCo's defaults
 /// (njmax 500, nconmax 100, nstack about 1.3 million).
 
-#include <mujoco/mujoco.h>
-
 #include <memory>
 #include <string>
+
+#include <mujoco/mujoco.h>
 
 #include "safetwist/model/dynamics_model.hpp"
 #include "safetwist/model/model_entry.hpp"

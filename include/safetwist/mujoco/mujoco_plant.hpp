@@ -51,7 +51,7 @@ class MujocoPlant final : public model::PlantStepper {
   bool failed_ = false;
   long warnings_ = 0;
   int warnings_seen_[mjNWARNING] = {};  // mjData::warning[].number after the last step
-  char error_[600] = {};  // "MuJoCo: " and MuJoCo's message
+  char error_[600] = {};                // "MuJoCo: " and MuJoCo's message
 };
 
 }  // namespace safetwist::mujoco

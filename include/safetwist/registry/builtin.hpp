@@ -11,8 +11,8 @@
 
 #include "safetwist/common/registry.hpp"
 #include "safetwist/control/law_entry.hpp"
-#include "safetwist/safety/stage_entry.hpp"
 #include "safetwist/model/model_entry.hpp"
+#include "safetwist/safety/stage_entry.hpp"
 #include "safetwist/trajectory/trajectory_entry.hpp"
 
 namespace safetwist::registry {

@@ -75,15 +75,15 @@ class CbfQp {
 
   int dof_;
   double relaxation_weight_;
-  double relaxation_scale_;  // 1 / sqrt(rho)
+  double relaxation_scale_;                // 1 / sqrt(rho)
   PolyhedralProjector projector_;          // n variables, r rows: (4)
   PolyhedralProjector relaxed_projector_;  // n + r variables, r rows: (5)
-  Vector offsets_;          // r, -g
-  Matrix relaxed_rows_;     // r x (n + r), [G, -I / sqrt(rho)]
-  Vector relaxed_target_;   // n + r, (x_t, 0)
-  Vector solution_;         // n
-  Vector multipliers_;      // r
-  Vector relaxation_;       // r
+  Vector offsets_;                         // r, -g
+  Matrix relaxed_rows_;                    // r x (n + r), [G, -I / sqrt(rho)]
+  Vector relaxed_target_;                  // n + r, (x_t, 0)
+  Vector solution_;                        // n
+  Vector multipliers_;                     // r
+  Vector relaxation_;                      // r
   int active_count_ = 0;
   bool relaxed_ = false;
 };

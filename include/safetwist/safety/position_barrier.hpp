@@ -17,8 +17,9 @@
 /// const (an implementation must not keep per-call state: one barrier may be evaluated at
 /// two points in one tick); construction and clone() allocate.
 
-#include <Eigen/Core>
 #include <memory>
+
+#include <Eigen/Core>
 
 #include "safetwist/common/types.hpp"
 

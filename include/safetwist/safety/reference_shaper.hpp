@@ -116,7 +116,6 @@ class ReferenceShaper final : public ReferenceStage {
   void writeHeld(VectorRef qr) const noexcept;
 
  private:
-
   LinearConstraintSet constraints_;
   PolyhedralProjector projector_;
   Vector held_reference_;  // n

@@ -55,7 +55,7 @@ struct StagePreset {
 };
 
 struct SafetyStageEntry {
-  std::string name;           ///< `safety.method`; the stage's typeName()
+  std::string name;  ///< `safety.method`; the stage's typeName()
   StageKind kind = StageKind::kNone;
   std::string summary;        ///< one line: what the stage does (the docs table's row)
   std::string documentation;  ///< Markdown: notes on the stage, before its key table

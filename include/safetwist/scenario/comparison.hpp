@@ -62,8 +62,8 @@ struct ComparisonRow {
   std::string controller_type;  ///< e.g. "pd"
   std::string safety_method;    ///< e.g. "cbf_qp"
   Status status = Status::kOk;
-  double stopped_at = 0.0;      ///< [s]
-  long safety_warnings = 0;     ///< ticks with kIterationLimit / kInfeasible from a stage
+  double stopped_at = 0.0;   ///< [s]
+  long safety_warnings = 0;  ///< ticks with kIterationLimit / kInfeasible from a stage
   sim::Metrics metrics;
 };
 

@@ -23,10 +23,10 @@
 namespace safetwist::scenario {
 
 struct MarginOptions {
-  SweepOptions sweep;   ///< runs, seed, jobs (shards are not used)
-  double low = 0.0;     ///< the bracket [low, high] of delta, 0 <= low < high
+  SweepOptions sweep;  ///< runs, seed, jobs (shards are not used)
+  double low = 0.0;    ///< the bracket [low, high] of delta, 0 <= low < high
   double high = 0.2;
-  int steps = 8;        ///< bisection steps after testing both ends, >= 0
+  int steps = 8;  ///< bisection steps after testing both ends, >= 0
 };
 
 /// One tested delta.

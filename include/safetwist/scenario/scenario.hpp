@@ -101,10 +101,10 @@ struct RunVariation {
 /// One `workspace` entry: the tip of a planar arm kept on one side of a line (a table, a
 /// wall): normal^T p(q) <= offset, tightened by tolerance for the safety stage (issue 5).
 struct WorkspacePlane {
-  Vector lengths;           ///< link lengths [m], n
-  Eigen::Vector2d normal;   ///< outward normal of the forbidden side (any length)
-  double offset = 0.0;      ///< [m, in units of the normal]
-  double tolerance = 0.0;   ///< margin of the safety stage, >= 0
+  Vector lengths;          ///< link lengths [m], n
+  Eigen::Vector2d normal;  ///< outward normal of the forbidden side (any length)
+  double offset = 0.0;     ///< [m, in units of the normal]
+  double tolerance = 0.0;  ///< margin of the safety stage, >= 0
 };
 
 /// The `controller` block: a registered tracking law (registry/builtin.hpp) and the values
@@ -154,7 +154,7 @@ struct Scenario {
   sim::SimulationSettings settings;
   std::unique_ptr<model::DynamicsModel> robot;             ///< the plant
   std::unique_ptr<model::DynamicsModel> controller_model;  ///< (M^, C^, G^, F^)
-  std::string robot_description;             ///< e.g. "planar3r_lumped"
+  std::string robot_description;                           ///< e.g. "planar3r_lumped"
   std::string robot_file;  ///< the robot's model file when its type reads one (mujoco)
   /// The robot's registered type (registry::models(): `robot.type`).
   const model::ModelEntry* robot_type = nullptr;

@@ -37,7 +37,8 @@ enum class SeedStream : std::uint64_t {
 };
 
 constexpr std::uint64_t subSeed(std::uint64_t run_seed, SeedStream stream) noexcept {
-  return splitMix64(run_seed ^ splitMix64(0xD1B54A32D192ED03ULL * static_cast<std::uint64_t>(stream)));
+  return splitMix64(run_seed ^
+                    splitMix64(0xD1B54A32D192ED03ULL * static_cast<std::uint64_t>(stream)));
 }
 
 /// Uniform in [lo, hi) (sim/seed.hpp's portable draw).

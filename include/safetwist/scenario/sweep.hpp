@@ -24,11 +24,11 @@
 namespace safetwist::scenario {
 
 struct SweepOptions {
-  long runs = 1;            ///< N >= 1, the whole sweep (all shards)
-  std::uint64_t seed = 0;   ///< S
-  int jobs = 1;             ///< threads >= 1
-  int shard_index = 1;      ///< K, 1 <= K <= M
-  int shard_count = 1;      ///< M >= 1
+  long runs = 1;           ///< N >= 1, the whole sweep (all shards)
+  std::uint64_t seed = 0;  ///< S
+  int jobs = 1;            ///< threads >= 1
+  int shard_index = 1;     ///< K, 1 <= K <= M
+  int shard_count = 1;     ///< M >= 1
   /// If set: every constraint's tolerance in every run (RunVariation::tolerance).
   std::optional<double> tolerance;
   /// Called after each finished run with (finished, total of this shard), from the worker
@@ -144,8 +144,7 @@ SweepIdentity parseIdentity(const std::string& text, const std::string& where);
 /// "shard k+1"), a run that does not belong to its shard (index out of range, another
 /// shard's index, a seed that is not runSeed(S, index)), or a run index that is missing or
 /// duplicated.
-RunsTable mergeShards(const std::vector<SweepIdentity>& ids,
-                      const std::vector<RunsTable>& tables, SweepIdentity& merged,
-                      const std::vector<std::string>& names = {});
+RunsTable mergeShards(const std::vector<SweepIdentity>& ids, const std::vector<RunsTable>& tables,
+                      SweepIdentity& merged, const std::vector<std::string>& names = {});
 
 }  // namespace safetwist::scenario

@@ -72,8 +72,8 @@ enum class Integrator { kRk4, kEuler };
 /// Each part is off when its vector is empty (or all zeros) / its flag false. Validated by
 /// the Simulator: n values each, finite and >= 0 (ConfigError "measurement.<field>").
 struct MeasurementSettings {
-  Vector position_noise;    ///< n or empty: std dev of Gaussian noise on q [rad]
-  Vector velocity_noise;    ///< n or empty: std dev of Gaussian noise on q' [rad/s]
+  Vector position_noise;       ///< n or empty: std dev of Gaussian noise on q [rad]
+  Vector velocity_noise;       ///< n or empty: std dev of Gaussian noise on q' [rad/s]
   Vector position_resolution;  ///< n or empty: encoder quantum r_i [rad], 0 = none on joint i
   /// q'_m = (q_m(k) - q_m(k-1)) / dt instead of the measured q' (0 at the first tick);
   /// velocity_noise is then not used.
@@ -94,9 +94,9 @@ struct SimulationSettings {
   double duration = 70.0;        ///< [s], > 0
   double control_rate = 1000.0;  ///< [Hz], > 0; the control period is 1 / control_rate
   Integrator integrator = Integrator::kRk4;
-  int substeps = 1;              ///< integrator steps per control period, >= 1 (see above)
-  Vector q0;                     ///< initial joint positions (n)
-  Vector q_dot0;                 ///< initial joint velocities (n)
+  int substeps = 1;                 ///< integrator steps per control period, >= 1 (see above)
+  Vector q0;                        ///< initial joint positions (n)
+  Vector q_dot0;                    ///< initial joint velocities (n)
   MeasurementSettings measurement;  ///< default: the exact state
   ActuationSettings actuation;      ///< default: tau as computed, no delay
   std::uint64_t seed = 0;           ///< seeds the measurement noise (see the file comment)
@@ -324,7 +324,8 @@ class Simulator {
   StopReason stop_;
   SimulationLog log_;
   // State and per-tick workspace, all sized at construction.
-  Vector q_, q_dot_, qd_, qd_dot_, qd_ddot_, qr_, qr_dot_, qr_ddot_, tau_nominal_, tau_, tau_d_, phi_;
+  Vector q_, q_dot_, qd_, qd_dot_, qd_ddot_, qr_, qr_dot_, qr_ddot_, tau_nominal_, tau_, tau_d_,
+      phi_;
   Vector rk_q_, rk_v_, k1q_, k1v_, k2q_, k2v_, k3q_, k3v_, k4q_, k4v_, total_torque_;
   // The time of the disturbance value in tau_d_ (NaN: none yet).
   double tau_d_time_ = std::numeric_limits<double>::quiet_NaN();

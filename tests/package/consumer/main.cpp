@@ -9,7 +9,7 @@
 int main() {
   using namespace safetwist;
   auto robot = std::make_unique<model::Planar3rLumped>(model::Planar3rLumped::kPaperTheta,
-                                                        Eigen::Vector3d::Constant(2.6e-4));
+                                                       Eigen::Vector3d::Constant(2.6e-4));
   control::AdaptiveSuperTwisting controller(std::move(robot),
                                             control::AdaptiveSuperTwistingGains::defaults(3));
   safety::ReferenceShaper shaper(safety::LinearConstraintSet(
@@ -18,7 +18,7 @@ int main() {
   Eigen::VectorXd qr(3), vr(3), ar(3), tau(3);
   if (shaper.shape(qd, zero, zero, qr, vr, ar) != Status::kOk) return 1;
   if (controller.step({q, v, qr, vr, ar}, 1e-3, tau) != Status::kOk) return 1;
-  std::printf("q_r = [%g %g %g], tau = [%g %g %g]: tau %s\n", qr[0], qr[1], qr[2], tau[0],
-              tau[1], tau[2], tau.allFinite() ? "finite" : "NOT finite");
+  std::printf("q_r = [%g %g %g], tau = [%g %g %g]: tau %s\n", qr[0], qr[1], qr[2], tau[0], tau[1],
+              tau[2], tau.allFinite() ? "finite" : "NOT finite");
   return tau.allFinite() ? 0 : 1;
 }
