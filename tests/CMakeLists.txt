@@ -97,8 +97,9 @@ endif()
 
 # The blocks of docs/scenario.md and of the fuzz dictionaries that the registries generate
 # are what `safetwist schema` prints today; on a difference the test prints the diff and the
-# command that rewrites them (tools/generated_blocks.py --update).
-if(TARGET safetwist_cli)
+# command that rewrites them (tools/generated_blocks.py --update). They document the full
+# build: a build without MuJoCo registers no mujoco type, so it does not run this test.
+if(TARGET safetwist_cli AND SAFETWIST_WITH_MUJOCO)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
     add_test(NAME docs.generated_blocks

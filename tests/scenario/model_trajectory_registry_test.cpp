@@ -410,6 +410,7 @@ TEST(ModelRegistry, AFixedOrFileGivenJointCountOtherThanTheRobotsIsRefused) {
 }
 
 TEST(ModelRegistry, AStepperMethodNeedsARobotOfItsType) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();  // mujoco is the only type with a stepper
   const Text t = scenarioText("planar3r_lumped", kLumped, "paper", {{"amplitude", "[1, 1, 1]"}},
                               "integrator: {method: mujoco}\n");
   EXPECT_NE(loadError(t.yaml).find("integrator.method: mujoco steps a robot of type mujoco, the "
@@ -417,7 +418,6 @@ TEST(ModelRegistry, AStepperMethodNeedsARobotOfItsType) {
                                    "file: ...}, or method rk4)"),
             std::string::npos)
       << loadError(t.yaml);
-  SAFETWIST_SKIP_WITHOUT_MUJOCO();  // the rest needs the mujoco type
   const Text m = scenarioText("mujoco", {{"file", kModelFile}}, "paper", paperBlock(3),
                               "integrator: {method: mujoco}\n");
   const Scenario s = loadScenarioFromString(m.yaml, "t.yaml");
