@@ -16,8 +16,9 @@ std::string joinWords(const std::vector<std::string>& words) {
   return out;
 }
 
-/// Text for a Markdown table cell: '|' escaped.
-std::string cell(const std::string& text) {
+}  // namespace
+
+std::string markdownCell(const std::string& text) {
   std::string out;
   for (char c : text) {
     if (c == '|') out += '\\';
@@ -25,6 +26,8 @@ std::string cell(const std::string& text) {
   }
   return out;
 }
+
+namespace {
 
 std::string listText(const Vector& v) {
   std::string out = "[";
@@ -214,8 +217,6 @@ std::vector<std::string> ParameterSchema::keys() const {
   return out;
 }
 
-std::string markdownCell(const std::string& text) { return cell(text); }
-
 std::string dottedKey(const std::string& section, const std::string& key) {
   return section.empty() ? key : section + "." + key;
 }
@@ -355,8 +356,8 @@ std::string ParameterSchema::markdownTable() const {
         fallback = s.describeDefault();
         break;
     }
-    out += "| `" + s.key + "` | " + cell(value) + " | " + cell(fallback) + " | " + cell(s.text) +
-           " |\n";
+    out += "| `" + s.key + "` | " + markdownCell(value) + " | " + markdownCell(fallback) + " | " +
+           markdownCell(s.text) + " |\n";
   }
   return out;
 }

@@ -20,6 +20,7 @@
 #include "safetwist/registry/builtin.hpp"
 #include "safetwist/scenario/scenario.hpp"
 
+#include "support/fuzz_dictionary.hpp"
 #include "support/mujoco.hpp"
 
 namespace safetwist::scenario {
@@ -209,18 +210,7 @@ TEST(ModelRegistry, EveryEntryIsDocumentedAndHasAnExample) {
   }
 }
 
-/// The quoted entries of a libFuzzer dictionary ("WORD" per line; # comments).
-std::set<std::string> dictionaryWords(const std::string& name) {
-  std::ifstream in(std::string(SAFETWIST_SOURCE_DIR) + "/fuzz/" + name);
-  EXPECT_TRUE(in) << name;
-  std::set<std::string> words;
-  for (std::string line; std::getline(in, line);) {
-    if (line.size() >= 2 && line.front() == '"' && line.back() == '"') {
-      words.insert(line.substr(1, line.size() - 2));
-    }
-  }
-  return words;
-}
+using testing::dictionaryWords;
 
 /// Every type name and key of every model and trajectory type is a word of the fuzz
 /// dictionaries, so that a new type cannot be left out of the fuzzing unnoticed.

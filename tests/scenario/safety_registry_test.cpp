@@ -2,7 +2,6 @@
 // know: every stage's method, preset names, keys and choice words are words of the fuzz
 // dictionaries, so that a new stage cannot be left out of the fuzzing unnoticed.
 
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -11,21 +10,12 @@
 
 #include "safetwist/registry/builtin.hpp"
 
+#include "support/fuzz_dictionary.hpp"
+
 namespace safetwist {
 namespace {
 
-/// The quoted entries of a libFuzzer dictionary ("WORD" per line; # comments).
-std::set<std::string> dictionaryWords(const std::string& name) {
-  std::ifstream in(std::string(SAFETWIST_SOURCE_DIR) + "/fuzz/" + name);
-  EXPECT_TRUE(in) << name;
-  std::set<std::string> words;
-  for (std::string line; std::getline(in, line);) {
-    if (line.size() >= 2 && line.front() == '"' && line.back() == '"') {
-      words.insert(line.substr(1, line.size() - 2));
-    }
-  }
-  return words;
-}
+using testing::dictionaryWords;
 
 TEST(SafetyStageRegistry, EveryWordOfEveryStageIsInTheFuzzDictionaries) {
   const std::set<std::string> loader = dictionaryWords("scenario_loader.dict");
