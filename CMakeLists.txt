@@ -17,12 +17,12 @@ option(SAFETWIST_WERROR "Treat compiler warnings in safetwist's own code as erro
 # The Python package (bindings/python; pybind11-dev, python3-dev). Off in the sanitizer and
 # fuzzing builds: an ASan-instrumented extension cannot load into an uninstrumented python3.
 option(SAFETWIST_BUILD_PYTHON "Build the Python package safetwist (pybind11)" ON)
-# MuJoCo (libmujoco-dev): the `mujoco` robot and controller-model type and the MuJoCo plant
+# MuJoCo (the mujoco-core wheel from PyPI): the `mujoco` robot and controller-model type and the MuJoCo plant
 # (integrator.method: mujoco), src/mujoco. OFF: the libraries and the CLI need Eigen and
 # yaml-cpp only (CLI11 for the CLI); a scenario naming MuJoCo is then refused (exit 2), the
 # tests, benchmarks and fuzzers that need MuJoCo are not built and the installed package
 # does not look for it. `make nomujoco` builds and tests that variant.
-option(SAFETWIST_WITH_MUJOCO "Build the MuJoCo model type and plant (libmujoco-dev)" ON)
+option(SAFETWIST_WITH_MUJOCO "Build the MuJoCo model type and plant (the mujoco-core wheel)" ON)
 
 # Warnings for the project's own code: the libraries, the CLI, the tests and the benchmarks
 # (README "Engineering checks"). Third-party headers (Eigen, yaml-cpp, MuJoCo, gtest, ...)
@@ -56,11 +56,11 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
-# MuJoCo (Debian 12: libmujoco-dev 2.2.2, whose mujocoConfig.cmake defines mujoco::mujoco;
-# its include path names /usr/include/libqhull_r, hence libqhull-dev, and it looks for
-# OpenGL through find_dependency).
+# MuJoCo and Pinocchio come from PyPI wheels in the project's environment .venv
+# (cmake/SafetwistPyPI.cmake, deps/README.md).
+include(cmake/SafetwistPyPI.cmake)
 if(SAFETWIST_WITH_MUJOCO)
-  find_package(mujoco REQUIRED)
+  safetwist_find_mujoco()
 endif()
 
 # One library per part of the architecture; `safetwist::safetwist` links them all.

@@ -1,17 +1,16 @@
 # The two commands (README): `make demo` and `make test`. Both install what is missing
-# (Debian packages only), then build. BUILD_DIR and JOBS may be overridden.
+# (Debian packages with apt-get, then the pinned PyPI wheels of deps/pypi-requirements.txt
+# into the project's environment .venv), then build. BUILD_DIR and JOBS may be overridden.
+# Packages are fetched only here, during make; nothing is downloaded at run time.
 BUILD_DIR ?= build
 JOBS ?= 2
-# MuJoCo's CMake config (libmujoco-dev) includes libqhull_r headers and calls
-# find_dependency(OpenGL), which needs the GL development files (libgl-dev, libopengl-dev,
-# libglx-dev) although safetwist draws nothing.
 DEBIAN_PACKAGES := cmake g++ make libeigen3-dev libyaml-cpp-dev libcli11-dev \
                    libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev \
-                   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev liborocos-kdl-dev \
-                   parallel python3 python3-numpy python3-matplotlib \
+                   liborocos-kdl-dev \
+                   parallel python3 python3-venv python3-numpy python3-matplotlib \
                    python3-dev pybind11-dev python3-pytest
 
-.PHONY: all deps configure build demo test python bench benchmark clean
+.PHONY: all deps pypi-deps configure build demo test python bench benchmark clean
 
 all: build
 
@@ -27,7 +26,23 @@ deps:
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
-configure: deps
+# The PyPI wheels (MuJoCo, Pinocchio, example-robot-data; deps/README.md) in .venv, made
+# with Debian's python3; rebuilt from scratch when the pins change. --no-deps: exactly the
+# listed files, and `pip check` proves the list complete.
+VENV := .venv
+PYPI_REQUIREMENTS := deps/pypi-requirements.txt
+
+$(VENV)/.installed: $(PYPI_REQUIREMENTS) | deps
+	rm -rf $(VENV)
+	/usr/bin/python3 -m venv $(VENV)
+	$(VENV)/bin/pip install --no-input --disable-pip-version-check -q --no-deps \
+	  -r $(PYPI_REQUIREMENTS)
+	$(VENV)/bin/pip check --disable-pip-version-check
+	touch $@
+
+pypi-deps: deps $(VENV)/.installed
+
+configure: pypi-deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
 
 build: configure
@@ -80,7 +95,7 @@ SANITIZE_ENV := \
 
 .PHONY: sanitize tidy tidy-deps
 
-sanitize: deps
+sanitize: pypi-deps
 	cmake -S . -B $(SANITIZE_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
 	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF -DSAFETWIST_BUILD_PYTHON=OFF
@@ -107,7 +122,7 @@ TSAN_TESTS := ^(Sweep|MujocoEngineGuard[.]|cli[.]sweep_shards)
 tsan-deps:
 	@$(MAKE) --no-print-directory deps DEBIAN_PACKAGES="$(DEBIAN_PACKAGES) $(TSAN_PACKAGES)"
 
-tsan: tsan-deps
+tsan: tsan-deps pypi-deps
 	cmake -S . -B $(TSAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug \
 	  -DCMAKE_CXX_FLAGS="$(TSAN_FLAGS)" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
 	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF
@@ -129,7 +144,7 @@ TIDY_BUILD_DIR ?= build-tidy
 tidy-deps:
 	@$(MAKE) --no-print-directory deps DEBIAN_PACKAGES="$(DEBIAN_PACKAGES) $(TIDY_PACKAGES)"
 
-tidy: tidy-deps
+tidy: tidy-deps pypi-deps
 	cmake -S . -B $(TIDY_BUILD_DIR) -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
 	@grep -o '"file": "[^"]*"' $(TIDY_BUILD_DIR)/compile_commands.json | cut -d'"' -f4 | \
 	  sort -u | xargs -P $(JOBS) -n 1 clang-tidy-14 -p $(TIDY_BUILD_DIR) --quiet \
@@ -204,7 +219,7 @@ FUZZ_WORK_ABS = $(abspath $(FUZZ_WORK_DIR))
 fuzz-deps:
 	@$(MAKE) --no-print-directory deps DEBIAN_PACKAGES="$(DEBIAN_PACKAGES) $(FUZZ_PACKAGES)"
 
-fuzz-build: fuzz-deps
+fuzz-build: fuzz-deps pypi-deps
 	cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_CXX_COMPILER=clang++ \
 	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
 	  -DSAFETWIST_BUILD_FUZZERS=ON -DSAFETWIST_BUILD_TESTS=OFF -DSAFETWIST_BUILD_APPS=OFF \

@@ -217,8 +217,8 @@ void mujocoAnchor(benchmark::State& state, const char* file, const ArmInputs& in
   mjData* d = arm.data.get();
   int k = 0;
   for (auto _ : state) {
-    mju_copy(d->qpos, in.q[k].data(), m->nq);
-    mju_copy(d->qvel, in.v[k].data(), m->nv);
+    mju_copy(d->qpos, in.q[k].data(), static_cast<int>(m->nq));
+    mju_copy(d->qvel, in.v[k].data(), static_cast<int>(m->nv));
     call(m, d);
     benchmark::DoNotOptimize(d->qacc);
     benchmark::ClobberMemory();

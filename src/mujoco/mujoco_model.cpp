@@ -105,7 +105,7 @@ void MjDataDeleter::operator()(mjData* data) const noexcept { mj_deleteData(data
 MujocoModel::MujocoModel(const std::string& file) : MujocoModel(file, loadChecked(file)) {}
 
 MujocoModel::MujocoModel(std::string file, MjModelPtr checked_model)
-    : DynamicsModel(checked_model->nv),
+    : DynamicsModel(static_cast<int>(checked_model->nv)),
       file_(std::move(file)),
       model_(std::move(checked_model)),
       data_(makeData(*model_, file_)),
@@ -152,7 +152,7 @@ void prepareRecursiveNewtonEuler(const mjModel* m, mjData* d) noexcept {
 // The MuJoCo part of each computation, run through detail::guarded(): plain pointers only
 // (no object with a destructor may sit in a frame that MuJoCo's error handler leaves).
 void inverseDynamicsInMujoco(const mjModel* m, mjData* d, double* tau) noexcept {
-  const int n = m->nv;
+  const int n = static_cast<int>(m->nv);
   if (m->ntendon == 0) {
     // One recursive Newton-Euler pass, M a + C v + G (mj_rne with flg_acc = 1), without the
     // composite-rigid-body M, its factorisation and the rest of mj_fwdPosition. mj_rne
@@ -172,9 +172,9 @@ void inverseDynamicsInMujoco(const mjModel* m, mjData* d, double* tau) noexcept 
 void massMatrixInMujoco(const mjModel* m, mjData* d, double* dense) noexcept {
   mj_kinematics(m, d);
   mj_comPos(m, d);
-  mj_crb(m, d);  // qM, with dof_armature on the diagonal
-  // mj_fullM writes n x n contiguously (row-major; qM is symmetric, so the same matrix).
-  mj_fullM(m, dense, d->qM);
+  mj_crb(m, d);  // d->M, with dof_armature on the diagonal
+  // mj_fullM writes n x n contiguously (row-major; M is symmetric, so the same matrix).
+  mj_fullM(m, d, dense);
 }
 
 void biasInMujoco(const mjModel* m, mjData* d) noexcept {

@@ -17,6 +17,7 @@
 #include "safetwist/common/parameters.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 #include "safetwist/model/plant_stepper.hpp"
+#include "safetwist/model/robot_description.hpp"
 
 namespace safetwist::model {
 
@@ -70,6 +71,10 @@ struct ModelEntry {
   /// none. Called once per simulator. Throws ConfigError.
   std::function<std::unique_ptr<PlantStepper>(const DynamicsModel&, const std::string& file)>
       plant_stepper = {};
+  /// Optional: what the robot file declares (joints and their limits, bodies, sites,
+  /// actuators), for a type whose robot comes from a file; empty for the others. Takes the
+  /// resolved file name. Throws ConfigError naming the file.
+  std::function<RobotDescription(const std::string& file)> describe = {};
 };
 
 }  // namespace safetwist::model

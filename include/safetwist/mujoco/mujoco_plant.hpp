@@ -32,7 +32,7 @@ class MujocoPlant final : public model::PlantStepper {
   /// Loads the file; the same checks, limits and messages as MujocoModel (hinge and slide
   /// joints only). Throws ConfigError.
   explicit MujocoPlant(const std::string& file);
-  int dof() const noexcept override { return model_->nv; }
+  int dof() const noexcept override { return static_cast<int>(model_->nv); }
   /// qpos = q, qvel = q', qfrc_applied = tau, mj_step with opt.timestep = h, then q, q'
   /// from qpos, qvel. kEngineError after a MuJoCo error (in this step or an earlier one);
   /// kNonFiniteOutput for a non-finite state or a bad number MuJoCo found (see above).
