@@ -153,6 +153,7 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/safetwistConfigVers
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/safetwistConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/safetwistConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/SafetwistPyPI.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/safetwist)
 # The pure-Python part of the package (safetwist.plot), where the installed CLI finds it for
 # its figures even without the bindings (SAFETWIST_BUILD_PYTHON=OFF).

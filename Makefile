@@ -176,7 +176,7 @@ FORMAT_PACKAGES := clang-format
 CLANG_FORMAT := clang-format-14
 FORMAT_DIRS := apps benchmarks bindings fuzz include src tests
 FORMAT_FILES = $(shell find $(FORMAT_DIRS) -type f \( -name '*.cpp' -o -name '*.hpp' \) \
-                 -not -path 'fuzz/corpus/*' -not -path 'fuzz/known-crashes/*' | LC_ALL=C sort)
+                 -not -path 'fuzz/corpus/*' | LC_ALL=C sort)
 
 .PHONY: format format-check format-deps
 

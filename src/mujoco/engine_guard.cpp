@@ -21,9 +21,21 @@ struct ErrorTarget {
 
 thread_local ErrorTarget* t_target = nullptr;
 
+// MuJoCo 4's messages span lines ("mj_stackAlloc: out of memory, ...\n  max = ..."): kept
+// on one, each line break and the indentation after it becoming "; ".
 void copyMessage(char* to, const char* from) noexcept {
-  std::strncpy(to, from ? from : "(no message)", kEngineMessageSize - 1);
-  to[kEngineMessageSize - 1] = '\0';
+  if (from == nullptr) from = "(no message)";
+  std::size_t n = 0;
+  for (const char* c = from; *c != '\0' && n + 1 < kEngineMessageSize; ++c) {
+    if (*c != '\n') {
+      to[n++] = *c;
+      continue;
+    }
+    while (c[1] == ' ' || c[1] == '\n') ++c;
+    if (c[1] == '\0') break;
+    for (const char* sep = "; "; *sep != '\0' && n + 1 < kEngineMessageSize; ++sep) to[n++] = *sep;
+  }
+  to[n] = '\0';
 }
 
 // mju_user_error: never returns (see the header).

@@ -28,11 +28,13 @@ struct SizeLimit {
   std::string_view attribute;
   double limit;
   const char* why;
+  bool byte_suffix = false;  ///< MuJoCo's <size memory="...">: a number of bytes, or K, M, G, ...
 };
 
 // MuJoCo allocates from these at load (mjModel) or in mj_makeData (mjData), whatever the
 // model needs: nuser_* values per element of that kind, njmax rows (and njmax^2 entries of
-// efc_AR), nconmax contacts, nstack numbers, nuserdata numbers, nkey keyframes.
+// efc_AR), nconmax contacts, nstack numbers, nuserdata numbers, nkey keyframes, and (MuJoCo 3
+// and later) `memory` bytes for mjData's arena and stack together.
 constexpr SizeLimit kSizeLimits[] = {
     {"nuser_body", kMaxUserValues, "user values per body"},
     {"nuser_jnt", kMaxUserValues, "user values per joint"},
@@ -47,7 +49,16 @@ constexpr SizeLimit kSizeLimits[] = {
     {"nstack", kMaxStack, "numbers on MuJoCo's stack"},
     {"nuserdata", kMaxUserData, "user data numbers"},
     {"nkey", kMaxKeyframes, "keyframes"},
+    {"memory", kMaxMemoryBytes, "bytes of MuJoCo's arena and stack", true},
 };
+
+// The factor of a `memory` suffix (MuJoCo: K, M, G, T, P, E; powers of 1024), 0 for none.
+double byteSuffixFactor(char c) {
+  const std::string_view suffixes = "KMGTPE";
+  const std::size_t k = suffixes.find(c);
+  if (k == std::string_view::npos) return 0.0;
+  return std::pow(1024.0, static_cast<double>(k + 1));
+}
 
 std::string limitText(double v) {
   std::ostringstream out;
@@ -139,8 +150,13 @@ void checkOne(const std::string& file, const fs::path& model_dir, int depth,
       std::size_t value_at = 0;
       if (!attributeValue(text, at, limit.attribute.size(), value, value_at)) continue;
       char* end = nullptr;
-      const double v = std::strtod(value.c_str(), &end);
+      double v = std::strtod(value.c_str(), &end);
       if (end == value.c_str()) continue;  // not a number: MuJoCo's own message
+      if (limit.byte_suffix && *end != '\0') {
+        const double factor = byteSuffixFactor(*end);
+        if (factor == 0.0) continue;  // MuJoCo's own message
+        v *= factor;
+      }
       if (!(v <= limit.limit)) {           // also catches inf, nan and ERANGE's HUGE_VAL
         throw ConfigError(position(file, text, value_at) + ": " + std::string(limit.attribute) +
                           "=\"" + value + "\": expected at most " + limitText(limit.limit) + " (" +

@@ -36,7 +36,7 @@ case $case_name in
     [ $rc -eq 1 ] || fail "exit $rc, expected 1 (124: timed out waiting); stderr: $err"
     [ ! -e "$work/o" ] || fail "o/ was written for a failed run"
     [ -f "$work/o.failed/FAILED.txt" ] || fail "no o.failed/FAILED.txt"
-    grep -q "returned engine_error: the physics engine reported an error (MuJoCo: Stack overflow)" \
+    grep -q "returned engine_error: the physics engine reported an error (MuJoCo: mj_stackAlloc: out of memory, stack overflow at PrimalAllocate" \
       "$work/o.failed/FAILED.txt" || fail "FAILED.txt: $(cat "$work/o.failed/FAILED.txt")"
     grep -q '"status": "engine_error"' "$work/o.failed/summary.json" ||
       fail "summary.json status: $(grep status "$work/o.failed/summary.json")"

@@ -52,7 +52,11 @@ TEST(MujocoEngineErrors, AStackOverflowInMjStepIsAStatusWithMuJoCosMessage) {
   const std::string out = ::testing::internal::GetCapturedStdout();
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(status, Status::kEngineError);
-  EXPECT_STREQ(plant.engineError(), "MuJoCo: Stack overflow");
+  // MuJoCo's message on one line (its line breaks become "; "), numbers included.
+  EXPECT_STREQ(plant.engineError(),
+               "MuJoCo: mj_stackAlloc: out of memory, stack overflow at PrimalAllocate, line 2288; "
+               "max = 1976, available = 1952, requested = 2712, narena = 29600 (increase <size "
+               "memory=\"...\"/>); nefc = 104, ncon = 26");
   EXPECT_EQ(out, "");  // not MuJoCo's "ERROR: ... Press Enter to exit"
   EXPECT_EQ(err, "");
   // MuJoCo left its data mid-step: the plant refuses to go on, even free of the wall.
@@ -71,7 +75,7 @@ TEST(MujocoEngineErrors, WarningsAreCountedPerStepAndNotPrinted) {
   v.setZero();
   ASSERT_EQ(plant.step(1e-3, tau, q, v), Status::kOk);  // a warning is not an error
   const long per_step = plant.engineWarnings();
-  // MuJoCo counts one warning per contact that did not fit: 30 spheres, room for 5.
+  // MuJoCo warns once per step whose contacts do not fit (room for 2 of 26).
   EXPECT_GE(per_step, 1);
   EXPECT_LE(per_step, 30);
   for (int k = 0; k < 4; ++k) {
@@ -222,6 +226,12 @@ TEST(MujocoModelFile, SizesThatWouldAllocateGigabytesAreRefusedBeforeLoading) {
   EXPECT_EQ(included.rfind(dataFile("huge_stack_size.xml") + ":2:17: ", 0), 0u) << included;
   EXPECT_NE(included.find("nstack=\"1000000000\": expected at most 16777216"), std::string::npos)
       << included;
+  // MuJoCo 3 and later size the arena in bytes, with a suffix: 64G = 64 * 1024^3.
+  const std::string memory = loadError(dataFile("huge_memory.xml"));
+  EXPECT_EQ(memory.rfind(dataFile("huge_memory.xml") + ":2:17: memory=\"64G\": expected at most "
+                         "268435456 (bytes of MuJoCo's arena and stack)", 0), 0u) << memory;
+  // The bound itself is allowed (256M = 268435456 bytes): the check multiplies the suffix.
+  EXPECT_EQ(loadError(dataFile("stack_overflow_contacts.xml")), "(loaded)");
 }
 
 TEST(MujocoModelFile, APathThatIsNotARegularFileIsRefusedWithoutReadingIt) {

@@ -22,7 +22,7 @@ needs_mujoco = pytest.mark.skipif(not hasattr(safetwist, "MujocoModel"),
 def test_a_mujoco_error_is_an_exception_and_the_interpreter_goes_on(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # MuJoCo's own handler would write MUJOCO_LOG.TXT here
     scenario = safetwist.load_scenario(str(DATA / "stack_overflow.yaml"))
-    with pytest.raises(safetwist.EngineError, match=r"MuJoCo: Stack overflow") as error:
+    with pytest.raises(safetwist.EngineError, match=r"MuJoCo: mj_stackAlloc: out of memory, stack overflow") as error:
         safetwist.run(scenario)
     assert isinstance(error.value, RuntimeError)
     assert "returned engine_error" in str(error.value)

@@ -36,7 +36,7 @@
 /// simulation functions use that stack instead of the heap; tests/mujoco checks with the
 /// allocation counter (which interposes malloc) that the four calls allocate nothing.
 /// They are noexcept; an internal MuJoCo error inside them (mju_error, e.g. a stack overflow
-/// on a model with a tiny `<size nstack>`) gets out of MuJoCo through safetwist's error
+/// on a model with a tiny `<size memory>`) gets out of MuJoCo through safetwist's error
 /// handler (src/mujoco/engine_guard.hpp): the call's outputs are then NaN (which the
 /// controller reports as kNonFiniteOutput), engineErrors() counts it and engineError() holds
 /// MuJoCo's message. Nothing is printed and no MUJOCO_LOG.TXT is written. One instance must
@@ -48,9 +48,9 @@
 /// the attribute and its limit): a regular file (not a directory, FIFO or device) of at
 /// most 16 MiB; nuser_body, nuser_jnt, nuser_geom, nuser_site, nuser_cam, nuser_tendon,
 /// nuser_actuator, nuser_sensor <= 1000; njmax <= 2000 (MuJoCo allocates njmax^2 entries);
-/// nconmax <= 10000; nstack <= 2^24 = 16777216 numbers (128 MiB); nuserdata <= 10^6;
-/// nkey <= 1000; includes nested at most 8 deep. The shipped models use MuJoCo's defaults
-/// (njmax 500, nconmax 100, nstack about 1.3 million).
+/// nconmax <= 10000; nstack <= 2^24 = 16777216 numbers (128 MiB); memory (MuJoCo 3 and
+/// later: the arena and stack in bytes, K, M, G, ... suffixes) <= 256 MiB; nuserdata <= 10^6;
+/// nkey <= 1000; includes nested at most 8 deep. The shipped models use MuJoCo's defaults.
 
 #include <memory>
 #include <string>

@@ -1,10 +1,10 @@
-<!-- The arm of stack_overflow_contacts.xml with MuJoCo's default stack but room for 5 contacts
-     only (nconmax = 5): each step in contact with the wall raises MuJoCo's warning 'Pre-allocated
-     contact buffer is full' (mjWARN_CONTACTFULL) instead of an error. -->
+<!-- The arm of stack_overflow_contacts.xml with room for 2 of its contacts only (<size
+     memory="4000">, in bytes): each step in contact with the wall raises MuJoCo's warning 'Too many
+     contacts. The arena memory is full' (mjWARN_CONTACTFULL) instead of an error. -->
 <mujoco model="contact_full">
   <compiler angle="radian" inertiafromgeom="false"/>
   <option gravity="0 0 0" timestep="0.001"/>
-  <size nconmax="5"/>
+  <size memory="4000"/>
   <worldbody>
     <!-- the half-space y > 0.1: no contact at q = 0 (where MuJoCo's compiler evaluates the
          model), 30 sphere contacts when joint1 is turned to about 1 rad -->

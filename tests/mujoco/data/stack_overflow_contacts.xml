@@ -1,11 +1,13 @@
 <!-- A planar 3R arm (hinges about z) whose first link carries 30 small spheres along x, and a
-     wall. MuJoCo's stack is made tiny (nstack = 300 numbers): enough for the free arm (MuJoCo uses
-     48), not for the constraint solver once the spheres touch the wall (about 900): mj_step then
-     reports 'Stack overflow' through mju_error. -->
+     wall. MuJoCo's memory (arena and stack, <size memory>) is made small: enough for the free arm,
+     not for the constraint solver once the spheres touch the wall: mj_step then reports
+     'mj_stackAlloc: out of memory, stack overflow at PrimalAllocate' through mju_error. (MuJoCo 4.1
+     fits fewer contacts into a smaller arena and warns instead; 29600 bytes lie in the band,
+     28800 to 30400, where the contacts fit and the solver's stack does not.) -->
 <mujoco model="stack_overflow_contacts">
   <compiler angle="radian" inertiafromgeom="false"/>
   <option gravity="0 0 0" timestep="0.001"/>
-  <size nstack="300"/>
+  <size memory="29600"/>
   <worldbody>
     <!-- the half-space y > 0.1: no contact at q = 0 (where MuJoCo's compiler evaluates the
          model), 30 sphere contacts when joint1 is turned to about 1 rad -->

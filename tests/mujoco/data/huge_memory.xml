@@ -1,0 +1,3 @@
+<mujoco>
+  <size memory="64G"/>
+</mujoco>
