@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!--
-  panda.xml - Franka Emika Panda (7-DoF arm, no hand) for MuJoCo 2.2.2.
+  panda.xml - Franka Emika Panda (7-DoF arm, no hand) for MuJoCo (written for 2.2.2).
   Written for safetwist (issue 6); models/panda.urdf describes the same robot
   (same frames, kinematics, inertials and limits). See models/README.md.
 
@@ -35,7 +35,8 @@
   relative, models/check_models.py) and the published tensor is kept in a comment
   (order Ixx Iyy Izz Ixy Ixz Iyz). Reason: MuJoCo 2.2.2 diagonalises a fullinertia with
   an iterative eigen-solver that reconstructs the tensor only to ~1e-7 relative per
-  entry (M(q) off by ~2e-8 relative); principal axes given here are used as they are.
+  entry (M(q) off by ~2e-8 relative; MuJoCo 4.1 does it to rounding); principal axes
+  given here are used as they are.
   panda.urdf keeps the published tensors verbatim.
   Link 1's COM z is 0: the component along joint 1's (vertical, fixed) axis cannot be
   identified and has no effect on the dynamics (franka_description uses -0.04762).

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!--
-  planar3r_paper.xml - the paper's planar 3R arm (horizontal plane) for MuJoCo 2.2.2.
+  planar3r_paper.xml - the paper's planar 3R arm (horizontal plane) for MuJoCo (written for 2.2.2).
   Written for safetwist (issue 6). See models/README.md.
 
   Target: the paper's lumped inertial parameters and friction, as used by

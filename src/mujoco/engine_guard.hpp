@@ -2,14 +2,14 @@
 // MuJoCo's error and warning handlers, and the guarded call through which safetwist enters
 // MuJoCo (internal to src/mujoco).
 //
-// Why a longjmp. MuJoCo 2.2.2 reports an internal error (mju_error: a stack overflow in
+// Why a longjmp. MuJoCo reports an internal error (mju_error: a stack overflow in
 // mj_stackAlloc, an allocation failure in mj_makeData, ...) by calling the global
 // mju_user_error handler, and without one it writes MUJOCO_LOG.TXT into the working
 // directory, prints "Press Enter to exit", waits on stdin and calls exit(1). If the user
 // handler returns, MuJoCo carries on after the error: mj_stackAlloc (read from the
-// disassembly of libmujoco.so.2.2.2) then hands out the memory beyond the end of its stack,
-// so returning is not safe. Newer MuJoCo sources say as much ("error handlers are expected
-// to not return (longjmp or exit)"). A C++ exception would have to unwind through MuJoCo's
+// disassembly of 2.2.2, the version this was first written for) then hands out the memory
+// beyond the end of its stack, so returning is not safe; MuJoCo's sources say as much for
+// every version since ("error handlers are expected to not return (longjmp or exit)"). A C++ exception would have to unwind through MuJoCo's
 // C frames, which C does not promise to support. So the handler longjmps back to the
 // guardedCall() that entered MuJoCo on this thread: MuJoCo's frames are C (nothing to
 // destroy), and guardedCall() runs the call through a function whose frame holds no object

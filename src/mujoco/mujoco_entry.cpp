@@ -15,7 +15,7 @@ model::ModelEntry mujocoEntry() {
   e.summary = "any chain of hinge and slide joints from an MJCF or URDF file, computed by MuJoCo";
   e.documentation =
       "Any chain of hinge and slide joints described by an MJCF or URDF file, with its "
-      "dynamics computed by MuJoCo 2.2.2 (include/safetwist/mujoco/mujoco_model.hpp): M = "
+      "dynamics computed by MuJoCo 4.1 (include/safetwist/mujoco/mujoco_model.hpp): M = "
       "MuJoCo's mass matrix (with armature), bias = qfrc_bias - qfrc_passive (joint damping is "
       "the viscous friction), inverse dynamics M a + bias. Contacts, joint limits and friction "
       "loss are not part of the model. As the robot, it is integrated by the simulator's "

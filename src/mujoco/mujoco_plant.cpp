@@ -10,8 +10,8 @@ namespace safetwist::mujoco {
 namespace {
 
 // MuJoCo's warnings that mean a bad number in the state or its acceleration: mj_step then
-// resets mjData to the model's initial state (2.2.2 has no flag to turn that off), which
-// must not pass for a step.
+// resets mjData to the model's initial state (unless mjDSBL_AUTORESET, which safetwist leaves
+// off: the warning is what tells), which must not pass for a step.
 bool badNumber(int type) noexcept {
   return type == mjWARN_BADQPOS || type == mjWARN_BADQVEL || type == mjWARN_BADQACC ||
          type == mjWARN_BADCTRL;

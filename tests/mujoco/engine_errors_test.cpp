@@ -100,7 +100,7 @@ TEST(MujocoEngineErrors, WarningsAreCountedPerStepAndNotPrinted) {
 }
 
 TEST(MujocoEngineErrors, ABadNumberThatMuJoCoResetsIsNotAValidStep) {
-  // A torque of 1e308 overflows q''; MuJoCo 2.2.2 then warns (BADQACC) and resets mjData to
+  // A torque of 1e308 overflows q''; MuJoCo then warns (BADQACC) and resets mjData to
   // the initial state, which used to come back as a finite state and kOk.
   MujocoPlant plant(dataFile("planar3r.xml"));
   Vector q = Eigen::Vector3d(0.3, 0.2, 0.1), v = Vector::Zero(3);

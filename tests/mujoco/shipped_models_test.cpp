@@ -60,17 +60,18 @@ TEST(ShippedModels, ThePapersArmInMjcfIsThePapersLumpedModel) {
 }
 
 TEST(ShippedModels, PandaUrdfAndMjcfAgree) {
-  // The same kinematics and Gaz et al. inertials in both files. MuJoCo 2.2.2 rebuilds a
-  // full inertia tensor (URDF <inertia>) to about 1e-7 per entry, while panda.xml stores
-  // the principal axes (models/README.md): so 1e-6 here, not the 1e-9 of the planar files.
+  // The same kinematics and Gaz et al. inertials in both files. panda.xml stores each
+  // inertia's principal axes (models/README.md), the URDF the full tensor, which MuJoCo
+  // diagonalises at load: MuJoCo 2.2.2 did so to about 1e-7 per entry (this test allowed
+  // 1e-6), MuJoCo 4.1 to rounding (3e-15 relative), so 1e-9 as for the planar files.
   MujocoModel mjcf(modelFile("panda.xml"));
   MujocoModel urdf(modelFile("panda.urdf"));
   ASSERT_EQ(mjcf.dof(), 7);
   ASSERT_EQ(urdf.dof(), 7);
   const Worst w = compare(mjcf, urdf, 1.5, 2);
-  EXPECT_LT(w.mass, 1e-6);
-  EXPECT_LT(w.bias, 1e-6);
-  EXPECT_LT(w.inverse, 1e-6);
+  EXPECT_LT(w.mass, 1e-9);
+  EXPECT_LT(w.bias, 1e-9);
+  EXPECT_LT(w.inverse, 1e-9);
   // Gravity acts on the Panda: at q = 0 joint 2 carries the weight of the arm ahead of it
   // (a few N m), and joint 1 (a vertical axis) carries nothing.
   Vector g(7);

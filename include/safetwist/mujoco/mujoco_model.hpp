@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// A DynamicsModel computed by MuJoCo (2.2.2, Debian's libmujoco-dev) from an MJCF or URDF
+/// A DynamicsModel computed by MuJoCo (4.1.0, the mujoco-core wheel) from an MJCF or URDF
 /// file: any chain of hinge and slide joints.
 ///
 /// The model is MuJoCo's smooth, unconstrained dynamics of the file:
