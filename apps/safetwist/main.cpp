@@ -629,7 +629,8 @@ int commandCheck(const std::string& scenario_path, const std::vector<std::string
       },
       overrides);
   std::cout << scenario_path << ": ok (" << scenario.name << ", " << scenario.robot->dof()
-            << " joints, " << simulator->tickCount() << " ticks)\n";
+            << " joints, " << simulator->tickCount() << " ticks)\n"
+            << safetwist::scenario::modelLimitsText(scenario);
   return 0;
 }
 

@@ -348,6 +348,7 @@ ModelEntry planar3rLumpedEntry() {
        .text = "f_v: F = f_v q'"},
   });
   e.dof_source = DofSource::kFixed;
+  e.planar = true;  // a planar revolute chain: `workspace:` applies
   e.fixed_dof = 3;
   e.example.setVector("theta", Eigen::Map<const Vector>(Planar3rLumped::kPaperTheta.data(), 6));
   e.make = [](const ParameterValues& v, const ModelContext&) -> BuiltModel {

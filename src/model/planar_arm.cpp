@@ -338,6 +338,7 @@ ModelEntry planarArmEntry() {
        .text = "f_c,i"},
   });
   e.dof_source = DofSource::kListLength;
+  e.planar = true;  // a planar revolute chain: `workspace:` applies
   e.dof_key = "masses";
   e.example.setVector("masses", Vector::Constant(3, 1.0));
   e.example.setVector("lengths", Vector::Constant(3, 0.5));

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "safetwist/model/robot_description.hpp"
 #include "safetwist/mujoco/mujoco_model.hpp"
 
 namespace safetwist::mujoco::detail {
@@ -26,6 +27,10 @@ void checkModelFile(const std::string& file);
 /// checkModelFile(), then loads and compiles an MJCF / URDF file and checks that every joint
 /// is a hinge or a slide and nq == nv == joints. Throws ConfigError naming the file.
 MjModelPtr loadHingeSlideModel(const std::string& file);
+/// What the file declares (ModelEntry::describe of the mujoco type, mujoco_description.cpp):
+/// loadHingeSlideModel(), then the joints with their limits, bodies, sites and actuators; for
+/// a URDF file the joint velocity limits from its text. Throws ConfigError naming the file.
+model::RobotDescription describeFile(const std::string& file);
 /// mj_makeData (guarded: an allocation failure is a ConfigError naming the file).
 MjDataPtr makeData(const mjModel& m, const std::string& file);
 

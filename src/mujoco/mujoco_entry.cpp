@@ -7,6 +7,8 @@
 #include "safetwist/mujoco/mujoco_model.hpp"
 #include "safetwist/mujoco/mujoco_plant.hpp"
 
+#include "loading.hpp"
+
 namespace safetwist::mujoco {
 
 model::ModelEntry mujocoEntry() {
@@ -52,6 +54,9 @@ model::ModelEntry mujocoEntry() {
                        const std::string& file) -> std::unique_ptr<model::PlantStepper> {
     return std::make_unique<MujocoPlant>(file);
   };
+  // Joints with jnt_range / jnt_actfrcrange, and for a URDF the <limit velocity> MuJoCo drops
+  // (mujoco_description.cpp).
+  e.describe = [](const std::string& file) { return detail::describeFile(file); };
   return e;
 }
 

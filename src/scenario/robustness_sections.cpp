@@ -99,11 +99,17 @@ void readMeasurement(const Context& ctx, const YAML::Node& node, int n,
   in.finish();
 }
 
-void readActuation(const Context& ctx, const YAML::Node& node, int n, sim::ActuationSettings& out) {
+void readActuation(const Context& ctx, const YAML::Node& node, int n, sim::ActuationSettings& out,
+                   const std::function<Vector(const YAML::Node&)>& from_model) {
   if (!node.IsDefined() || node.IsNull()) return;
   MapReader in(ctx, node, "actuation");
   if (in.has("torque_limit")) {
-    out.torque_limit = in.boundedVector("torque_limit", n, "N m, one per joint", true);
+    const YAML::Node limit = in.optional("torque_limit");
+    if (limit.IsScalar() && !isQuoted(limit) && limit.Scalar() == "from_model") {
+      out.torque_limit = from_model(limit);
+    } else {
+      out.torque_limit = in.boundedVector("torque_limit", n, "N m, one per joint", true);
+    }
   }
   const long delay = in.integer("delay_ticks", 0);
   if (delay < 0 || delay > 100000) {

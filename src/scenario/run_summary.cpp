@@ -1,6 +1,9 @@
 #include "safetwist/scenario/run_summary.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "safetwist/sim/json_writer.hpp"
 
@@ -118,6 +121,51 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
     j.endObject();
   }
   j.endArray();
+  // What was taken from the robot's file (absent when nothing was: the other summaries are
+  // as before).
+  if (!s.model_limits.empty()) {
+    const ModelLimits& ml = s.model_limits;
+    j.key("limits_from_model").beginObject();
+    j.key("file").value(ml.file);
+    j.key("position_limits").beginArray();
+    for (const ModelLimits::Position& p : ml.position) {
+      j.beginObject();
+      j.key("entry").value(p.entry);
+      j.key("margin").value(p.margin);
+      j.key("tolerance").value(p.tolerance);
+      j.key("joints").beginArray();
+      for (const int k : p.joints) j.value(ml.joints[k]);
+      j.endArray();
+      j.key("lower").value(p.lower);
+      j.key("upper").value(p.upper);
+      // 1-based, inclusive: the entries of "constraints" (and the phi columns) it generated.
+      j.key("constraints")
+          .beginArray()
+          .value(p.first_constraint + 1)
+          .value(p.first_constraint + 2 * static_cast<int>(p.joints.size()))
+          .endArray();
+      j.endObject();
+    }
+    j.endArray();
+    j.key("velocity_limits");
+    if (ml.velocity) {
+      j.beginObject();
+      j.key("entry").value(ml.velocity->entry);
+      j.key("scale").value(ml.velocity->scale);
+      j.key("velocity_limit").value(ml.velocity->limit);
+      j.key("kept_by").value(ml.velocity->kept_by);
+      j.endObject();
+    } else {
+      j.null();
+    }
+    j.key("torque_limit");
+    if (ml.torque_limit) {
+      j.value(*ml.torque_limit);
+    } else {
+      j.null();
+    }
+    j.endObject();
+  }
   // The metrics (method.md section 7).
   j.key("ticks").value(m.ticks);
   j.key("settle_time").value(m.settle_time);
@@ -142,6 +190,57 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   return j.str();
 }
 
+namespace {
+
+/// Six significant digits, as the rest of the printed summary (summary.json has them all).
+std::string printed(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.6g", v);
+  return buffer;
+}
+
+}  // namespace
+
+std::string modelLimitsText(const Scenario& s) {
+  const ModelLimits& ml = s.model_limits;
+  if (ml.empty()) return "";
+  const int n = static_cast<int>(ml.joints.size());
+  std::vector<std::string> position(n), velocity(n), torque(n);
+  for (const ModelLimits::Position& p : ml.position) {
+    for (std::size_t k = 0; k < p.joints.size(); ++k) {
+      const auto i = static_cast<Eigen::Index>(k);
+      position[p.joints[k]] = "[" + printed(p.lower[i] + p.margin) + ", " +
+                              printed(p.upper[i] - p.margin) + "]";
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    if (ml.velocity) velocity[j] = "|q'| <= " + printed(ml.velocity->limit[j]);
+    if (ml.torque_limit) torque[j] = "|tau| <= " + printed((*ml.torque_limit)[j]);
+  }
+  std::string out = "  limits from " + ml.file + ":";
+  for (const ModelLimits::Position& p : ml.position) {
+    out += " constraints[" + std::to_string(p.entry) + "] position, margin " +
+           printed(p.margin) + ";";
+  }
+  if (ml.velocity) {
+    out += " constraints[" + std::to_string(ml.velocity->entry) + "] velocity x " +
+           printed(ml.velocity->scale) + " (kept by " + ml.velocity->kept_by + ");";
+  }
+  if (ml.torque_limit) out += " actuation.torque_limit;";
+  out.back() = '\n';
+  std::size_t width = 0;
+  for (const std::string& name : ml.joints) width = std::max(width, name.size());
+  for (int j = 0; j < n; ++j) {
+    std::string line = "    q" + std::to_string(j + 1) + (j + 1 < 10 ? "  " : " ") + ml.joints[j];
+    line.append(width - ml.joints[j].size(), ' ');
+    for (const std::string* part : {&position[j], &velocity[j], &torque[j]}) {
+      if (!part->empty()) line += "  " + *part;
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
 std::string summaryText(const Scenario& s, const sim::Metrics& m, Status status) {
   char buffer[1024];
   std::snprintf(buffer, sizeof(buffer),
@@ -158,7 +257,11 @@ std::string summaryText(const Scenario& s, const sim::Metrics& m, Status status)
                 m.max_constraint_value <= 0.0 ? "hard constraints held" : "VIOLATED",
                 m.violation_time, m.rms_tracking_error, m.settle_time, m.max_tracking_error,
                 m.rms_torque, m.torque_variation, m.gamma_min, m.gamma_max);
-  return buffer;
+  std::string text = buffer;
+  // The limits taken from the robot's file after the first line (nothing otherwise).
+  const std::size_t first_line = text.find('\n');
+  if (first_line != std::string::npos) text.insert(first_line + 1, modelLimitsText(s));
+  return text;
 }
 
 }  // namespace safetwist::scenario

@@ -234,12 +234,35 @@ void readController(const Context& ctx, const YAML::Node& node, int n, Scenario&
   }
 }
 
+/// "a, b and c" (or "a, b or c").
+std::string listOf(const std::vector<std::string>& words, const std::string& last) {
+  std::string out;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    out += (i == 0 ? "" : i + 1 == words.size() ? " " + last + " " : ", ") + words[i];
+  }
+  return out;
+}
+
 /// Reads `workspace` into s.workspace and adds the hard barriers to the measured ones.
 void readWorkspace(const Context& ctx, const YAML::Node& node, int n, Scenario& s) {
   if (!node.IsDefined() || node.IsNull()) return;
   if (!node.IsSequence()) {
     ctx.fail(node, "workspace",
              "expected a list of {normal, offset, tolerance, lengths}, got " + describe(node));
+  }
+  // The barrier's tip p(q) = sum_i l_i (cos(q1 + ... + qi), sin(...)) is that of a planar
+  // revolute chain: on any other robot its value means nothing (ModelEntry::planar).
+  if (!s.robot_type || !s.robot_type->planar) {
+    std::vector<std::string> planar;
+    for (const model::ModelEntry& e : registry::models().entries()) {
+      if (e.planar) planar.push_back(e.name);
+    }
+    ctx.fail(node, "workspace",
+             "the workspace barrier is the tip of a planar arm (robot type " +
+                 listOf(planar, "or") + "); the robot (" + s.robot_description +
+                 ") is not one, and the barrier's tip formula says nothing about it",
+             "on this robot keep joint-space constraints: linear constraints {w, b} and the "
+             "joint limits of the file, constraints: [{from_model: position_limits}]");
   }
   const auto* arm = dynamic_cast<const model::PlanarArm*>(s.robot.get());
   for (std::size_t i = 0; i < node.size(); ++i) {
@@ -271,37 +294,283 @@ void readWorkspace(const Context& ctx, const YAML::Node& node, int n, Scenario& 
   }
 }
 
+/// "'panda_joint3' (q3)", or "q3" for a joint without a name.
+std::string jointLabel(const model::RobotDescription& d, int j) {
+  const std::string q = "q" + std::to_string(j + 1);
+  return d.joints[j].name.empty() ? q : "'" + d.joints[j].name + "' (" + q + ")";
+}
+
+/// The robot's file as its type describes it (ModelEntry::describe), read once, on the first
+/// key that takes something from it (`from_model`); fills s.model_limits.file and .joints.
+class RobotFile {
+ public:
+  RobotFile(const Context& ctx, Scenario& s) : ctx_(ctx), s_(s) {}
+
+  /// The description; `at` and `key` name the key that needs it, for the messages.
+  const model::RobotDescription& get(const YAML::Node& at, const std::string& key) {
+    if (description_) return *description_;
+    if (!s_.robot_type || !s_.robot_type->describe || s_.robot_file.empty()) {
+      std::vector<std::string> types;  // the robot types that read a file
+      for (const model::ModelEntry& e : registry::models().entries()) {
+        if (e.describe) types.push_back(e.name);
+      }
+      ctx_.fail(at, key,
+                "the robot (" + s_.robot_description +
+                    ") has no robot file to take limits from (robot types with one: " +
+                    MapReader::join(types) + ")",
+                "write the limits themselves: a position limit as a linear constraint, e.g. "
+                "{w: [1, 0, ...], b: -1.5} for q1 <= 1.5; a velocity limit as the stage's "
+                "velocity_limit; a torque limit as numbers");
+    }
+    try {
+      description_ = s_.robot_type->describe(s_.robot_file);
+    } catch (const ConfigError& e) {
+      ctx_.fail(at, key, e.what());
+    }
+    if (static_cast<int>(description_->joints.size()) != s_.robot->dof()) {
+      ctx_.fail(at, key,
+                s_.robot_file + " describes " + std::to_string(description_->joints.size()) +
+                    " joints, the robot has " + std::to_string(s_.robot->dof()));
+    }
+    s_.model_limits.file = s_.robot_file;
+    for (const model::JointDescription& j : description_->joints) {
+      s_.model_limits.joints.push_back(j.name);
+    }
+    return *description_;
+  }
+
+ private:
+  const Context& ctx_;
+  Scenario& s_;
+  std::optional<model::RobotDescription> description_;
+};
+
+/// `{from_model: position_limits, margin, tolerance, joints}` at constraints[entry]: for each
+/// joint, q_i <= upper_i - margin and -q_i <= -(lower_i + margin), appended to s.constraints.
+void readPositionLimits(MapReader& in, RobotFile& file, int n, int entry, Scenario& s) {
+  const Context& ctx = in.context();
+  ModelLimits::Position p;
+  p.entry = entry;
+  p.margin = in.nonNegative("margin", 0.0);
+  p.tolerance = in.nonNegative("tolerance", 0.0);
+  const bool listed = in.has("joints");
+  const YAML::Node joints = in.optional("joints");
+  in.finish();
+  const model::RobotDescription& d = file.get(in.node()["from_model"], in.key("from_model"));
+  if (listed) {
+    if (!joints.IsSequence() || joints.size() == 0) {
+      ctx.fail(joints, in.key("joints"), "expected a list of joint names, got " + describe(joints));
+    }
+    std::vector<std::string> names;
+    for (const model::JointDescription& j : d.joints) names.push_back(j.name);
+    for (std::size_t k = 0; k < joints.size(); ++k) {
+      const YAML::Node item = joints[k];
+      const std::string key = in.key("joints") + "[" + std::to_string(k + 1) + "]";
+      const std::string name = item.IsScalar() ? item.Scalar() : "";
+      const auto found = std::find(names.begin(), names.end(), name);
+      if (name.empty() || found == names.end()) {
+        ctx.fail(item, key, "expected a joint of " + s.robot_file + ", got " + describe(item),
+                 "its joints: " + MapReader::join(names));
+      }
+      const int j = static_cast<int>(found - names.begin());
+      if (std::find(p.joints.begin(), p.joints.end(), j) != p.joints.end()) {
+        ctx.fail(item, key, "joint '" + name + "' is listed twice");
+      }
+      p.joints.push_back(j);
+    }
+  } else {
+    for (int j = 0; j < n; ++j) p.joints.push_back(j);
+  }
+  std::vector<std::string> limited;  // the joints that have position limits, for the hint
+  for (const model::JointDescription& j : d.joints) {
+    if (j.hasPositionLimits()) limited.push_back(j.name);
+  }
+  for (const int j : p.joints) {
+    if (!d.joints[j].hasPositionLimits()) {
+      ctx.fail(in.node()["from_model"], in.key("from_model"),
+               "joint " + jointLabel(d, j) + " has no position limits in " + s.robot_file,
+               std::string(limited.empty() ? ""
+                                           : "take only the joints that have them: joints: [" +
+                                                 MapReader::join(limited) + "], and ") +
+                   "write its limits as {w, b} entries (e.g. {w: [..., 1, ...], b: -UPPER})");
+    }
+  }
+  // The narrowest joint decides whether the margin (and the tolerance) leave room.
+  int narrowest = p.joints.front();
+  for (const int j : p.joints) {
+    if (d.joints[j].upper - d.joints[j].lower <
+        d.joints[narrowest].upper - d.joints[narrowest].lower) {
+      narrowest = j;
+    }
+  }
+  const model::JointDescription& tight = d.joints[narrowest];
+  const double width = tight.upper - tight.lower;
+  const std::string range = "its range [" + formatNumber(tight.lower) + ", " +
+                            formatNumber(tight.upper) + "] is " + formatNumber(width) + " wide";
+  // A key not written is pointed at through the entry's from_model.
+  const auto at = [&](const char* key) {
+    return in.node()[key].IsDefined() ? in.node()[key] : in.node()["from_model"];
+  };
+  if (!(2.0 * p.margin < width)) {
+    ctx.fail(at("margin"), in.key("margin"),
+             "a margin of " + formatNumber(p.margin) + " on both sides leaves nothing of joint " +
+                 jointLabel(d, narrowest) + ": " + range,
+             "a margin below half of that, " + formatNumber(width / 2.0));
+  }
+  if (!(2.0 * (p.margin + p.tolerance) < width)) {
+    ctx.fail(at("tolerance"), in.key("tolerance"),
+             "margin + tolerance = " + formatNumber(p.margin + p.tolerance) +
+                 " on both sides leaves no safe set on joint " + jointLabel(d, narrowest) + ": " +
+                 range,
+             "margin + tolerance below " + formatNumber(width / 2.0));
+  }
+  p.first_constraint = static_cast<int>(s.constraints.size());
+  const std::string origin = "constraints[" + std::to_string(entry) + "] (from_model: ";
+  for (const int j : p.joints) {
+    const model::JointDescription& joint = d.joints[j];
+    const std::string q = "q" + std::to_string(j + 1);
+    const double upper = joint.upper - p.margin, lower = joint.lower + p.margin;
+    safety::LinearConstraint c;
+    c.w = Vector::Zero(n);
+    c.w[j] = 1.0;
+    c.b = -upper;
+    c.tolerance = p.tolerance;
+    s.constraints.push_back(c);
+    s.constraint_origins.push_back(origin + q + " <= " + formatNumber(upper) + ", joint " +
+                                   jointLabel(d, j) + ")");
+    c.w[j] = -1.0;
+    c.b = lower;
+    s.constraints.push_back(std::move(c));
+    s.constraint_origins.push_back(origin + q + " >= " + formatNumber(lower) + ", joint " +
+                                   jointLabel(d, j) + ")");
+  }
+  p.lower.resize(static_cast<Eigen::Index>(p.joints.size()));
+  p.upper.resize(p.lower.size());
+  for (std::size_t k = 0; k < p.joints.size(); ++k) {
+    p.lower[static_cast<Eigen::Index>(k)] = d.joints[p.joints[k]].lower;
+    p.upper[static_cast<Eigen::Index>(k)] = d.joints[p.joints[k]].upper;
+  }
+  s.model_limits.position.push_back(std::move(p));
+}
+
+/// `{from_model: velocity_limits, scale}` at constraints[entry]: the file's joint velocity
+/// limits times scale, for the safety stage's velocity_limit (readSafety).
+void readVelocityLimits(MapReader& in, RobotFile& file, int n, int entry, Scenario& s) {
+  const Context& ctx = in.context();
+  const double scale = in.number("scale", 1.0);
+  if (!(scale > 0.0 && scale <= 1.0)) {
+    ctx.fail(in.node()["scale"], in.key("scale"),
+             "expected a number in (0, 1] (a share of the file's limits), got " +
+                 formatNumber(scale));
+  }
+  in.finish();
+  if (s.model_limits.velocity) {
+    ctx.fail(in.node()["from_model"], in.key("from_model"),
+             "velocity_limits is given twice (first in constraints[" +
+                 std::to_string(s.model_limits.velocity->entry) + "])",
+             "keep one");
+  }
+  const model::RobotDescription& d = file.get(in.node()["from_model"], in.key("from_model"));
+  ModelLimits::Velocity v;
+  v.entry = entry;
+  v.scale = scale;
+  v.limit.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const double limit = d.joints[j].velocity_limit;
+    if (!(limit < model::kUnlimited)) {
+      ctx.fail(in.node()["from_model"], in.key("from_model"),
+               "joint " + jointLabel(d, j) + " has no velocity limit in " + s.robot_file +
+                   (d.format == "MJCF" ? " (MJCF declares none: MuJoCo has no joint velocity "
+                                         "limit; a URDF's <limit velocity> has one)"
+                                       : ""),
+               "give the safety stage's velocity_limit instead (n values, rad/s or m/s)");
+    }
+    if (!(limit > 0.0)) {
+      ctx.fail(in.node()["from_model"], in.key("from_model"),
+               "joint " + jointLabel(d, j) + " has the velocity limit " + formatNumber(limit) +
+                   " in " + s.robot_file + "; expected > 0",
+               "give the safety stage's velocity_limit instead (n values, rad/s or m/s)");
+    }
+    v.limit[j] = scale * limit;
+  }
+  s.model_limits.velocity = std::move(v);
+}
+
+/// `actuation.torque_limit: from_model`: the file's effort limits.
+Vector readTorqueLimits(const Context& ctx, RobotFile& file, const YAML::Node& at, int n,
+                        Scenario& s) {
+  const std::string key = "actuation.torque_limit";
+  const model::RobotDescription& d = file.get(at, key);
+  Vector limit(n);
+  for (int j = 0; j < n; ++j) {
+    limit[j] = d.joints[j].effort_limit;
+    if (!(limit[j] < model::kUnlimited)) {
+      ctx.fail(at, key,
+               "joint " + jointLabel(d, j) + " has no effort limit in " + s.robot_file +
+                   (d.format == "MJCF" ? " (MJCF: actuatorfrcrange on the joint)"
+                                       : " (URDF: <limit effort>)"),
+               "give torque_limit as numbers, N m (N for a slide joint), one per joint");
+    }
+    if (!(limit[j] > 0.0)) {
+      ctx.fail(at, key,
+               "joint " + jointLabel(d, j) + " has the effort limit " + formatNumber(limit[j]) +
+                   " in " + s.robot_file + "; expected > 0",
+               "give torque_limit as numbers, N m (N for a slide joint), one per joint");
+    }
+  }
+  s.model_limits.torque_limit = limit;
+  return limit;
+}
+
+/// A "constraints 1 to 14 are constraints[1] (from_model: position_limits)" note for a
+/// message that numbers the constraints as generated; "" without generated ones.
+std::string generatedNumbering(const Scenario& s) {
+  std::string out;
+  for (const ModelLimits::Position& p : s.model_limits.position) {
+    const int count = 2 * static_cast<int>(p.joints.size());
+    out += std::string(out.empty() ? "" : "; ") + "constraints " +
+           std::to_string(p.first_constraint + 1) + " to " +
+           std::to_string(p.first_constraint + count) + " are constraints[" +
+           std::to_string(p.entry) + "] (from_model: position_limits)";
+  }
+  return out.empty() ? out : " (numbered as generated: " + out + ")";
+}
+
 /// Reads `constraints` into s.constraints and returns the validated set (none if absent).
+/// An entry `{from_model: ...}` takes limits from the robot's file: position_limits adds two
+/// linear constraints per joint, velocity_limits sets the safety stage's velocity_limit.
 std::optional<safety::LinearConstraintSet> readConstraints(const Context& ctx,
                                                            const YAML::Node& node, int n,
-                                                           Scenario& s) {
+                                                           RobotFile& file, Scenario& s) {
   if (!node.IsDefined() || node.IsNull()) return std::nullopt;
   if (!node.IsSequence()) {
-    ctx.fail(node, "constraints", "expected a list of {w, b, tolerance}, got " + describe(node));
+    ctx.fail(node, "constraints",
+             "expected a list of {w, b, tolerance} or {from_model: ...}, got " + describe(node));
   }
   for (std::size_t i = 0; i < node.size(); ++i) {
     MapReader in(ctx, node[i], "constraints[" + std::to_string(i + 1) + "]");
+    if (in.has("from_model")) {
+      const std::string kind = in.choice("from_model", {"position_limits", "velocity_limits"});
+      if (kind == "position_limits") {
+        readPositionLimits(in, file, n, static_cast<int>(i + 1), s);
+      } else {
+        readVelocityLimits(in, file, n, static_cast<int>(i + 1), s);
+      }
+      continue;
+    }
     safety::LinearConstraint c;
     c.w = in.vector("w", n, false, "one per joint: w^T q + b <= 0");
     c.b = in.number("b");
     c.tolerance = in.nonNegative("tolerance", 0.0);
     in.finish();
     s.constraints.push_back(std::move(c));
+    s.constraint_origins.emplace_back();
   }
   try {
     return safety::LinearConstraintSet(n, s.constraints);
   } catch (const ConfigError& e) {
-    ctx.fail(node, "constraints", e.what());
+    ctx.fail(node, "constraints", e.what() + generatedNumbering(s));
   }
-}
-
-/// "a, b and c" (or "a, b or c").
-std::string listOf(const std::vector<std::string>& words, const std::string& last) {
-  std::string out;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    out += (i == 0 ? "" : i + 1 == words.size() ? " " + last + " " : ", ") + words[i];
-  }
-  return out;
 }
 
 /// Reads `safety`: the registered stage of `method` and its parameters (registry/builtin.hpp),
@@ -314,6 +583,7 @@ void readSafety(const Context& ctx, const YAML::Node& node,
   if (!node.IsDefined() || node.IsNull()) {
     s.safety.stage = &stages.at("none");
     s.safety.parameters = s.safety.stage->schema.defaults(n, "safety");
+    if (s.model_limits.velocity) s.model_limits.velocity->kept_by = "none";
     return;
   }
   MapReader in(ctx, node, "safety");
@@ -322,6 +592,35 @@ void readSafety(const Context& ctx, const YAML::Node& node,
   s.safety.parameters = detail::readParameters(in, stage.schema, n);
   in.finish();
   const std::string& method = stage.name;
+  if (s.model_limits.velocity) {
+    // The file's velocity limits are the stage's velocity_limit: kept by the stages that
+    // have one among their constraints (reference_governor on q_r', cbf_qp on q'); `none`
+    // only measures, as it does the position constraints.
+    ModelLimits::Velocity& v = *s.model_limits.velocity;
+    const std::string entry = "constraints[" + std::to_string(v.entry) + "]";
+    const auto keeps_velocity = [](const safety::SafetyStageEntry& e) {
+      const auto& keys = e.constraint_parameters;
+      return std::find(keys.begin(), keys.end(), "velocity_limit") != keys.end();
+    };
+    if (keeps_velocity(stage)) {
+      if (s.safety.parameters.has("velocity_limit")) {
+        ctx.fail(node["velocity_limit"], "safety.velocity_limit",
+                 "given together with " + entry + " (from_model: velocity_limits)",
+                 "keep one of the two");
+      }
+      s.safety.parameters.setVector("velocity_limit", v.limit);
+    } else if (stage.kind != safety::StageKind::kNone) {
+      std::vector<std::string> keeping;
+      for (const safety::SafetyStageEntry& e : stages.entries()) {
+        if (keeps_velocity(e)) keeping.push_back(e.name);
+      }
+      ctx.fail(node["method"], "safety.method",
+               "the velocity limits of " + entry + " are kept by " + listOf(keeping, "and") +
+                   " (" + method + " keeps position constraints only)",
+               "set safety.method: " + listOf(keeping, "or") + ", or remove " + entry);
+    }
+    v.kept_by = method;
+  }
   std::vector<std::string> keepers;  // the stages that keep the workspace barriers
   for (const safety::SafetyStageEntry& e : stages.entries()) {
     if (e.keeps_general_constraints) keepers.push_back(e.name);
@@ -623,14 +922,16 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
 
   readController(ctx, top.required("controller"), n, s);
 
+  RobotFile robot_file(ctx, s);  // read on the first `from_model`
   const std::optional<safety::LinearConstraintSet> constraint_set =
-      readConstraints(ctx, top.optional("constraints"), n, s);
+      readConstraints(ctx, top.optional("constraints"), n, robot_file, s);
   readWorkspace(ctx, top.optional("workspace"), n, s);
   readSafety(ctx, top.optional("safety"), constraint_set, n, s);
   readComparison(ctx, top.optional("compare"), s);
   readDisturbance(ctx, top.optional("disturbance"), n, s);
   readMeasurement(ctx, top.optional("measurement"), n, s.settings.measurement);
-  readActuation(ctx, top.optional("actuation"), n, s.settings.actuation);
+  readActuation(ctx, top.optional("actuation"), n, s.settings.actuation,
+                [&](const YAML::Node& at) { return readTorqueLimits(ctx, robot_file, at, n, s); });
   s.seed = static_cast<std::uint64_t>(top.integer("seed", 0));
   if (top.has("seed") && top.number("seed") < 0) {
     ctx.fail(root["seed"], "seed", "expected a whole number >= 0");
@@ -654,9 +955,11 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
     set.hardValues(s.settings.q0, phi);
     for (int i = 0; i < set.size(); ++i) {
       if (phi[i] > 0.0) {
+        const std::string& origin = s.constraint_origins[i];
         ctx.fail(root["initial_state"], "initial_state.q",
                  "violates constraint " + std::to_string(i + 1) +
-                     " (w^T q + b = " + formatNumber(phi[i]) + " > 0)",
+                     (origin.empty() ? "" : ", " + origin) + " (w^T q + b = " +
+                     formatNumber(phi[i]) + " > 0)",
                  "start inside the constraint set, or set initial_state.allow_outside: true");
       }
     }

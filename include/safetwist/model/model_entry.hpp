@@ -56,6 +56,11 @@ struct ModelEntry {
   DofSource dof_source = DofSource::kFixed;
   int fixed_dof = 0;         ///< kFixed: n
   std::string dof_key = {};  ///< kListLength: the schema's kList key whose length is n
+  /// Whether the robot is a planar chain of revolute joints whose tip is
+  /// p(q) = sum_i l_i (cos(q1 + ... + qi), sin(q1 + ... + qi)): the only robots the planar
+  /// `workspace:` barrier (safety/position_barrier.hpp) describes. A file robot is not, even
+  /// one that happens to be planar: its link lengths and frames are not those of the formula.
+  bool planar = false;
   /// The model from complete, valid values (ParameterSchema::complete() for n joints).
   /// Throws ParameterError naming a key of the schema (without the section) for what the
   /// schema cannot check (e.g. a file that is not a regular file, a joint count other than

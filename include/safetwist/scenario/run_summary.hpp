@@ -28,7 +28,14 @@ std::string summaryJson(const Scenario& scenario, const sim::Metrics& metrics, S
 void writeParameters(sim::JsonWriter& json, const ParameterSchema& schema,
                      const ParameterValues& values);
 
-/// A few lines for stdout.
+/// A few lines for stdout; after the first, modelLimitsText() when the scenario took limits
+/// from the robot's file.
 std::string summaryText(const Scenario& scenario, const sim::Metrics& metrics, Status status);
+
+/// What the scenario took from the robot's file (Scenario::model_limits), one line per joint
+/// with the numbers applied: the position interval (after the margin), the velocity limit
+/// (after the scale) and its stage, the torque limit; "" when it took nothing. `run` and
+/// `check` print it.
+std::string modelLimitsText(const Scenario& scenario);
 
 }  // namespace safetwist::scenario

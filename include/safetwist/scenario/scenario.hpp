@@ -107,6 +107,41 @@ struct WorkspacePlane {
   double tolerance = 0.0;  ///< margin of the safety stage, >= 0
 };
 
+/// What the scenario took from the robot's file (ModelEntry::describe): the entries
+/// `constraints: [{from_model: position_limits | velocity_limits, ...}]` and
+/// `actuation.torque_limit: from_model` (docs/scenario.md, "Limits from the robot file").
+/// summary.json ("limits_from_model") and the printed summary show it; empty() when the
+/// scenario took nothing from the file.
+struct ModelLimits {
+  std::string file;                 ///< the robot's file, as opened
+  std::vector<std::string> joints;  ///< its joint names, in the order of q
+  /// One `from_model: position_limits` entry: lower_i + margin <= q_i <= upper_i - margin
+  /// for each of its joints, as two linear constraints (upper, then lower) from
+  /// first_constraint on, each with `tolerance`.
+  struct Position {
+    int entry = 0;  ///< 1-based: constraints[entry]
+    double margin = 0.0;
+    double tolerance = 0.0;
+    std::vector<int> joints;  ///< 0-based joint indices
+    Vector lower, upper;      ///< the file's limits of those joints
+    int first_constraint = 0;  ///< 0-based index into Scenario::constraints
+  };
+  std::vector<Position> position;
+  /// The `from_model: velocity_limits` entry: the stage's velocity_limit = scale x the file's.
+  struct Velocity {
+    int entry = 0;  ///< 1-based: constraints[entry]
+    double scale = 1.0;
+    Vector limit;  ///< scale x the file's limits, n
+    /// The stage that keeps them (its `velocity_limit`); "none" when safety.method is none.
+    std::string kept_by;
+  };
+  std::optional<Velocity> velocity;
+  /// `actuation.torque_limit: from_model`: the file's effort limits, n.
+  std::optional<Vector> torque_limit;
+
+  bool empty() const { return position.empty() && !velocity && !torque_limit; }
+};
+
 /// The `controller` block: a registered tracking law (registry/builtin.hpp) and the values
 /// of its parameters, complete (defaults filled in) and validated.
 struct ControllerSpec {
@@ -166,6 +201,12 @@ struct Scenario {
   std::string trajectory_description;
   ControllerSpec controller;  ///< `controller`
   std::vector<safety::LinearConstraint> constraints;
+  /// Where each of `constraints` comes from, for messages: "constraints[2]", or for one
+  /// generated from the file "constraints[1] (from_model: q3 <= 2.8473, the upper limit of
+  /// joint 'panda_joint3' less the margin)".
+  std::vector<std::string> constraint_origins;
+  /// What was taken from the robot's file (constraints, velocity and torque limits).
+  ModelLimits model_limits;
   /// `workspace` (kept by the stages that keep the general constraints: reference_governor
   /// and cbf_qp)
   std::vector<WorkspacePlane> workspace;
