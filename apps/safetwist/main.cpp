@@ -9,6 +9,7 @@
 //   safetwist margin SCENARIO.yaml --runs N --out DIR [--seed S] [--jobs J] [--low A]
 //                    [--high B] [--steps K] [--set KEY=VALUE]...
 //   safetwist check SCENARIO.yaml [--set KEY=VALUE]...
+//   safetwist robot FILE [--type TYPE] [--scenario]
 //
 // Every command that writes takes --force to replace an existing DIR, which it does only if
 // DIR is empty or an earlier safetwist output (its .safetwist-manifest lists everything in
@@ -40,6 +41,7 @@
 
 #include "safetwist/scenario/comparison.hpp"
 #include "safetwist/scenario/margin.hpp"
+#include "safetwist/scenario/robot_report.hpp"
 #include "safetwist/scenario/run_summary.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/scenario/schema_reference.hpp"
@@ -634,6 +636,23 @@ int commandCheck(const std::string& scenario_path, const std::vector<std::string
   return 0;
 }
 
+/// `safetwist robot FILE`: what the file declares (joints and limits, bodies, sites,
+/// actuators), or with --scenario a starting scenario for it, on stdout. A file that cannot
+/// be read is a ConfigError (main: exit 2).
+int commandRobot(const std::string& file, const std::string& type, bool scenario) {
+  namespace sc = safetwist::scenario;
+  const safetwist::model::ModelEntry& entry = sc::describingType(file, type);
+  const safetwist::model::RobotDescription description = sc::describeRobot(file, entry);
+  if (scenario) {
+    safetwist::model::RobotDescription absolute = description;
+    absolute.file = fs::absolute(file).lexically_normal().string();
+    std::cout << sc::startingScenario(absolute, entry.name);
+  } else {
+    std::cout << sc::robotText(description, entry.name);
+  }
+  return 0;
+}
+
 /// `safetwist schema`: the reference of the registered entries (scenario/schema_reference.hpp)
 /// of one section, or of every section, or a section's comparison presets, on stdout.
 int commandSchema(const std::string& format, const std::string& kind, bool presets) {
@@ -778,6 +797,18 @@ int main(int argc, char** argv) {
   check->add_option("scenario", scenario_path, "Scenario file (YAML)")->required();
   check->add_option("--set", overrides, "Override a scenario key: KEY=VALUE (repeatable)");
 
+  std::string robot_file, robot_type;
+  bool robot_scenario = false;
+  CLI::App* robot = app.add_subcommand(
+      "robot",
+      "Print what a robot file (MJCF, URDF) declares: joints with their ranges, velocity "
+      "and effort limits, bodies and masses, sites, actuators; or a starting scenario");
+  robot->add_option("file", robot_file, "Robot file (.xml: MJCF, .urdf: URDF)")->required();
+  robot->add_option("--type", robot_type,
+                    "The robot type that reads it (default by extension: mujoco)");
+  robot->add_flag("--scenario", robot_scenario,
+                  "Print a starting scenario for the file (YAML) instead");
+
   std::string schema_format = "markdown", schema_kind;
   bool schema_presets = false;
   CLI::App* schema = app.add_subcommand(
@@ -813,6 +844,7 @@ int main(int argc, char** argv) {
                           !no_figures, quiet);
     }
     if (*schema) return commandSchema(schema_format, schema_kind, schema_presets);
+    if (*robot) return commandRobot(robot_file, robot_type, robot_scenario);
     if (*merge) return commandMerge(shard_dirs, out_dir, force, !no_figures, quiet);
     if (*margin) {
       return commandMargin(scenario_path, out_dir, force, overrides, margin_options, quiet);

@@ -230,12 +230,18 @@ std::string modelLimitsText(const Scenario& s) {
   out.back() = '\n';
   std::size_t width = 0;
   for (const std::string& name : ml.joints) width = std::max(width, name.size());
+  std::size_t position_width = 0, velocity_width = 0;
+  for (int j = 0; j < n; ++j) {
+    position_width = std::max(position_width, position[j].size());
+    velocity_width = std::max(velocity_width, velocity[j].size());
+  }
   for (int j = 0; j < n; ++j) {
     std::string line = "    q" + std::to_string(j + 1) + (j + 1 < 10 ? "  " : " ") + ml.joints[j];
     line.append(width - ml.joints[j].size(), ' ');
-    for (const std::string* part : {&position[j], &velocity[j], &torque[j]}) {
-      if (!part->empty()) line += "  " + *part;
-    }
+    if (position_width > 0) line += "  " + position[j] + std::string(position_width - position[j].size(), ' ');
+    if (velocity_width > 0) line += "  " + velocity[j] + std::string(velocity_width - velocity[j].size(), ' ');
+    if (!torque[j].empty()) line += "  " + torque[j];
+    while (!line.empty() && line.back() == ' ') line.pop_back();
     out += line + "\n";
   }
   return out;

@@ -63,8 +63,23 @@ void PaperTrajectory::sample(double t, VectorRef q, VectorRef v, VectorRef a) co
     }
   }
   q = f * amplitude_;
+  if (offset_.size() > 0) q += offset_;
   v = df * amplitude_;
   a = ddf * amplitude_;
+}
+
+void PaperTrajectory::setOffset(Vector offset) {
+  if (offset.size() != amplitude_.size()) {
+    throw ConfigError("PaperTrajectory: offset: expected " + std::to_string(amplitude_.size()) +
+                      " values (one per joint), got " + std::to_string(offset.size()));
+  }
+  for (Eigen::Index i = 0; i < offset.size(); ++i) {
+    if (!std::isfinite(offset[i])) {
+      throw ConfigError("PaperTrajectory: offset: expected finite values, entry " +
+                        std::to_string(i + 1) + " is " + formatNumber(offset[i]));
+    }
+  }
+  offset_ = std::move(offset);
 }
 
 std::unique_ptr<Trajectory> PaperTrajectory::clone() const {
@@ -80,7 +95,8 @@ TrajectoryEntry paperTrajectoryEntry() {
       "half period, then oscillates as -2 cos(omega (t - t0)) q0 for `half_cycles` half "
       "periods. It ramps down the same way and then stays at 0. With the defaults the pieces "
       "run 3-11 s, 11-59 s, 59-67 s. q_d and q_d' are continuous. q_d'' jumps by omega^2 q0 at "
-      "t = 3, 11, 59 and 67 s.";
+      "t = 3, 11, 59 and 67 s. With `offset` q_d is offset + the same: a motion about "
+      "offset, at rest there before t0 and after the ramp-down.";
   e.schema = ParameterSchema({
       {.key = "amplitude",
        .shape = ParameterShape::kJointList,
@@ -103,6 +119,12 @@ TrajectoryEntry paperTrajectoryEntry() {
        .default_number = 6.0,
        .range = ParameterRange::closed(0.0, 1000000.0),
        .text = "H, even: the ramp-down must start where the oscillation ends"},
+      {.key = "offset",
+       .shape = ParameterShape::kJointList,
+       .presence = ParameterPresence::kOptional,
+       .unit = "rad",
+       .text = "the position the motion is about (e.g. the middle of the joint ranges); "
+               "absent: 0"},
   });
   e.example.setVector("amplitude", (Vector(3) << 1.5, 0.6, 0.9).finished());
   e.make = [](const ParameterValues& v, const TrajectoryContext&) -> BuiltTrajectory {
@@ -113,9 +135,10 @@ TrajectoryEntry paperTrajectoryEntry() {
                            "oscillation ends, at 2 q0 with zero velocity), got " +
                                std::to_string(half_cycles));
     }
-    return {std::make_unique<PaperTrajectory>(v.vector("amplitude"), v.number("start"),
-                                              v.number("omega"), half_cycles),
-            "paper"};
+    auto trajectory = std::make_unique<PaperTrajectory>(v.vector("amplitude"), v.number("start"),
+                                                        v.number("omega"), half_cycles);
+    if (v.has("offset")) trajectory->setOffset(v.vector("offset"));
+    return {std::move(trajectory), "paper"};
   };
   return e;
 }

@@ -66,6 +66,13 @@ class PaperTrajectory final : public Trajectory {
 
   std::unique_ptr<Trajectory> clone() const override;
 
+  /// q_d = offset + the profile above (q_d' and q_d'' unchanged): a motion about `offset`,
+  /// dof() finite values. Without it (the default) q_d is the profile itself, bit for bit.
+  /// Throws ConfigError for a wrong size or a non-finite entry.
+  void setOffset(Vector offset);
+  /// The offset; empty when none was set.
+  const Vector& offset() const noexcept { return offset_; }
+
   /// t0 + (H + 2) pi / omega: the motion has ended (q_d = 0) after this time.
   double endTime() const noexcept { return ramp_down_end_; }
   /// t0 + pi / omega: end of the ramp-up, start of the oscillation.
@@ -83,6 +90,7 @@ class PaperTrajectory final : public Trajectory {
   double start_;
   double omega_;
   int half_cycles_;
+  Vector offset_;  ///< empty: none
   double ramp_up_end_;
   double ramp_down_start_;
   double ramp_down_end_;
