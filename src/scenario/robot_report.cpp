@@ -121,8 +121,8 @@ std::string robotText(const model::RobotDescription& d, const std::string& type)
   std::string out = d.file + ": " + d.format + ", read by robot type " + type + "; " +
                     std::to_string(n) + " joints, " + std::to_string(d.bodies.size()) +
                     " bodies (" + number(d.totalMass()) + " kg), " +
-                    std::to_string(d.sites.size()) + " sites, " +
-                    std::to_string(d.actuators.size()) + " actuators\n";
+                    std::to_string(d.sites.size()) + " site(s), " +
+                    std::to_string(d.actuators.size()) + " actuator(s)\n";
   out += "\njoints (q1..q" + std::to_string(n) +
          ": the order of every per-joint value of a scenario):\n";
   std::vector<std::vector<std::string>> rows = {

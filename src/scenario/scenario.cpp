@@ -436,13 +436,12 @@ void readPositionLimits(MapReader& in, RobotFile& file, int n, int entry, Scenar
     c.b = -upper;
     c.tolerance = p.tolerance;
     s.constraints.push_back(c);
-    s.constraint_origins.push_back(origin + q + " <= " + formatNumber(upper) + ", joint " +
-                                   jointLabel(d, j) + ")");
+    const std::string joint_name = joint.name.empty() ? "" : "joint '" + joint.name + "', ";
+    s.constraint_origins.push_back(origin + joint_name + q + " <= " + formatNumber(upper) + ")");
     c.w[j] = -1.0;
     c.b = lower;
     s.constraints.push_back(std::move(c));
-    s.constraint_origins.push_back(origin + q + " >= " + formatNumber(lower) + ", joint " +
-                                   jointLabel(d, j) + ")");
+    s.constraint_origins.push_back(origin + joint_name + q + " >= " + formatNumber(lower) + ")");
   }
   p.lower.resize(static_cast<Eigen::Index>(p.joints.size()));
   p.upper.resize(p.lower.size());

@@ -201,9 +201,9 @@ struct Scenario {
   std::string trajectory_description;
   ControllerSpec controller;  ///< `controller`
   std::vector<safety::LinearConstraint> constraints;
-  /// Where each of `constraints` comes from, for messages: "constraints[2]", or for one
-  /// generated from the file "constraints[1] (from_model: q3 <= 2.8473, the upper limit of
-  /// joint 'panda_joint3' less the margin)".
+  /// Where each of `constraints` comes from, for messages: "" for an entry written as
+  /// {w, b}, or for one generated from the file "constraints[1] (from_model: joint
+  /// 'panda_joint3', q3 <= 2.8473)" (its limit less the margin).
   std::vector<std::string> constraint_origins;
   /// What was taken from the robot's file (constraints, velocity and torque limits).
   ModelLimits model_limits;
