@@ -32,3 +32,15 @@ if(TARGET safetwist_cli)
     set_tests_properties(cli.output.${case} PROPERTIES LABELS cli TIMEOUT 300)
   endforeach()
 endif()
+
+# `safetwist robot` and the limits a scenario takes from the robot file (robot_test.sh; exit
+# 77, skipped, in a build without MuJoCo).
+if(TARGET safetwist_cli)
+  foreach(case robot_prints_the_file robot_bad_input_exit_2 robot_scenario_checks_and_runs
+          from_model_errors_exit_2)
+    add_test(NAME cli.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_test.sh ${case}
+                     $<TARGET_FILE:safetwist_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.${case} PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
