@@ -63,6 +63,13 @@ void printError(const std::string& message) {
   std::cerr << "safetwist: error: " << message << "\n";
 }
 
+/// What the plant does with the robot file's own actuators ("safetwist: note: ..." on
+/// stderr, once per command), when it steps itself and the file declares some.
+void printPlantNotice(const safetwist::scenario::Scenario& scenario, bool quiet) {
+  const std::string notice = safetwist::scenario::fileActuatorsNotice(scenario);
+  if (!quiet && !notice.empty()) std::cerr << "safetwist: note: " << notice << "\n";
+}
+
 /// --seed: digits only, below 2^64 (CLI11 would otherwise wrap -1 to 2^64 - 1).
 const CLI::Validator kSeedValidator(
     [](std::string& text) -> std::string {
@@ -235,6 +242,7 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
   const std::vector<std::string> inputs = inputsOf(scenario);
   if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
   OutputDirectory output(out_dir, force, inputs);
+  printPlantNotice(scenario, quiet);
 
   // 2. Run.
   const Status status = simulator->run();
@@ -393,6 +401,7 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
   }
   if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
   OutputDirectory output(out_dir, force, inputs);
+  printPlantNotice(base, quiet);
   if (sweep.runs > 1) return compareOverSweep(prepared, base, output, sweep, figures, quiet);
 
   // 2. Run each method, writing its outputs into the temporary directory as it finishes.
@@ -515,6 +524,7 @@ int commandSweep(const std::string& scenario_path, const std::string& out_dir, b
   const std::vector<std::string> inputs = inputsOf(scenario);
   if (!validOutput(out_dir, force, inputs)) return kExitBadInput;
   OutputDirectory output(out_dir, force, inputs);
+  printPlantNotice(scenario, quiet);
   if (!quiet && isatty(STDERR_FILENO)) {
     options.progress = [](long done, long total) {
       const int width = 40;
@@ -584,6 +594,7 @@ int commandMargin(const std::string& scenario_path, const std::string& out_dir, 
   const sc::Scenario scenario = sc::loadScenario(scenario_path, overrides);
   sc::checkSweepOptions(options.sweep, scenario);
   if (!validOutput(out_dir, force, inputsOf(scenario))) return kExitBadInput;
+  printPlantNotice(scenario, quiet);
   const sc::MarginResult result = sc::findMargin(scenario, options);
   OutputDirectory output(out_dir, force, inputsOf(scenario));
   int exit_code = 0;
@@ -628,6 +639,7 @@ int commandCheck(const std::string& scenario_path, const std::vector<std::string
         return safetwist::scenario::loadScenario(scenario_path, all);
       },
       overrides);
+  printPlantNotice(scenario, false);
   std::cout << scenario_path << ": ok (" << scenario.name << ", " << scenario.robot->dof()
             << " joints, " << simulator->tickCount() << " ticks)\n";
   return 0;

@@ -48,9 +48,9 @@ model::ModelEntry mujocoEntry() {
     }
     return {std::move(model), "mujoco " + file.filename().string(), file.string()};
   };
-  e.plant_stepper = [](const model::DynamicsModel&,
-                       const std::string& file) -> std::unique_ptr<model::PlantStepper> {
-    return std::make_unique<MujocoPlant>(file);
+  e.plant_stepper = [](const model::DynamicsModel&, const std::string& file,
+                       const model::PlantOptions& options) -> std::unique_ptr<model::PlantStepper> {
+    return std::make_unique<MujocoPlant>(file, options);
   };
   return e;
 }

@@ -149,6 +149,28 @@ void prepareRecursiveNewtonEuler(const mjModel* m, mjData* d) noexcept {
   mj_passive(m, d);
 }
 
+// The armature mj_crb puts on dof i's diagonal of M: the joint's own (dof_armature) and, in
+// MuJoCo 4, that of the actuators driving the joint (an actuator's armature times its gear
+// squared; jnt_actuatorid is -1 for none, the actuator for one, < -1 for several). It is a
+// property of the drive (rotor inertia), not an actuator force: MuJoCo keeps it with
+// mjDSBL_ACTUATION. mj_rne leaves all of it out.
+double dofArmature(const mjModel* m, int i) noexcept {
+  const int joint = m->dof_jntid[i];
+  const int only = m->jnt_actuatorid[joint];
+  double armature = m->dof_armature[i];
+  if (only == -1) return armature;
+  for (int a = 0; a < m->nactuator; ++a) {
+    const bool drives = only >= 0 ? a == only
+                                  : m->actuator_trnid[2 * a] == joint &&
+                                        (m->actuator_trntype[a] == mjTRN_JOINT ||
+                                         m->actuator_trntype[a] == mjTRN_JOINTINPARENT);
+    if (!drives) continue;
+    const double gear = m->actuator_gear[6 * m->actuator_outadr[a]];
+    armature += m->actuator_armature[a] * gear * gear;
+  }
+  return armature;
+}
+
 // The MuJoCo part of each computation, run through detail::guarded(): plain pointers only
 // (no object with a destructor may sit in a frame that MuJoCo's error handler leaves).
 void inverseDynamicsInMujoco(const mjModel* m, mjData* d, double* tau) noexcept {
@@ -159,7 +181,7 @@ void inverseDynamicsInMujoco(const mjModel* m, mjData* d, double* tau) noexcept 
     // leaves out the armature, which mj_crb puts on the diagonal of M: added here.
     prepareRecursiveNewtonEuler(m, d);
     mj_rne(m, d, 1, tau);
-    for (int i = 0; i < n; ++i) tau[i] += m->dof_armature[i] * d->qacc[i] - d->qfrc_passive[i];
+    for (int i = 0; i < n; ++i) tau[i] += dofArmature(m, i) * d->qacc[i] - d->qfrc_passive[i];
     return;
   }
   mj_fwdPosition(m, d);  // qM (armature included), tendons, ...

@@ -19,9 +19,24 @@ bool badNumber(int type) noexcept {
 
 }  // namespace
 
-MujocoPlant::MujocoPlant(const std::string& file)
-    : model_(detail::loadHingeSlideModel(file)), data_(detail::makeData(*model_, file)) {
+MujocoPlant::MujocoPlant(const std::string& file, const model::PlantOptions& options)
+    : model_(detail::loadHingeSlideModel(file)) {
+  // Before mj_makeData, so that no step ever sees the actuators.
+  if (options.file_actuators == model::FileActuators::kDisable) {
+    model_->opt.disableflags |= mjDSBL_ACTUATION;
+  }
+  data_ = detail::makeData(*model_, file);
   for (int w = 0; w < mjNWARNING; ++w) warnings_seen_[w] = data_->warning[w].number;
+}
+
+std::vector<std::string> MujocoPlant::fileActuators() const {
+  std::vector<std::string> names;
+  const mjModel& m = *model_;
+  for (long a = 0; a < m.nactuator; ++a) {
+    const char* name = m.names + m.name_actuatoradr[a];
+    names.push_back(name[0] != '\0' ? std::string(name) : "actuator " + std::to_string(a + 1));
+  }
+  return names;
 }
 
 Status MujocoPlant::step(double h, ConstVectorRef tau, VectorRef q, VectorRef q_dot) noexcept {

@@ -50,6 +50,16 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   j.key("substeps").value(s.settings.substeps);
   // MuJoCo's warnings over the run (contact or constraint buffer full, ...): MuJoCo plant only.
   if (mujoco_warnings >= 0) j.key("mujoco_warnings").value(mujoco_warnings);
+  // What became of the robot file's own actuators: a plant that steps itself only.
+  if (s.mujoco_plant) {
+    j.key("plant").beginObject();
+    j.key("file_actuators")
+        .value(s.file_actuators == model::FileActuators::kKeep ? "kept" : "disabled");
+    j.key("actuators").beginArray();
+    for (const std::string& name : s.plant_actuators) j.value(name);
+    j.endArray();
+    j.endObject();
+  }
   j.key("gains");
   writeParameters(j, s.controller.law->schema, s.controller.parameters);
   // The stage's settings under its method's name (nothing for a stage without parameters).
@@ -140,6 +150,22 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   j.key("gamma_final").value(m.gamma_final);
   j.endObject();
   return j.str();
+}
+
+std::string fileActuatorsNotice(const Scenario& s) {
+  if (!s.mujoco_plant || s.plant_actuators.empty()) return "";
+  const std::size_t count = s.plant_actuators.size();
+  std::string names;
+  for (const std::string& name : s.plant_actuators) names += (names.empty() ? "" : ", ") + name;
+  std::string notice = "the robot file's " + (count == 1 ? std::string("actuator") :
+                                                           std::to_string(count) + " actuators") +
+                       " (" + names + ") " + (count == 1 ? "is " : "are ");
+  if (s.file_actuators == model::FileActuators::kKeep) {
+    return notice + "kept (integrator.file_actuators: keep), with ctrl = 0, beside the " +
+           "controller's torque";
+  }
+  return notice + "disabled: the controller's torque is the only actuation " +
+         "(integrator.file_actuators: keep keeps them)";
 }
 
 std::string summaryText(const Scenario& s, const sim::Metrics& m, Status status) {

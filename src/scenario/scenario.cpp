@@ -596,7 +596,25 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
                    std::to_string(substeps));
     }
     s.settings.substeps = static_cast<int>(substeps);
+    // The robot file's own actuators, under a plant that steps itself; the simulator's
+    // RK4 / Euler integrate the model's dynamics, which never include them.
+    if (integrator.has("file_actuators") && !s.mujoco_plant) {
+      ctx.fail(integrator.node()["file_actuators"], "integrator.file_actuators",
+               "only for a plant stepped by its engine (method mujoco); with method " + method +
+                   " the robot's dynamics never include the file's actuators",
+               "remove it, or use method mujoco");
+    }
+    static const std::string kDisable = "disable";
+    s.file_actuators = integrator.choice("file_actuators", {"disable", "keep"}, &kDisable) == "keep"
+                           ? model::FileActuators::kKeep
+                           : model::FileActuators::kDisable;
     integrator.finish();
+  }
+  if (s.mujoco_plant) {
+    // Which actuators the file declares, for the run's notice and summary.json: from a
+    // plant built as each run will build it (one more load of the file).
+    s.plant_actuators =
+        s.robot_type->plant_stepper(*s.robot, s.robot_file, {s.file_actuators})->fileActuators();
   }
   s.settings.q0 = Vector::Zero(n);
   s.settings.q_dot0 = Vector::Zero(n);

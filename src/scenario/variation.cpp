@@ -150,7 +150,9 @@ std::unique_ptr<sim::Simulator> Scenario::makeSimulator(const RunVariation& vari
       disturbance_spec.build(n, variation.disturbance_scale,
                              subSeed(variation.seed, SeedStream::kDisturbance)),
       run_settings);
-  if (mujoco_plant) simulator->setPlantStepper(robot_type->plant_stepper(*robot, robot_file));
+  if (mujoco_plant) {
+    simulator->setPlantStepper(robot_type->plant_stepper(*robot, robot_file, {file_actuators}));
+  }
   return simulator;
 }
 

@@ -142,6 +142,33 @@ TEST(MujocoModel, DampingIsFrictionAndArmatureIsInTheMassMatrix) {
                   "planar_arm, damping and armature");
 }
 
+TEST(MujocoModel, ActuatorArmatureAndDampingAreTheJointsAndServoForcesAreLeftOut) {
+  // planar3r_actuator_passive.xml: planar3r_passive's damping and armature declared on
+  // position servos (MuJoCo 4's actuator armature and damping, scaled by gear^2), which MuJoCo
+  // puts on the joints: the model is the same PlanarArm. The servos' own forces
+  // (kp (ctrl - q) - kv q', hundreds of N m at these states) are in neither bias nor inverse
+  // dynamics, which must also carry the actuators' armature as M does.
+  MujocoModel mujoco(dataFile("planar3r_actuator_passive.xml"));
+  ASSERT_EQ(mujoco.mjModelRef().nu, 3);
+  model::PlanarArmParameters p = planarArm(true);
+  p.viscous_friction = Eigen::Vector3d(0.3, 0.2, 0.1);
+  model::PlanarArm arm(p);
+  expectAgreement(compare(mujoco, arm, Eigen::Vector3d(0.05, 0.03, 0.01), 9),
+                  "planar_arm, damping and armature on the servos");
+}
+
+TEST(MujocoModel, TheServosOfAnArmFileAreNotPartOfItsDynamics) {
+  // tests/mujoco/data/planar3r_servos.xml is models/planar3r_paper.xml with three position
+  // servos (kp 3500, 800, 300) for its motors: M, bias and inverse dynamics are the plain
+  // arm's, to the last bit (a servo's bias -kp q - kv q' would be hundreds of N m).
+  MujocoModel servos(dataFile("planar3r_servos.xml"));
+  MujocoModel plain(std::string(SAFETWIST_SOURCE_DIR) + "/models/planar3r_paper.xml");
+  const Agreement agreement = compare(servos, plain, Vector::Zero(3), 10);
+  EXPECT_EQ(agreement.mass, 0.0);
+  EXPECT_EQ(agreement.bias, 0.0);
+  EXPECT_EQ(agreement.inverse, 0.0);
+}
+
 TEST(MujocoModel, SlideAndHingeMatchTheCartPendulum) {
   MujocoModel mujoco(dataFile("slider_hinge.xml"));
   ASSERT_EQ(mujoco.dof(), 2);

@@ -4,6 +4,8 @@
 #include "safetwist/mujoco/mujoco_plant.hpp"
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -64,6 +66,60 @@ TEST(MujocoPlant, StepAllocatesNothingAndChecksSizes) {
   Vector short_tau = Vector::Zero(2);
   EXPECT_EQ(plant.step(1e-3, short_tau, q, v), Status::kSizeMismatch);
   EXPECT_THROW(MujocoPlant("/nonexistent.xml"), ConfigError);
+}
+
+const std::string kServos =
+    std::string(SAFETWIST_SOURCE_DIR) + "/tests/mujoco/data/planar3r_servos.xml";
+
+// Steps `plant` 2000 times (2 s) from q = (0.3, -0.2, 0.5), q' = 0 under a torque that
+// varies; returns the final q.
+Vector stepTwoSeconds(MujocoPlant& plant) {
+  Vector q = Eigen::Vector3d(0.3, -0.2, 0.5), v = Vector::Zero(3);
+  for (int k = 0; k < 2000; ++k) {
+    const Vector tau = Eigen::Vector3d(0.5 * std::sin(0.01 * k), -0.3, 0.1 * std::cos(0.02 * k));
+    EXPECT_EQ(plant.step(1e-3, tau, q, v), Status::kOk);
+  }
+  return q;
+}
+
+TEST(MujocoPlant, TheFileActuatorsAreDisabledByDefault) {
+  // planar3r_servos.xml: the paper's arm with position servos (kp 3500, 800, 300) for its
+  // motors. By default MuJoCo computes no actuator force (mjDSBL_ACTUATION): the servo arm
+  // moves as the plain arm, to the last bit. Kept (ctrl = 0), the servos hold it near q = 0.
+  MujocoPlant servos(kServos);
+  MujocoPlant plain(kArm);
+  EXPECT_TRUE(servos.mjModelRef().opt.disableflags & mjDSBL_ACTUATION);
+  const Vector q_plain = stepTwoSeconds(plain);
+  EXPECT_EQ(stepTwoSeconds(servos), q_plain);
+  MujocoPlant kept(kServos, {model::FileActuators::kKeep});
+  EXPECT_FALSE(kept.mjModelRef().opt.disableflags & mjDSBL_ACTUATION);
+  const Vector q_kept = stepTwoSeconds(kept);
+  EXPECT_GT((q_kept - q_plain).cwiseAbs().maxCoeff(), 0.1);
+  EXPECT_LT(q_kept.cwiseAbs().maxCoeff(), 0.05);  // the servos' target: q = 0
+  EXPECT_GT(q_plain.cwiseAbs().maxCoeff(), 0.2);
+}
+
+TEST(MujocoPlant, NamesTheFileActuators) {
+  const std::string data = std::string(SAFETWIST_SOURCE_DIR) + "/tests/mujoco/data/";
+  EXPECT_EQ(MujocoPlant(kServos).fileActuators(),
+            (std::vector<std::string>{"shoulder", "elbow", "wrist"}));
+  // kept or disabled, the file declares them; an unnamed one by its 1-based number
+  EXPECT_EQ(MujocoPlant(data + "planar3r_actuator_passive.xml", {model::FileActuators::kKeep})
+                .fileActuators(),
+            (std::vector<std::string>{"servo1", "servo2", "actuator 3"}));
+  EXPECT_TRUE(MujocoPlant(data + "contact_full.xml").fileActuators().empty());
+}
+
+TEST(MujocoPlant, StepWithTheFileActuatorsDisabledOrKeptAllocatesNothing) {
+  for (const model::FileActuators mode :
+       {model::FileActuators::kDisable, model::FileActuators::kKeep}) {
+    MujocoPlant plant(kServos, {mode});
+    Vector q = Vector::Constant(3, 0.2), v = Vector::Zero(3), tau = Vector::Constant(3, 0.1);
+    plant.step(1e-3, tau, q, v);  // warm-up
+    safetwist::testing::AllocationScope scope;
+    for (int k = 0; k < 500; ++k) ASSERT_EQ(plant.step(1e-3, tau, q, v), Status::kOk);
+    EXPECT_EQ(scope.count(), 0u);
+  }
 }
 
 }  // namespace

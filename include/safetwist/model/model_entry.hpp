@@ -68,8 +68,10 @@ struct ModelEntry {
   ParameterValues example = {};
   /// Optional: a plant that steps itself (PlantStepper) for a robot make() built (its model
   /// and BuiltModel::file), used by `integrator: {method: NAME}`; empty when the type has
-  /// none. Called once per simulator. Throws ConfigError.
-  std::function<std::unique_ptr<PlantStepper>(const DynamicsModel&, const std::string& file)>
+  /// none. Called once per simulator (and once by the loader, for the file's actuators).
+  /// Throws ConfigError.
+  std::function<std::unique_ptr<PlantStepper>(const DynamicsModel&, const std::string& file,
+                                              const PlantOptions& options)>
       plant_stepper = {};
   /// Optional: what the robot file declares (joints and their limits, bodies, sites,
   /// actuators), for a type whose robot comes from a file; empty for the others. Takes the

@@ -18,7 +18,8 @@ namespace safetwist::scenario {
 /// "stop_reason" after "status" when it is not empty (a run that stopped early).
 /// `mujoco_warnings` (Simulator::engineWarnings()) is written as "mujoco_warnings" after
 /// "substeps" when it is >= 0, i.e. for a plant stepped by MuJoCo only; the other runs'
-/// summary.json is as before (no key).
+/// summary.json is as before (no key). A plant that steps itself also gets "plant":
+/// {"file_actuators": "disabled" or "kept", "actuators": [the file's actuators by name]}.
 std::string summaryJson(const Scenario& scenario, const sim::Metrics& metrics, Status status,
                         double stopped_at, const std::string& stop_reason = {},
                         long mujoco_warnings = -1);
@@ -27,6 +28,12 @@ std::string summaryJson(const Scenario& scenario, const sim::Metrics& metrics, S
 /// or list parameter, a number, a word, or null for an absent optional one.
 void writeParameters(sim::JsonWriter& json, const ParameterSchema& schema,
                      const ParameterValues& values);
+
+/// One line (without a newline) saying what the plant does with the robot file's own
+/// actuators, naming them, e.g. "the robot file's 3 actuators (shoulder, elbow, wrist) are
+/// disabled: the controller's torque is the only actuation (...)"; "" when the plant does
+/// not step itself or the file declares none. The CLI prints it once per command.
+std::string fileActuatorsNotice(const Scenario& scenario);
 
 /// A few lines for stdout.
 std::string summaryText(const Scenario& scenario, const sim::Metrics& metrics, Status status);

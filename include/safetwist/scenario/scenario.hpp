@@ -161,6 +161,12 @@ struct Scenario {
   /// `integrator.method` names the robot's type (`mujoco`): the plant steps itself, by
   /// robot_type->plant_stepper (MuJoCo's mj_step from robot_file).
   bool mujoco_plant = false;
+  /// `integrator.file_actuators` (a plant that steps itself only): what the plant does with
+  /// the actuators the robot file declares; disabled unless the scenario says `keep`.
+  model::FileActuators file_actuators = model::FileActuators::kDisable;
+  /// Those actuators (PlantStepper::fileActuators(): names in the file's order) when the
+  /// plant steps itself, else empty: the run's notice (fileActuatorsNotice) and summary.json.
+  std::vector<std::string> plant_actuators;
   std::string controller_model_description;  ///< e.g. "constant_inertia(diag) + robot bias"
   std::unique_ptr<trajectory::Trajectory> trajectory;
   std::string trajectory_description;
