@@ -44,10 +44,11 @@ if(TARGET test_mujoco)
   target_link_libraries(test_mujoco PRIVATE ${orocos_kdl_LIBRARIES})
 endif()
 
-# MuJoCo's errors, warnings and model file limits through the CLI (exit status, DIR.failed,
-# summary.json, no MUJOCO_LOG.TXT in the working directory).
+# MuJoCo's errors, warnings, model file limits and the file's actuators through the CLI (exit
+# status, DIR.failed, summary.json, the notice, no MUJOCO_LOG.TXT in the working directory).
 if(TARGET test_mujoco AND TARGET safetwist_cli)
-  foreach(case engine_error_is_a_failed_run warnings_in_summary model_limits_exit_2)
+  foreach(case engine_error_is_a_failed_run warnings_in_summary model_limits_exit_2
+          file_actuators_named)
     add_test(NAME mujoco.cli.${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/engine_cli_test.sh ${case}
                      $<TARGET_FILE:safetwist_cli> ${PROJECT_SOURCE_DIR})

@@ -89,6 +89,54 @@ case $case_name in
     [ ! -e "$work/x" ] && [ ! -e "$work/x.failed" ] || fail "output written for bad input"
     no_mujoco_log
     ;;
+  file_actuators_named)
+    # The paper's arm with three position servos: the MuJoCo plant disables them by default
+    # and says so once per command (stderr), naming them; summary.json has them under
+    # "plant". `file_actuators: keep` keeps them, and says that; --quiet says nothing; a
+    # file without actuators prints nothing extra.
+    servos=$data/paper_servos.yaml
+    note="safetwist: note: the robot file's 3 actuators (shoulder, elbow, wrist) are"
+    run run "$servos" --set duration=0.2 --out "$work/d" --no-figures
+    [ $rc -eq 0 ] || fail "run: exit $rc; $err"
+    [ "$(grep -c "^$note disabled: the controller's torque is the only actuation" <<<"$err")" = 1 ] ||
+      fail "run: notice: $err"
+    tr -d ' \n' <"$work/d/summary.json" |
+      grep -q '"plant":{"file_actuators":"disabled","actuators":\["shoulder","elbow","wrist"\]}' ||
+      fail "run: summary.json: $(grep -A7 '"plant"' "$work/d/summary.json")"
+    run run "$servos" --set duration=0.2 --set integrator.file_actuators=keep --out "$work/k" \
+      --no-figures
+    [ $rc -eq 0 ] || fail "keep: exit $rc; $err"
+    grep -q "^$note kept (integrator.file_actuators: keep), with ctrl = 0" <<<"$err" ||
+      fail "keep: notice: $err"
+    grep -q '"file_actuators": "kept"' "$work/k/summary.json" || fail "keep: summary.json"
+    run run "$servos" --set duration=0.2 --out "$work/q" --no-figures --quiet
+    [ $rc -eq 0 ] && [ -z "$err$out" ] || fail "--quiet: exit $rc, printed: $out $err"
+    run compare "$servos" --set duration=0.2 --methods pd+none,pd+reference_shaping \
+      --out "$work/c" --no-figures
+    [ $rc -eq 0 ] || fail "compare: exit $rc; $err"
+    [ "$(grep -c "^$note disabled" <<<"$err")" = 1 ] || fail "compare: notice: $err"
+    grep -q '"file_actuators": "disabled"' "$work/c/methods/pd+none/summary.json" ||
+      fail "compare: summary.json"
+    run sweep "$servos" --set duration=0.2 --runs 3 --out "$work/s" --no-figures
+    [ $rc -eq 0 ] || fail "sweep: exit $rc; $err"
+    [ "$(grep -c "^$note disabled" <<<"$err")" = 1 ] || fail "sweep: notice: $err"
+    run check "$servos"
+    [ $rc -eq 0 ] && grep -q "^$note disabled" <<<"$err" || fail "check: exit $rc; $err"
+    # contact_full.xml has no actuators: no notice, an empty list
+    run run "$data/contact_full.yaml" --out "$work/n" --no-figures
+    [ $rc -eq 0 ] || fail "no actuators: exit $rc; $err"
+    [ -z "$err" ] || fail "no actuators: printed: $err"
+    tr -d ' \n' <"$work/n/summary.json" |
+      grep -q '"plant":{"file_actuators":"disabled","actuators":\[\]}' ||
+      fail "no actuators: summary.json: $(grep -A3 '"plant"' "$work/n/summary.json")"
+    # bad input: exit 2, nothing written
+    run run "$servos" --set integrator.file_actuators=off --out "$work/x" --no-figures
+    [ $rc -eq 2 ] || fail "file_actuators=off: exit $rc, expected 2"
+    grep -q "integrator.file_actuators: expected one of disable, keep, got 'off'" <<<"$err" ||
+      fail "file_actuators=off: message: $err"
+    [ ! -e "$work/x" ] && [ ! -e "$work/x.failed" ] || fail "output written for bad input"
+    no_mujoco_log
+    ;;
   *)
     fail "unknown case $case_name"
     ;;

@@ -16,6 +16,7 @@
 #include "safetwist/safety/cbf_qp_filter.hpp"
 #include "safetwist/safety/reference_governor.hpp"
 #include "safetwist/scenario/comparison.hpp"
+#include "safetwist/scenario/run_summary.hpp"
 #include "safetwist/scenario/scenario.hpp"
 #include "safetwist/sim/metrics.hpp"
 
@@ -714,6 +715,86 @@ TEST(ScenarioLoaderMujoco, TheMujocoPlantStepsThePaperArm) {
               1e-3 * integrated.rms_tracking_error);
   // Only a mujoco robot can be stepped by MuJoCo.
   expectError(kBase, {"integrator.method", "mujoco"}, {"integrator={method: mujoco}"});
+}
+
+TEST(ScenarioLoaderMujoco, AnArmFileWithPositionServosTracksAsThePlainArm) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
+  // tests/mujoco/data/paper_servos.yaml is paper-mujoco.yaml (70 s) on the paper's arm with
+  // the position servos of a published arm file (kp 3500, 800, 300). The MuJoCo plant
+  // disables them by default: the run tracks as the plain arm's (rms within 1 %; in fact
+  // equal). Kept (ctrl = 0), they drag the arm towards q = 0: measured rms 1.216 rad
+  // instead of 0.02204, and the hard constraints break.
+  const std::string servos = std::string(SAFETWIST_SOURCE_DIR) + "/tests/mujoco/data/paper_servos.yaml";
+  auto metrics = [](const Scenario& s) {
+    auto simulator = s.makeSimulator();
+    EXPECT_EQ(simulator->run(), Status::kOk);
+    return sim::computeMetrics(simulator->log(), simulator->constraints(),
+                               simulator->controlPeriod());
+  };
+  const Scenario plain_scenario =
+      loadScenario(std::string(SAFETWIST_SOURCE_DIR) + "/scenarios/paper-mujoco.yaml");
+  const sim::Metrics plain = metrics(plain_scenario);
+  const Scenario disabled = loadScenario(servos);
+  EXPECT_EQ(disabled.file_actuators, model::FileActuators::kDisable);
+  EXPECT_EQ(disabled.plant_actuators, (std::vector<std::string>{"shoulder", "elbow", "wrist"}));
+  const sim::Metrics tracked = metrics(disabled);
+  EXPECT_NEAR(tracked.rms_tracking_error, plain.rms_tracking_error,
+              0.01 * plain.rms_tracking_error);
+  EXPECT_LE(tracked.max_constraint_value, 0.0);
+  const Scenario kept = loadScenario(servos, {"integrator.file_actuators=keep"});
+  EXPECT_EQ(kept.file_actuators, model::FileActuators::kKeep);
+  const sim::Metrics dragged = metrics(kept);
+  EXPECT_GT(dragged.rms_tracking_error, 10.0 * plain.rms_tracking_error);
+  EXPECT_NEAR(dragged.rms_tracking_error, 1.216, 5e-4);
+  EXPECT_GT(dragged.max_constraint_value, 0.0);
+
+  // What the run says: the notice and summary.json name the actuators and their fate.
+  const std::string notice = fileActuatorsNotice(disabled);
+  EXPECT_NE(notice.find("3 actuators (shoulder, elbow, wrist) are disabled"), std::string::npos)
+      << notice;
+  EXPECT_NE(fileActuatorsNotice(kept).find("are kept"), std::string::npos);
+  const std::string json = summaryJson(disabled, tracked, Status::kOk, 70.0);
+  EXPECT_NE(json.find("\"plant\": {\n    \"file_actuators\": \"disabled\",\n    \"actuators\": "
+                      "[\n      \"shoulder\",\n      \"elbow\",\n      \"wrist\"\n    ]\n  }"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(summaryJson(kept, dragged, Status::kOk, 70.0).find("\"file_actuators\": \"kept\""),
+            std::string::npos);
+  // No plant of its own, or a file without actuators: no notice; no plant in summary.json.
+  const Scenario integrated = loadScenario(servos, {"integrator={method: rk4}"});
+  EXPECT_TRUE(integrated.plant_actuators.empty());
+  EXPECT_EQ(fileActuatorsNotice(integrated), "");
+  EXPECT_EQ(summaryJson(integrated, tracked, Status::kOk, 70.0).find("\"plant\""),
+            std::string::npos);
+  const Scenario bare =
+      loadScenario(std::string(SAFETWIST_SOURCE_DIR) + "/tests/mujoco/data/contact_full.yaml");
+  EXPECT_TRUE(bare.mujoco_plant);
+  EXPECT_EQ(fileActuatorsNotice(bare), "");
+}
+
+TEST(ScenarioLoaderMujoco, FileActuatorsIsAWordForAPlantThatStepsItself) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
+  const std::string servos = std::string(SAFETWIST_SOURCE_DIR) + "/tests/mujoco/data/paper_servos.yaml";
+  auto error = [&](const std::vector<std::string>& overrides) {
+    try {
+      loadScenario(servos, overrides);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error({"integrator.file_actuators=off"})
+                .find("paper_servos.yaml: --set integrator.file_actuators=off: "
+                      "integrator.file_actuators: expected one of disable, keep, got 'off'"),
+            std::string::npos)
+      << error({"integrator.file_actuators=off"});
+  const std::string rk4 = error({"integrator={method: rk4, file_actuators: keep}"});
+  EXPECT_NE(rk4.find("integrator.file_actuators: only for a plant stepped by its engine (method "
+                     "mujoco); with method rk4 the robot's dynamics never include the file's "
+                     "actuators (hint: remove it, or use method mujoco)"),
+            std::string::npos)
+      << rk4;
+  EXPECT_EQ(error({"integrator.file_actuators=disable"}), "no error");
 }
 
 TEST(ScenarioLoaderMujoco, ThePandaKeepsItsJointLimitsAndTheCoupledConstraint) {
