@@ -18,9 +18,11 @@ model::ModelEntry mujocoEntry() {
       "dynamics computed by MuJoCo 2.2.2 (include/safetwist/mujoco/mujoco_model.hpp): M = "
       "MuJoCo's mass matrix (with armature), bias = qfrc_bias - qfrc_passive (joint damping is "
       "the viscous friction), inverse dynamics M a + bias. Contacts, joint limits and friction "
-      "loss are not part of the model. As the robot, it is integrated by the simulator's "
-      "integrator, or stepped by MuJoCo itself with `integrator: {method: mujoco}`. n is the "
-      "file's number of joints.";
+      "loss are not part of the model, nor are the forces of the file's actuators (an "
+      "actuator's armature and damping are the joint's, in M and the bias). As the robot, it "
+      "is integrated by the simulator's integrator, or stepped by MuJoCo itself with "
+      "`integrator: {method: mujoco}`, whose plant disables the file's actuators unless "
+      "`integrator.file_actuators` is `keep`. n is the file's number of joints.";
   e.schema = ParameterSchema({
       {.key = "file",
        .shape = ParameterShape::kText,

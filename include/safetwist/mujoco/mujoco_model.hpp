@@ -6,7 +6,9 @@
 /// The model is MuJoCo's smooth, unconstrained dynamics of the file:
 ///
 ///     tau = M(q) a + C(q,v) v + G(q) + F(q,v),  with
-///     M       = MuJoCo's joint-space inertia qM (mj_fullM), including dof armature;
+///     M       = MuJoCo's joint-space inertia qM (mj_fullM), including the armature: the
+///               joint's, and that of an actuator driving it (MuJoCo 4's actuator
+///               `armature`, times its gear squared: the drive's rotor inertia);
 ///     C v + G = qfrc_bias (mj_rne with zero acceleration: Coriolis, centrifugal, gravity);
 ///     F       = -qfrc_passive (joint damping gives +damping v, joint stiffness
 ///               +stiffness (q - springref), and tendon damping/stiffness and fluid drag
@@ -17,8 +19,10 @@
 /// is what MuJoCo's mj_inverse returns without constraints. Constraint forces are not part
 /// of the model: contacts, joint limits, friction loss (a constraint in MuJoCo) and
 /// equality constraints are ignored (the owned copy of the model has mjDSBL_CONSTRAINT
-/// set). Actuator forces are not part of it either: tau is a generalized force on the
-/// joints (what the plant applies through qfrc_applied). forwardDynamics is the base
+/// set). Actuator forces are not part of it either (no gain or bias term of the file's
+/// actuators, e.g. a position servo's -kp q - kv q'; an actuator's `damping` is a passive
+/// force of its joint, in qfrc_passive): tau is a generalized force on the joints (what the
+/// plant applies through qfrc_applied). forwardDynamics is the base
 /// class's M^-1 (tau - bias), so it inverts inverseDynamics exactly.
 ///
 /// Joints: every joint must be a hinge (q in rad, tau in N m) or a slide (m, N), so
