@@ -98,8 +98,8 @@ case $case_name in
     note="safetwist: note: the robot file's 3 actuators (shoulder, elbow, wrist) are"
     run run "$servos" --set duration=0.2 --out "$work/d" --no-figures
     [ $rc -eq 0 ] || fail "run: exit $rc; $err"
-    [ "$(grep -c "^$note disabled: the controller's torque is the only actuation" <<<"$err")" = 1 ] ||
-      fail "run: notice: $err"
+    only="disabled: the controller's torque is the only actuation"
+    [ "$(grep -c "^$note $only" <<<"$err")" = 1 ] || fail "run: notice: $err"
     tr -d ' \n' <"$work/d/summary.json" |
       grep -q '"plant":{"file_actuators":"disabled","actuators":\["shoulder","elbow","wrist"\]}' ||
       fail "run: summary.json: $(grep -A7 '"plant"' "$work/d/summary.json")"

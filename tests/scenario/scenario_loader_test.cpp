@@ -724,7 +724,8 @@ TEST(ScenarioLoaderMujoco, AnArmFileWithPositionServosTracksAsThePlainArm) {
   // disables them by default: the run tracks as the plain arm's (rms within 1 %; in fact
   // equal). Kept (ctrl = 0), they drag the arm towards q = 0: measured rms 1.216 rad
   // instead of 0.02204, and the hard constraints break.
-  const std::string servos = std::string(SAFETWIST_SOURCE_DIR) + "/tests/mujoco/data/paper_servos.yaml";
+  const std::string servos =
+      std::string(SAFETWIST_SOURCE_DIR) + "/tests/mujoco/data/paper_servos.yaml";
   auto metrics = [](const Scenario& s) {
     auto simulator = s.makeSimulator();
     EXPECT_EQ(simulator->run(), Status::kOk);
@@ -774,7 +775,8 @@ TEST(ScenarioLoaderMujoco, AnArmFileWithPositionServosTracksAsThePlainArm) {
 
 TEST(ScenarioLoaderMujoco, FileActuatorsIsAWordForAPlantThatStepsItself) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
-  const std::string servos = std::string(SAFETWIST_SOURCE_DIR) + "/tests/mujoco/data/paper_servos.yaml";
+  const std::string servos =
+      std::string(SAFETWIST_SOURCE_DIR) + "/tests/mujoco/data/paper_servos.yaml";
   auto error = [&](const std::vector<std::string>& overrides) {
     try {
       loadScenario(servos, overrides);
