@@ -154,18 +154,19 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
 
 std::string fileActuatorsNotice(const Scenario& s) {
   if (!s.mujoco_plant || s.plant_actuators.empty()) return "";
-  const std::size_t count = s.plant_actuators.size();
+  const bool one = s.plant_actuators.size() == 1;
   std::string names;
   for (const std::string& name : s.plant_actuators) names += (names.empty() ? "" : ", ") + name;
-  std::string notice = "the robot file's " + (count == 1 ? std::string("actuator") :
-                                                           std::to_string(count) + " actuators") +
-                       " (" + names + ") " + (count == 1 ? "is " : "are ");
+  const std::string subject =
+      "the robot file's " +
+      (one ? "actuator (" + names + ") is "
+           : std::to_string(s.plant_actuators.size()) + " actuators (" + names + ") are ");
   if (s.file_actuators == model::FileActuators::kKeep) {
-    return notice + "kept (integrator.file_actuators: keep), with ctrl = 0, beside the " +
+    return subject + "kept (integrator.file_actuators: keep), with ctrl = 0, beside the " +
            "controller's torque";
   }
-  return notice + "disabled: the controller's torque is the only actuation " +
-         "(integrator.file_actuators: keep keeps them)";
+  return subject + "disabled: the controller's torque is the only actuation " +
+         "(integrator.file_actuators: keep keeps " + (one ? "it)" : "them)");
 }
 
 std::string summaryText(const Scenario& s, const sim::Metrics& m, Status status) {
