@@ -20,9 +20,11 @@ model::ModelEntry mujocoEntry() {
       "dynamics computed by MuJoCo 4.1 (include/safetwist/mujoco/mujoco_model.hpp): M = "
       "MuJoCo's mass matrix (with armature), bias = qfrc_bias - qfrc_passive (joint damping is "
       "the viscous friction), inverse dynamics M a + bias. Contacts, joint limits and friction "
-      "loss are not part of the model. As the robot, it is integrated by the simulator's "
-      "integrator, or stepped by MuJoCo itself with `integrator: {method: mujoco}`. n is the "
-      "file's number of joints.";
+      "loss are not part of the model, nor are the forces of the file's actuators (an "
+      "actuator's armature and damping are the joint's, in M and the bias). As the robot, it "
+      "is integrated by the simulator's integrator, or stepped by MuJoCo itself with "
+      "`integrator: {method: mujoco}`, whose plant disables the file's actuators unless "
+      "`integrator.file_actuators` is `keep`. n is the file's number of joints.";
   e.schema = ParameterSchema({
       {.key = "file",
        .shape = ParameterShape::kText,
@@ -50,9 +52,9 @@ model::ModelEntry mujocoEntry() {
     }
     return {std::move(model), "mujoco " + file.filename().string(), file.string()};
   };
-  e.plant_stepper = [](const model::DynamicsModel&,
-                       const std::string& file) -> std::unique_ptr<model::PlantStepper> {
-    return std::make_unique<MujocoPlant>(file);
+  e.plant_stepper = [](const model::DynamicsModel&, const std::string& file,
+                       const model::PlantOptions& options) -> std::unique_ptr<model::PlantStepper> {
+    return std::make_unique<MujocoPlant>(file, options);
   };
   // Joints with jnt_range / jnt_actfrcrange, and for a URDF the <limit velocity> MuJoCo drops
   // (mujoco_description.cpp).

@@ -53,6 +53,16 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
   j.key("substeps").value(s.settings.substeps);
   // MuJoCo's warnings over the run (contact or constraint buffer full, ...): MuJoCo plant only.
   if (mujoco_warnings >= 0) j.key("mujoco_warnings").value(mujoco_warnings);
+  // What became of the robot file's own actuators: a plant that steps itself only.
+  if (s.mujoco_plant) {
+    j.key("plant").beginObject();
+    j.key("file_actuators")
+        .value(s.file_actuators == model::FileActuators::kKeep ? "kept" : "disabled");
+    j.key("actuators").beginArray();
+    for (const std::string& name : s.plant_actuators) j.value(name);
+    j.endArray();
+    j.endObject();
+  }
   j.key("gains");
   writeParameters(j, s.controller.law->schema, s.controller.parameters);
   // The stage's settings under its method's name (nothing for a stage without parameters).
@@ -245,6 +255,23 @@ std::string modelLimitsText(const Scenario& s) {
     out += line + "\n";
   }
   return out;
+}
+
+std::string fileActuatorsNotice(const Scenario& s) {
+  if (!s.mujoco_plant || s.plant_actuators.empty()) return "";
+  const bool one = s.plant_actuators.size() == 1;
+  std::string names;
+  for (const std::string& name : s.plant_actuators) names += (names.empty() ? "" : ", ") + name;
+  const std::string subject =
+      "the robot file's " +
+      (one ? "actuator (" + names + ") is "
+           : std::to_string(s.plant_actuators.size()) + " actuators (" + names + ") are ");
+  if (s.file_actuators == model::FileActuators::kKeep) {
+    return subject + "kept (integrator.file_actuators: keep), with ctrl = 0, beside the " +
+           "controller's torque";
+  }
+  return subject + "disabled: the controller's torque is the only actuation " +
+         "(integrator.file_actuators: keep keeps " + (one ? "it)" : "them)");
 }
 
 std::string summaryText(const Scenario& s, const sim::Metrics& m, Status status) {
