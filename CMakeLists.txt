@@ -81,6 +81,12 @@ function(safetwist_area name)
 endfunction()
 
 safetwist_area(common DEPENDS Eigen3::Eigen)
+# The version of project() above, the one place it is written, as the generated header
+# safetwist/version.hpp: the CLI's --version and safetwist.__version__ (the extension) print
+# it, and pyproject.toml reads the project() line for the package's metadata.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/safetwist/version.hpp @ONLY)
+target_include_directories(safetwist_common PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
 safetwist_area(model DEPENDS safetwist_common)
 safetwist_area(control DEPENDS safetwist_model)
 safetwist_area(safety DEPENDS safetwist_model)
@@ -137,6 +143,8 @@ else()  # no headers of a library that is not built
   install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
           PATTERN mujoco EXCLUDE)
 endif()
+install(FILES ${PROJECT_BINARY_DIR}/include/safetwist/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/safetwist)
 install(TARGETS safetwist safetwist_common safetwist_model safetwist_control safetwist_safety
                 safetwist_trajectory safetwist_sim safetwist_registry safetwist_scenario
                 ${SAFETWIST_MUJOCO_LIBRARY}

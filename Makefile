@@ -250,3 +250,32 @@ fuzz-merge: fuzz-build
 	    || { tail -n 30 $$work/merge.log; exit 1; }; \
 	  echo "fuzz-merge: $$t: $$(grep -Eo 'MERGE-OUTER: [0-9]+ new files' $$work/merge.log)"; \
 	done; du -sh --apparent-size $(addprefix fuzz/corpus/,$(FUZZ_TARGETS))
+
+# ---- the Python package (README "Python package") --------------------------------------
+# `make pip-check`: `pip install .` (pyproject.toml: scikit-build-core builds the extension
+# and the CLI, without tests or benchmarks) into a fresh environment PIP_CHECK_VENV made
+# with Debian's python3, every package at the version of deps/pip-check-constraints.txt
+# (PIP_CONSTRAINT: the isolated build environment's too), plus pytest; then the Python tests
+# (tests/python, as ctest's python.pytest runs them) with that environment's python and its
+# `safetwist` command, without PYTHONPATH, from outside the source tree;
+# tests/python/test_packaging.py checks that they used the installed copy (SAFETWIST_INSTALLED).
+# The pip log is PIP_CHECK_DIR/install.log. Not part of `make test`.
+PIP_CHECK_DIR ?= $(BUILD_DIR)/pip-check
+PIP_CHECK_VENV = $(abspath $(PIP_CHECK_DIR))/venv
+
+.PHONY: pip-check
+
+pip-check: deps
+	rm -rf $(PIP_CHECK_VENV)
+	mkdir -p $(PIP_CHECK_DIR)
+	/usr/bin/python3 -m venv $(PIP_CHECK_VENV)
+	@echo "pip-check: pip install . pytest into $(PIP_CHECK_VENV) (log: $(PIP_CHECK_DIR)/install.log)"
+	@PIP_CONSTRAINT=$(CURDIR)/deps/pip-check-constraints.txt CMAKE_BUILD_PARALLEL_LEVEL=$(JOBS) \
+	  $(PIP_CHECK_VENV)/bin/pip install --no-input --disable-pip-version-check -v . pytest \
+	  > $(PIP_CHECK_DIR)/install.log 2>&1 \
+	  || { tail -n 80 $(PIP_CHECK_DIR)/install.log; echo "pip-check: pip install failed"; exit 1; }
+	$(PIP_CHECK_VENV)/bin/pip check --disable-pip-version-check
+	cd $(PIP_CHECK_DIR) && env -u PYTHONPATH SAFETWIST_INSTALLED=$(PIP_CHECK_VENV) \
+	  SAFETWIST_CLI=$(PIP_CHECK_VENV)/bin/safetwist PYTHONDONTWRITEBYTECODE=1 \
+	  $(PIP_CHECK_VENV)/bin/python -m pytest -q -p no:cacheprovider \
+	    --ignore=$(CURDIR)/tests/python/test_threads.py $(CURDIR)/tests/python

@@ -23,9 +23,15 @@ if(NOT SAFETWIST_PYPI_SITE_PACKAGES)
   set(site "")
   if(DEFINED SKBUILD)
     # scikit-build-core runs CMake from the build environment's Python; its requirements
-    # (pyproject.toml [build-system]) bring the same wheels.
+    # (pyproject.toml [build-system]) bring the same wheels. pip's isolated build
+    # environment is a directory on that Python's sys.path, not its sysconfig purelib (the
+    # environment being installed into), hence: where `mujoco` would be imported from.
     find_package(Python COMPONENTS Interpreter REQUIRED)
-    safetwist_python_site_packages(${Python_EXECUTABLE} site)
+    string(CONCAT code "import importlib.util, pathlib\n"
+                       "s = importlib.util.find_spec('mujoco')\n"
+                       "print(pathlib.Path(s.submodule_search_locations[0]).parent if s else '')")
+    execute_process(COMMAND ${Python_EXECUTABLE} -c ${code}
+                    OUTPUT_VARIABLE site OUTPUT_STRIP_TRAILING_WHITESPACE)
   elseif(EXISTS ${PROJECT_SOURCE_DIR}/.venv/bin/python)
     safetwist_python_site_packages(${PROJECT_SOURCE_DIR}/.venv/bin/python site)
   endif()

@@ -16,4 +16,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
     SAFETWIST_SCRIPTS_SOURCE="${PROJECT_SOURCE_DIR}/python"
     SAFETWIST_SCRIPTS_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/safetwist")
   install(TARGETS safetwist_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(SKBUILD)
+    # `pip install .`: the program inside the package, site-packages/safetwist/bin, which the
+    # console script `safetwist` (python/safetwist/_cli.py) runs; it finds libmujoco (and
+    # Pinocchio's libraries) in the wheels installed beside the package.
+    set_target_properties(safetwist_cli PROPERTIES
+      INSTALL_RPATH "$ORIGIN/../../mujoco;$ORIGIN/../../cmeel.prefix/lib")
+    install(TARGETS safetwist_cli RUNTIME DESTINATION safetwist/bin COMPONENT python)
+  endif()
 endif()

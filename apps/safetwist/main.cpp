@@ -46,6 +46,7 @@
 #include "safetwist/scenario/sweep.hpp"
 #include "safetwist/sim/csv_number.hpp"
 #include "safetwist/sim/metrics.hpp"
+#include "safetwist/version.hpp"
 
 #include "output_directory.hpp"
 
@@ -674,7 +675,7 @@ int main(int argc, char** argv) {
       "safetwist: safe adaptive super-twisting tracking control of Euler-Lagrange "
       "systems"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("safetwist 0.1.0"));
+  app.set_version_flag("--version", std::string("safetwist ") + safetwist::kVersion);
 
   std::string scenario_path, out_dir;
   std::vector<std::string> overrides;

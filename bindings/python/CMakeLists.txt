@@ -29,12 +29,24 @@ endforeach()
 add_custom_target(safetwist_python_package ALL DEPENDS ${package_outputs})
 add_dependencies(_safetwist safetwist_python_package)
 
-# Installed into <prefix>/lib/python3/dist-packages: with the default prefix /usr/local that
-# is on the sys.path of Debian's python3.
-set(SAFETWIST_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE PATH
-    "Where the install puts the package (relative: to CMAKE_INSTALL_PREFIX)")
-install(TARGETS _safetwist LIBRARY DESTINATION ${SAFETWIST_PYTHON_INSTALL_DIR}/safetwist)
-install(FILES ${package_sources} DESTINATION ${SAFETWIST_PYTHON_INSTALL_DIR}/safetwist)
+if(SKBUILD)
+  # `pip install .` (scikit-build-core, pyproject.toml): the wheel is the component `python`
+  # only (install.components), i.e. site-packages/safetwist/ with the extension, the Python
+  # modules and the CLI in safetwist/bin (apps/safetwist). The extension finds libmujoco (and
+  # Pinocchio's libraries) in the mujoco-core (and libpinocchio) wheels that the package
+  # depends on, installed beside it in the same site-packages.
+  set_target_properties(_safetwist PROPERTIES
+    INSTALL_RPATH "$ORIGIN/../mujoco;$ORIGIN/../cmeel.prefix/lib")
+  install(TARGETS _safetwist LIBRARY DESTINATION safetwist COMPONENT python)
+  install(FILES ${package_sources} DESTINATION safetwist COMPONENT python)
+else()
+  # Installed into <prefix>/lib/python3/dist-packages: with the default prefix /usr/local that
+  # is on the sys.path of Debian's python3.
+  set(SAFETWIST_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE PATH
+      "Where the install puts the package (relative: to CMAKE_INSTALL_PREFIX)")
+  install(TARGETS _safetwist LIBRARY DESTINATION ${SAFETWIST_PYTHON_INSTALL_DIR}/safetwist)
+  install(FILES ${package_sources} DESTINATION ${SAFETWIST_PYTHON_INSTALL_DIR}/safetwist)
+endif()
 
 if(SAFETWIST_BUILD_TESTS AND TARGET safetwist_cli)
   add_test(NAME python.pytest

@@ -32,6 +32,7 @@
 #include "safetwist/scenario/sweep.hpp"
 #include "safetwist/sim/metrics.hpp"
 #include "safetwist/sim/simulator.hpp"
+#include "safetwist/version.hpp"
 
 #include "registry_bindings.hpp"
 
@@ -151,6 +152,9 @@ py::dict sweepScenario(const scenario::Scenario& s, long runs, std::uint64_t see
 
 PYBIND11_MODULE(_safetwist, m) {
   m.doc() = "safetwist: safe adaptive super-twisting tracking control (C++ bindings)";
+  // The version of the C++ library this extension was built from (safetwist/version.hpp),
+  // the one `safetwist --version` prints; safetwist.__version__ is this.
+  m.attr("__version__") = safetwist::kVersion;
 
   // ConfigError (and ScenarioError, derived from it) -> safetwist.ConfigError(message).
   const auto& config_error =

@@ -61,6 +61,9 @@ except ImportError as _error:
     _safetwist = None
     _missing = str(_error)
 else:
+    # The version of the C++ library the extension was built from: project(VERSION) of
+    # CMakeLists.txt, as `safetwist --version` prints it and the package metadata has it.
+    __version__ = _safetwist.__version__
     # MujocoModel only in a build with MuJoCo (SAFETWIST_WITH_MUJOCO).
     globals().update(
         {_name: getattr(_safetwist, _name) for _name in _EXPORTED if hasattr(_safetwist, _name)}
@@ -79,7 +82,7 @@ def _extension(name):
 def __getattr__(name):
     # Only reached for names not defined: the exports when the extension is missing (and
     # submodules being imported, which must see AttributeError).
-    if name in _EXPORTED:
+    if name in _EXPORTED or name == "__version__":
         _extension(name)
     raise AttributeError(name)
 
