@@ -99,7 +99,7 @@ def test_every_pin_is_exact_and_the_same_everywhere():
         assert match and match.group(1) == venv[name], f"{variable} is not {venv[name]}"
 
 
-def test_the_cli_entry_point_runs_the_program_with_this_python_and_package(tmp_path):
+def test_the_cli_entry_point_runs_the_program_with_this_python_and_package():
     # The console script `safetwist` (safetwist._cli:main) execs the C++ program; here the
     # program is /usr/bin/env, which prints the environment the program would get.
     code = ("import pathlib, safetwist._cli as cli\n"
@@ -108,14 +108,14 @@ def test_the_cli_entry_point_runs_the_program_with_this_python_and_package(tmp_p
     environment = {k: v for k, v in os.environ.items()
                    if k not in ("SAFETWIST_PYTHON", "SAFETWIST_SCRIPTS_DIR")}
     printed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                             env=environment, cwd=tmp_path, check=True).stdout.splitlines()
+                             env=environment, check=True).stdout.splitlines()
     package_parent = pathlib.Path(safetwist.__file__).resolve().parents[1]
     assert f"SAFETWIST_PYTHON={sys.executable}" in printed
     assert f"SAFETWIST_SCRIPTS_DIR={package_parent}" in printed
     # What the caller set is kept.
     environment["SAFETWIST_PYTHON"] = "/somewhere/python3"
     printed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                             env=environment, cwd=tmp_path, check=True).stdout.splitlines()
+                             env=environment, check=True).stdout.splitlines()
     assert "SAFETWIST_PYTHON=/somewhere/python3" in printed
 
 
