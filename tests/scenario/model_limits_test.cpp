@@ -87,6 +87,51 @@ TEST(RobotDescription, MjcfLimitsBodiesSitesAndActuatorsAreTheFiles) {
   EXPECT_EQ(d.actuators[2].joint, "j3");
 }
 
+// A file written the way today's published arm files are (MuJoCo 3 and later: implicitfast,
+// autolimits, default classes, a mesh directory, general actuators as position servos, a
+// keyframe; tests/mujoco/data/modern_arm/), which MuJoCo 2.2.2 refused: it loads, describes
+// itself, and runs stepped by MuJoCo with its servos disabled.
+TEST(RobotDescription, AFileInTodaysMjcfLoadsDescribesItselfAndRuns) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
+  const std::string file = kSource + "/tests/mujoco/data/modern_arm/modern_arm.xml";
+  const model::RobotDescription d = describeFile(file);
+  ASSERT_EQ(d.joints.size(), 3u);
+  EXPECT_EQ(d.joints[0].name, "joint1");
+  EXPECT_EQ(d.joints[0].lower, -2.9);
+  EXPECT_EQ(d.joints[2].upper, 2.0);
+  // autolimits: actuatorfrcrange without actuatorfrclimited is a limit.
+  EXPECT_EQ(d.joints[0].effort_limit, 176.0);
+  EXPECT_EQ(d.joints[2].effort_limit, 110.0);
+  ASSERT_EQ(d.actuators.size(), 3u);
+  EXPECT_EQ(d.actuators[1].name, "servo2");
+  EXPECT_EQ(d.actuators[1].joint, "joint2");
+  EXPECT_EQ(d.actuators[1].kind, "position (kp = 2000, kv = 100)");
+  ASSERT_EQ(d.sites.size(), 1u);
+  EXPECT_EQ(d.sites[0].body, "link3");
+  EXPECT_DOUBLE_EQ(d.totalMass(), 13.5);
+  // About its keyframe's pose against gravity, stepped by MuJoCo with the file's
+  // implicitfast integrator: the controller alone holds it (the servos, which would pull
+  // towards ctrl = 0, are disabled) and the limits taken from the file are kept.
+  const std::string yaml = "name: modern_arm\nduration: 3.0\ncontrol_rate: 1000.0\n"
+                           "integrator: {method: mujoco}\n"
+                           "robot: {type: mujoco, file: \"" + file + "\"}\n"
+                           "controller_model: {type: mujoco, file: \"" + file + "\"}\n"
+                           "initial_state: {q: [0, 0.5, -1.0]}\n"
+                           "trajectory: {type: paper, offset: [0, 0.5, -1.0], "
+                           "amplitude: [0.5, 0.4, 0.4], start: 0.5, omega: 1.5, half_cycles: 2}\n"
+                           "controller: {type: adaptive_super_twisting, gamma_min: 0}\n"
+                           "constraints: [{from_model: position_limits, margin: 0.05}]\n"
+                           "safety: {method: reference_governor}\n";
+  const Scenario s = loadScenarioFromString(yaml, "modern_arm.yaml");
+  EXPECT_EQ(s.plant_actuators, (std::vector<std::string>{"servo1", "servo2", "servo3"}));
+  const auto simulator = s.makeSimulator();
+  ASSERT_EQ(simulator->run(), Status::kOk);
+  const sim::Metrics m = sim::computeMetrics(simulator->log(), simulator->constraints(),
+                                             simulator->controlPeriod());
+  EXPECT_LT(m.max_constraint_value, 0.0);
+  EXPECT_LT(m.rms_tracking_error, 1e-2);
+}
+
 TEST(RobotDescription, UrdfVelocityLimitsAreReadFromTheJointsOnly) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
   const model::RobotDescription d = describeFile(kUrdf);
