@@ -23,6 +23,11 @@ option(SAFETWIST_BUILD_PYTHON "Build the Python package safetwist (pybind11)" ON
 # tests, benchmarks and fuzzers that need MuJoCo are not built and the installed package
 # does not look for it. `make nomujoco` builds and tests that variant.
 option(SAFETWIST_WITH_MUJOCO "Build the MuJoCo model type and plant (the mujoco-core wheel)" ON)
+# Pinocchio (the libpinocchio wheel from PyPI, with its cmeel prefix): the `pinocchio` robot
+# and controller-model type (a URDF file; src/pinocchio). OFF: that type is not registered
+# and a scenario naming it is refused (exit 2); the tests that need it are not built and the
+# installed package does not look for it. `make nomujoco` builds without either.
+option(SAFETWIST_WITH_PINOCCHIO "Build the Pinocchio model type (the libpinocchio wheel)" ON)
 
 # Warnings for the project's own code: the libraries, the CLI, the tests and the benchmarks
 # (README "Engineering checks"). Third-party headers (Eigen, yaml-cpp, MuJoCo, gtest, ...)
@@ -62,6 +67,11 @@ include(cmake/SafetwistPyPI.cmake)
 if(SAFETWIST_WITH_MUJOCO)
   safetwist_find_mujoco()
 endif()
+if(SAFETWIST_WITH_PINOCCHIO)
+  safetwist_find_pinocchio()
+  # Where the installed package's config looks for it (cmake/safetwistConfig.cmake.in).
+  set(SAFETWIST_PINOCCHIO_PREFIX ${SAFETWIST_PYPI_SITE_PACKAGES}/cmeel.prefix)
+endif()
 
 # One library per part of the architecture; `safetwist::safetwist` links them all.
 #   common -> model -> control ; model -> safety ; trajectory -> sim -> scenario
@@ -91,9 +101,23 @@ if(SAFETWIST_WITH_MUJOCO)
   safetwist_area(mujoco DEPENDS safetwist_model mujoco::mujoco)
   set(SAFETWIST_MUJOCO_LIBRARY safetwist_mujoco)
 endif()
+set(SAFETWIST_PINOCCHIO_LIBRARY)  # safetwist_pinocchio, or nothing without Pinocchio
+if(SAFETWIST_WITH_PINOCCHIO)
+  # Pinocchio's headers are only in src/pinocchio's two .cpp files (none in a public header):
+  # PRIVATE, so that nothing linking safetwist_pinocchio compiles them or sees their
+  # definitions. pinocchio_parsers is the URDF parser with the core library
+  # (pinocchio_default, whose explicit template instantiations spare the compiler most of
+  # the algorithms); pinocchio::pinocchio would add OpenMP and the collision library.
+  safetwist_area(pinocchio DEPENDS safetwist_model)
+  # console_bridge: urdfdom reports its parse errors through it (pinocchio_model.cpp keeps
+  # them for the error message).
+  target_link_libraries(safetwist_pinocchio PRIVATE pinocchio::pinocchio_parsers
+                        console_bridge::console_bridge)
+  set(SAFETWIST_PINOCCHIO_LIBRARY safetwist_pinocchio)
+endif()
 # The registries of every built-in law, stage, model and trajectory (registry/builtin.hpp).
 safetwist_area(registry DEPENDS safetwist_control safetwist_safety safetwist_trajectory
-               ${SAFETWIST_MUJOCO_LIBRARY})
+               ${SAFETWIST_MUJOCO_LIBRARY} ${SAFETWIST_PINOCCHIO_LIBRARY})
 # SAFETWIST_WITH_MUJOCO (1 or 0) for the code that registers or names the MuJoCo types, and
 # for whatever links the registry (the scenario library, the tests, the bindings, a program
 # using the installed package).
@@ -101,6 +125,12 @@ if(SAFETWIST_WITH_MUJOCO)
   target_compile_definitions(safetwist_registry PUBLIC SAFETWIST_WITH_MUJOCO=1)
 else()
   target_compile_definitions(safetwist_registry PUBLIC SAFETWIST_WITH_MUJOCO=0)
+endif()
+# Likewise SAFETWIST_WITH_PINOCCHIO (1 or 0) for the Pinocchio type.
+if(SAFETWIST_WITH_PINOCCHIO)
+  target_compile_definitions(safetwist_registry PUBLIC SAFETWIST_WITH_PINOCCHIO=1)
+else()
+  target_compile_definitions(safetwist_registry PUBLIC SAFETWIST_WITH_PINOCCHIO=0)
 endif()
 safetwist_area(scenario DEPENDS safetwist_sim safetwist_registry ${SAFETWIST_MUJOCO_LIBRARY}
                Threads::Threads PRIVATE yaml-cpp)
@@ -110,7 +140,8 @@ add_library(safetwist::safetwist ALIAS safetwist)
 set_target_properties(safetwist PROPERTIES EXPORT_NAME safetwist)
 target_link_libraries(safetwist INTERFACE safetwist_common safetwist_model safetwist_control
                       safetwist_safety safetwist_trajectory safetwist_sim safetwist_registry
-                      safetwist_scenario ${SAFETWIST_MUJOCO_LIBRARY})
+                      safetwist_scenario ${SAFETWIST_MUJOCO_LIBRARY}
+                      ${SAFETWIST_PINOCCHIO_LIBRARY})
 
 if(SAFETWIST_BUILD_APPS)
   add_subdirectory(apps/safetwist)
@@ -131,15 +162,17 @@ endif()
 
 # ---- install and CMake package -------------------------------------------------------
 include(CMakePackageConfigHelpers)
-if(SAFETWIST_WITH_MUJOCO)
-  install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-else()  # no headers of a library that is not built
-  install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-          PATTERN mujoco EXCLUDE)
+set(excluded_headers)  # no headers of a library that is not built
+if(NOT SAFETWIST_WITH_MUJOCO)
+  list(APPEND excluded_headers PATTERN mujoco EXCLUDE)
 endif()
+if(NOT SAFETWIST_WITH_PINOCCHIO)
+  list(APPEND excluded_headers PATTERN pinocchio EXCLUDE)
+endif()
+install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${excluded_headers})
 install(TARGETS safetwist safetwist_common safetwist_model safetwist_control safetwist_safety
                 safetwist_trajectory safetwist_sim safetwist_registry safetwist_scenario
-                ${SAFETWIST_MUJOCO_LIBRARY}
+                ${SAFETWIST_MUJOCO_LIBRARY} ${SAFETWIST_PINOCCHIO_LIBRARY}
         EXPORT safetwistTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -58,5 +58,11 @@ endfunction()
 
 function(safetwist_find_pinocchio)
   list(APPEND CMAKE_PREFIX_PATH ${SAFETWIST_PYPI_SITE_PACKAGES}/cmeel.prefix)
+  # CMake 3.25's FindBoost, which Pinocchio's and coal's configs call, does not know Boost
+  # 1.90's component dependencies and says so once per component; they come from Boost's
+  # own config in the cmeel prefix all the same.
+  set(Boost_NO_WARN_NEW_VERSIONS ON)
   find_package(pinocchio ${SAFETWIST_PINOCCHIO_VERSION} EXACT CONFIG REQUIRED)
+  # urdfdom's logger (cmeel-console-bridge), which safetwist_pinocchio calls directly.
+  find_package(console_bridge CONFIG REQUIRED)
 endfunction()

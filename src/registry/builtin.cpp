@@ -16,6 +16,9 @@
 #if SAFETWIST_WITH_MUJOCO
 #include "safetwist/mujoco/mujoco_model.hpp"
 #endif
+#if SAFETWIST_WITH_PINOCCHIO
+#include "safetwist/pinocchio/pinocchio_model.hpp"
+#endif
 #include "safetwist/trajectory/csv_trajectory.hpp"
 #include "safetwist/trajectory/paper_trajectory.hpp"
 
@@ -32,10 +35,23 @@ bool withMujoco() noexcept {
 #endif
 }
 
+// Likewise SAFETWIST_WITH_PINOCCHIO for src/pinocchio and the `pinocchio` model type.
+bool withPinocchio() noexcept {
+#if SAFETWIST_WITH_PINOCCHIO
+  return true;
+#else
+  return false;
+#endif
+}
+
 std::string missingFromBuild(std::string_view name) {
   if (name == "mujoco" && !withMujoco()) {
     return "'mujoco' needs MuJoCo, and this safetwist was built without it "
            "(SAFETWIST_WITH_MUJOCO=OFF)";
+  }
+  if (name == "pinocchio" && !withPinocchio()) {
+    return "'pinocchio' needs Pinocchio, and this safetwist was built without it "
+           "(SAFETWIST_WITH_PINOCCHIO=OFF)";
   }
   return "";
 }
@@ -101,6 +117,9 @@ const Registry<model::ModelEntry>& models() {
     r.add(model::planarArmEntry());
 #if SAFETWIST_WITH_MUJOCO
     r.add(mujoco::mujocoEntry());
+#endif
+#if SAFETWIST_WITH_PINOCCHIO
+    r.add(pinocchio::pinocchioEntry());
 #endif
     return r;
   }();

@@ -22,8 +22,12 @@ namespace safetwist::registry {
 /// src/mujoco is not built, the type is not registered and a scenario naming it is refused
 /// with missingFromBuild("mujoco").
 bool withMujoco() noexcept;
-/// If `name` is a type this build leaves out ("mujoco" without MuJoCo), why, for the loader's
-/// message in place of "expected one of ..."; else "".
+/// True if this build has Pinocchio (CMake option SAFETWIST_WITH_PINOCCHIO, default ON): the
+/// `pinocchio` robot and controller-model type. Without it src/pinocchio is not built and a
+/// scenario naming the type is refused with missingFromBuild("pinocchio").
+bool withPinocchio() noexcept;
+/// If `name` is a type this build leaves out ("mujoco" without MuJoCo, "pinocchio" without
+/// Pinocchio), why, for the loader's message in place of "expected one of ..."; else "".
 std::string missingFromBuild(std::string_view name);
 
 /// `controller.type`: adaptive_super_twisting, super_twisting,
