@@ -28,9 +28,41 @@ set(areas common model control safety trajectory sim registry scenario)
 if(SAFETWIST_WITH_MUJOCO)
   list(APPEND areas mujoco)
 endif()
+# The Pinocchio tests cross-check it against MuJoCo (and KDL): a build with both.
+if(SAFETWIST_WITH_PINOCCHIO AND SAFETWIST_WITH_MUJOCO)
+  list(APPEND areas pinocchio)
+endif()
 foreach(area IN LISTS areas)
   safetwist_area_tests(${area})
 endforeach()
+
+# Pinocchio against MuJoCo and KDL on the repository's URDFs (tests/pinocchio). The test
+# itself reads the URDFs through urdfdom (for the KDL chain), as kdl_parser would.
+if(TARGET test_pinocchio)
+  find_package(orocos_kdl REQUIRED)
+  target_include_directories(test_pinocchio SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(test_pinocchio PRIVATE safetwist_mujoco ${orocos_kdl_LIBRARIES}
+                        urdfdom::urdf_parser)
+endif()
+
+# Robot files no one here wrote (tests/robots): arms of example-robot-data, from the pinned
+# PyPI package in SAFETWIST_PYPI_SITE_PACKAGES, with both backends. Label `robots`.
+if(SAFETWIST_WITH_PINOCCHIO AND SAFETWIST_WITH_MUJOCO)
+  set(example_robot_data
+      ${SAFETWIST_PYPI_SITE_PACKAGES}/cmeel.prefix/share/example-robot-data/robots)
+  if(NOT EXISTS ${example_robot_data}/ur_description/urdf/ur5_robot.urdf)
+    message(FATAL_ERROR "example-robot-data not found in ${example_robot_data} "
+                        "(deps/pypi-requirements.txt; `make pypi-deps` installs it)")
+  endif()
+  add_executable(test_robots robots/robot_files_test.cpp)
+  target_link_libraries(test_robots PRIVATE safetwist_test_support safetwist_pinocchio
+                        safetwist_mujoco GTest::gtest GTest::gtest_main)
+  target_include_directories(test_robots PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  safetwist_warnings(test_robots)
+  target_compile_definitions(test_robots PRIVATE
+    SAFETWIST_EXAMPLE_ROBOT_DATA="${example_robot_data}")
+  gtest_discover_tests(test_robots DISCOVERY_TIMEOUT 60 PROPERTIES LABELS robots)
+endif()
 
 # The tracking-controller contract runs on every registered law (registry/builtin.hpp).
 if(TARGET test_control)

@@ -23,8 +23,19 @@ inline constexpr int kMaxIncludeDepth = 8;          // nested <include file=...>
 /// ConfigError naming the file (file:line:column for an attribute).
 void checkModelFile(const std::string& file);
 
-/// checkModelFile(), then loads and compiles an MJCF / URDF file and checks that every joint
-/// is a hinge or a slide and nq == nv == joints. Throws ConfigError naming the file.
+/// Whether the file's root element is <robot> (a URDF; MuJoCo tells the formats apart the
+/// same way, not by the file name).
+bool isUrdfFile(const std::string& file);
+
+/// Deletes from a parsed URDF every mesh asset MuJoCo could not read (a package:// URI, a
+/// missing file, a format other than STL, OBJ and MSH, e.g. COLLADA .dae) and the geoms
+/// that use it (src/mujoco/urdf_meshes.cpp says why this changes no dynamics). Returns how
+/// many meshes it deleted.
+int dropUnreadableMeshes(mjSpec* spec, const std::string& file);
+
+/// checkModelFile(), then loads and compiles an MJCF / URDF file (a URDF without the meshes
+/// MuJoCo cannot read: dropUnreadableMeshes) and checks that every joint is a hinge or a
+/// slide and nq == nv == joints. Throws ConfigError naming the file.
 MjModelPtr loadHingeSlideModel(const std::string& file);
 /// mj_makeData (guarded: an allocation failure is a ConfigError naming the file).
 MjDataPtr makeData(const mjModel& m, const std::string& file);

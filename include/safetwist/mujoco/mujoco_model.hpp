@@ -21,6 +21,12 @@
 /// joints (what the plant applies through qfrc_applied). forwardDynamics is the base
 /// class's M^-1 (tau - bias), so it inverts inverseDynamics exactly.
 ///
+/// URDF meshes: the meshes of a URDF that MuJoCo cannot read (a package:// URI, a missing
+/// file, a format other than STL, OBJ and MSH such as COLLADA .dae) are dropped with the
+/// geoms that use them before the model is compiled, so that a URDF written for ROS loads as
+/// published. A URDF's inertias are its <inertial> elements, so the dynamics are unchanged;
+/// an MJCF file is compiled as it is (src/mujoco/urdf_meshes.cpp).
+///
 /// Joints: every joint must be a hinge (q in rad, tau in N m) or a slide (m, N), so
 /// nq == nv == njnt and q, v follow MuJoCo's joint order (qpos/qvel). Free and ball joints
 /// are rejected at load.
