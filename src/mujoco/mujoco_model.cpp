@@ -48,8 +48,8 @@ MjModelPtr loadHingeSlideModel(const std::string& file) {
   // mj_loadXML is mj_parseXML and mj_compile; between the two, a URDF loses the meshes
   // MuJoCo cannot read (urdf_meshes.cpp).
   MjModelPtr model;
-  if (mjSpec* spec = mj_parseXML(file.c_str(), nullptr, error.data(),
-                                 static_cast<int>(error.size()))) {
+  if (mjSpec* spec =
+          mj_parseXML(file.c_str(), nullptr, error.data(), static_cast<int>(error.size()))) {
     if (isUrdfFile(file)) dropUnreadableMeshes(spec, file);
     model.reset(mj_compile(spec, nullptr));
     if (!model) std::snprintf(error.data(), error.size(), "%s", mjs_getError(spec));

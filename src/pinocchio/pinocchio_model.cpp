@@ -140,7 +140,7 @@ struct PinocchioModel::Impl {
   // continuous joint (q maps to (cos q, sin q)).
   std::vector<int> q_index;
   std::vector<char> continuous;
-  Eigen::VectorXd q_pin;  // nq
+  Eigen::VectorXd q_pin;      // nq
   Eigen::VectorXd v, a, tau;  // nv
   Eigen::VectorXd damping;    // nv
 
@@ -197,9 +197,7 @@ std::unique_ptr<PinocchioModel::Impl> PinocchioModel::loadImpl(const std::string
 PinocchioModel::PinocchioModel(const std::string& file) : PinocchioModel(file, loadImpl(file)) {}
 
 PinocchioModel::PinocchioModel(std::string file, std::unique_ptr<Impl> impl)
-    : DynamicsModel(dofOf(*impl)),
-      file_(std::move(file)),
-      impl_(std::move(impl)) {
+    : DynamicsModel(dofOf(*impl)), file_(std::move(file)), impl_(std::move(impl)) {
   // Every moving joint must move some mass or inertia, or M is singular everywhere (MuJoCo
   // refuses such a file at compile time too); checked once at q = 0.
   const int n = dof();

@@ -47,9 +47,9 @@ double relativeDifference(const Matrix& a, const Matrix& b) {
 // ---- KDL from urdfdom's tree ---------------------------------------------------------------
 
 KDL::Frame frameOf(const ::urdf::Pose& pose) {
-  return KDL::Frame(KDL::Rotation::Quaternion(pose.rotation.x, pose.rotation.y, pose.rotation.z,
-                                              pose.rotation.w),
-                    KDL::Vector(pose.position.x, pose.position.y, pose.position.z));
+  return KDL::Frame(
+      KDL::Rotation::Quaternion(pose.rotation.x, pose.rotation.y, pose.rotation.z, pose.rotation.w),
+      KDL::Vector(pose.position.x, pose.position.y, pose.position.z));
 }
 
 // The link's inertia about its centre of mass, in the link frame.
