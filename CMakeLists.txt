@@ -58,6 +58,13 @@ if(SAFETWIST_BUILD_FUZZERS)
 endif()
 
 include(GNUInstallDirs)
+# `cmake --install`: the installed libraries, the CLI and the extension keep the run-time path
+# to the libraries they link outside the build tree (libmujoco and Pinocchio's in the wheels
+# of .venv), which CMake would otherwise strip. pip's build (SKBUILD) sets paths relative to
+# the installed wheels instead (apps/safetwist, bindings/python).
+if(NOT SKBUILD)
+  set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
+endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)

@@ -75,7 +75,8 @@ constexpr long kMaxNodes = 1000000;
 constexpr long kMaxValues = 100000;
 /// The hint of a type that this build leaves out (registry::missingFromBuild).
 constexpr const char* kMissingFromBuildHint =
-    "rebuild with cmake -DSAFETWIST_WITH_MUJOCO=ON, which needs libmujoco-dev";
+    "rebuild with the default options (SAFETWIST_WITH_MUJOCO=ON, SAFETWIST_WITH_PINOCCHIO=ON): "
+    "`make build` installs the pinned MuJoCo and Pinocchio wheels they need";
 
 /// One --set assignment as the loader applied it.
 struct Override {
