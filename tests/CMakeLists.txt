@@ -56,7 +56,7 @@ if(SAFETWIST_WITH_PINOCCHIO AND SAFETWIST_WITH_MUJOCO)
   endif()
   add_executable(test_robots robots/robot_files_test.cpp)
   target_link_libraries(test_robots PRIVATE safetwist_test_support safetwist_pinocchio
-                        safetwist_mujoco GTest::gtest GTest::gtest_main)
+                        safetwist_mujoco safetwist_scenario GTest::gtest GTest::gtest_main)
   target_include_directories(test_robots PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   safetwist_warnings(test_robots)
   target_compile_definitions(test_robots PRIVATE

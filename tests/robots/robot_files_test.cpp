@@ -5,7 +5,9 @@
 // each backend's M is symmetric positive definite, and the two agree on M and bias (damping
 // included) to 1e-9 relative: the same rigid-body data through two implementations differs
 // by rounding only (~1e-15 relative; the largest seen is printed per robot). A check that
-// the comparison can fail: a copy of one file with one link 1 % heavier disagrees.
+// the comparison can fail: a copy of one file with one link 1 % heavier disagrees. And a 2 s
+// joint-limit scenario on each arm with each backend, whose desired trajectory runs past the
+// file's limits: the reference governor keeps them (and without it they are crossed).
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +23,9 @@
 
 #include "safetwist/mujoco/mujoco_model.hpp"
 #include "safetwist/pinocchio/pinocchio_model.hpp"
+#include "safetwist/registry/builtin.hpp"
+#include "safetwist/scenario/scenario.hpp"
+#include "safetwist/sim/metrics.hpp"
 
 #include "support/random.hpp"
 
@@ -129,6 +134,97 @@ TEST(RobotFiles, APerturbedMassIsADisagreement) {
   std::filesystem::remove(copy);
   EXPECT_GT(a.mass, 1e-4);
   EXPECT_GT(a.bias, 1e-4);
+}
+
+// A 2 s scenario on the file with robot and controller model of `type`: every joint with
+// position limits gets `lower + m <= q <= upper - m` from the file (`from_model`, one entry
+// per joint, m = min(0.05, range / 10), tolerance below), and a desired trajectory that starts inside and
+// runs e = min(0.1, range / 10) past the upper bound less the margin; a joint without limits
+// (continuous, or a file's lower = upper) swings 0.2 rad about 0. Gravity, the exact model,
+// the paper's law with the gamma >= 0 guard, 1 kHz, RK4 with 10 substeps: some of these
+// files give light links a joint damping that makes RK4 at 1 ms unstable (xarm7's last
+// link: izz = 1.3e-4 kg m^2), whichever the controller.
+// The control rate: 1 kHz, but 10 kHz for the two files whose joint damping over a light
+// link's inertia is a time constant far below 1 ms (xarm7: damping 2 N m s on izz = 1.3e-4
+// kg m^2, 65 us; z1 likewise), where torque held over 1 ms cannot follow the model (with
+// 1 kHz: rms error 0.16 rad on xarm7, whichever the controller).
+double controlRate(const std::string& file) {
+  const bool stiff = file.find("xarm7") != std::string::npos || file.find("z1.urdf") != std::string::npos;
+  return stiff ? 10000.0 : 1000.0;
+}
+
+std::string jointLimitScenario(const std::string& file, const std::string& type,
+                               const std::string& method) {
+  const model::RobotDescription d = registry::models().at(type).describe(file);
+  std::ostringstream offset, amplitude, constraints, q0;
+  const auto number = [](double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", v);
+    return std::string(buffer);
+  };
+  for (std::size_t i = 0; i < d.joints.size(); ++i) {
+    const model::JointDescription& j = d.joints[i];
+    const char* sep = i == 0 ? "" : ", ";
+    double o = 0.0, a = 0.1;
+    if (j.hasPositionLimits() && j.upper > j.lower) {
+      const double range = j.upper - j.lower;
+      const double m = std::min(0.05, 0.1 * range), e = std::min(0.1, 0.1 * range);
+      a = std::min(0.15, 0.15 * range);
+      o = j.upper - m + e - 2.0 * a;  // the profile reaches o + 2a
+      // The reference keeps a tolerance d = min(0.01, range / 10) inside: room for the
+      // tracking error (4.8e-3 rad rms on xarm7 at 10 kHz).
+      constraints << "  - {from_model: position_limits, margin: " << number(m)
+                  << ", tolerance: " << number(std::min(0.01, 0.1 * range)) << ", joints: ["
+                  << j.name << "]}\n";
+    }
+    offset << sep << number(o);
+    q0 << sep << number(o);
+    amplitude << sep << number(a);
+  }
+  return "name: joint_limits\nduration: 2.0\ncontrol_rate: " + number(controlRate(file)) + "\n"
+         "integrator: {method: rk4, substeps: 10}\n"
+         "robot: {type: " + type + ", file: \"" + file + "\"}\n"
+         "controller_model: {type: " + type + ", file: \"" + file + "\"}\n"
+         "initial_state: {q: [" + q0.str() + "]}\n"
+         "trajectory: {type: paper, offset: [" + offset.str() + "], amplitude: [" +
+         amplitude.str() + "], start: 0.2, omega: 3.0, half_cycles: 2}\n"
+         "controller: {type: adaptive_super_twisting, gamma_min: 0}\n"
+         "constraints:\n" + constraints.str() + "safety: {method: " + method + "}\n";
+}
+
+sim::Metrics runJointLimitScenario(const std::string& file, const std::string& type,
+                                   const std::string& method) {
+  const scenario::Scenario s =
+      scenario::loadScenarioFromString(jointLimitScenario(file, type, method), file);
+  const auto simulator = s.makeSimulator();
+  EXPECT_EQ(simulator->run(), Status::kOk) << file << " " << type << " " << method;
+  return sim::computeMetrics(simulator->log(), simulator->constraints(),
+                             simulator->controlPeriod());
+}
+
+TEST(RobotFiles, AJointLimitScenarioOnEachArmKeepsTheFilesLimits) {
+  std::printf("| robot | backend | max phi, governor | max phi, none | rms error [rad] |\n");
+  int arms_run = 0;
+  for (const std::string& relative : arms()) {
+    const std::string file = robotFile(relative);
+    // double_pendulum's joints have lower = upper = 0 in the file: no limits to keep.
+    if (jointLimitScenario(file, "pinocchio", "none").find("from_model") == std::string::npos) {
+      continue;
+    }
+    ++arms_run;
+    for (const std::string type : {"pinocchio", "mujoco"}) {
+      const sim::Metrics kept = runJointLimitScenario(file, type, "reference_governor");
+      const sim::Metrics crossed = runJointLimitScenario(file, type, "none");
+      std::printf("| %s | %s | %.3g | %.3g | %.2g |\n", relative.c_str(), type.c_str(),
+                  kept.max_constraint_value, crossed.max_constraint_value,
+                  kept.rms_tracking_error);
+      EXPECT_LT(kept.max_constraint_value, 0.0) << relative << " " << type;
+      // The desired trajectory does cross the limits: the same run without the governor
+      // follows it across.
+      EXPECT_GT(crossed.max_constraint_value, 0.0) << relative << " " << type;
+    }
+  }
+  EXPECT_GE(arms_run, 8);
 }
 
 }  // namespace
