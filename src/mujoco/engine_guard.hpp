@@ -9,11 +9,11 @@
 // handler returns, MuJoCo carries on after the error: mj_stackAlloc (read from the
 // disassembly of 2.2.2, the version this was first written for) then hands out the memory
 // beyond the end of its stack, so returning is not safe; MuJoCo's sources say as much for
-// every version since ("error handlers are expected to not return (longjmp or exit)"). A C++ exception would have to unwind through MuJoCo's
-// C frames, which C does not promise to support. So the handler longjmps back to the
-// guardedCall() that entered MuJoCo on this thread: MuJoCo's frames are C (nothing to
-// destroy), and guardedCall() runs the call through a function whose frame holds no object
-// with a non-trivial destructor, which is what makes the longjmp defined in C++
+// every version since ("error handlers are expected to not return (longjmp or exit)"). A C++
+// exception would have to unwind through MuJoCo's C frames, which C does not promise to support. So
+// the handler longjmps back to the guardedCall() that entered MuJoCo on this thread: MuJoCo's
+// frames are C (nothing to destroy), and guardedCall() runs the call through a function whose frame
+// holds no object with a non-trivial destructor, which is what makes the longjmp defined in C++
 // ([csetjmp.syn]). The mjData of that call is left mid-computation: its owner must treat it
 // as failed (MujocoPlant refuses to step again; MujocoModel resets its stack mark).
 //

@@ -11,14 +11,14 @@ namespace safetwist::mujoco::detail {
 
 /// The limits of checkModelFile() (documented in mujoco_model.hpp).
 inline constexpr std::uintmax_t kMaxModelFileBytes = std::uintmax_t{16} << 20;  // 16 MiB
-inline constexpr double kMaxUserValues = 1000;      // nuser_body, nuser_jnt, ... each
-inline constexpr double kMaxConstraintRows = 2000;  // njmax
-inline constexpr double kMaxContacts = 10000;       // nconmax
-inline constexpr double kMaxStack = 16777216;       // nstack (2^24 numbers, 128 MiB)
-inline constexpr double kMaxUserData = 1000000;     // nuserdata
-inline constexpr double kMaxKeyframes = 1000;       // nkey
+inline constexpr double kMaxUserValues = 1000;        // nuser_body, nuser_jnt, ... each
+inline constexpr double kMaxConstraintRows = 2000;    // njmax
+inline constexpr double kMaxContacts = 10000;         // nconmax
+inline constexpr double kMaxStack = 16777216;         // nstack (2^24 numbers, 128 MiB)
+inline constexpr double kMaxUserData = 1000000;       // nuserdata
+inline constexpr double kMaxKeyframes = 1000;         // nkey
 inline constexpr double kMaxMemoryBytes = 268435456;  // memory (256 MiB; MuJoCo 3 and later)
-inline constexpr int kMaxIncludeDepth = 8;          // nested <include file=...>
+inline constexpr int kMaxIncludeDepth = 8;            // nested <include file=...>
 
 /// Before MuJoCo reads the file: it (and every file it includes) must be a regular file of
 /// at most kMaxModelFileBytes, and the size attributes above at most their limits. Throws

@@ -157,7 +157,7 @@ void checkOne(const std::string& file, const fs::path& model_dir, int depth,
         if (factor == 0.0) continue;  // MuJoCo's own message
         v *= factor;
       }
-      if (!(v <= limit.limit)) {           // also catches inf, nan and ERANGE's HUGE_VAL
+      if (!(v <= limit.limit)) {  // also catches inf, nan and ERANGE's HUGE_VAL
         throw ConfigError(position(file, text, value_at) + ": " + std::string(limit.attribute) +
                           "=\"" + value + "\": expected at most " + limitText(limit.limit) + " (" +
                           limit.why + "); safetwist bounds MuJoCo's sizes so that " +

@@ -71,8 +71,8 @@ bool isUrdf(const std::string& text) {
       ++at;
     } else {
       return text.compare(at, 6, "<robot") == 0 &&
-             (at + 6 < text.size() && (std::isspace(static_cast<unsigned char>(text[at + 6])) ||
-                                       text[at + 6] == '>'));
+             (at + 6 < text.size() &&
+              (std::isspace(static_cast<unsigned char>(text[at + 6])) || text[at + 6] == '>'));
     }
   }
   return false;
@@ -150,9 +150,9 @@ bool readTag(const std::string& text, std::size_t at, Tag& tag) {
 /// found (MuJoCo accepted the file, and a velocity limit that is absent is reported as such).
 std::map<std::string, double> urdfVelocityLimits(const std::string& text) {
   std::map<std::string, double> limits;
-  int depth = 0;            // open elements
-  std::string joint;        // the <joint> (a child of <robot>) being read, or ""
-  int joint_depth = -1;     // its depth
+  int depth = 0;         // open elements
+  std::string joint;     // the <joint> (a child of <robot>) being read, or ""
+  int joint_depth = -1;  // its depth
   for (std::size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at)) {
     if (text.compare(at, 4, "<!--") == 0) {
       at = text.find("-->", at);
@@ -241,8 +241,8 @@ model::RobotDescription describeFile(const std::string& file) {
     d.sites.push_back({name(m, m.name_siteadr, s), name(m, m.name_bodyadr, m.site_bodyid[s])});
   }
   for (long a = 0; a < m.nactuator; ++a) {
-    const bool on_joint = m.actuator_trntype[a] == mjTRN_JOINT ||
-                          m.actuator_trntype[a] == mjTRN_JOINTINPARENT;
+    const bool on_joint =
+        m.actuator_trntype[a] == mjTRN_JOINT || m.actuator_trntype[a] == mjTRN_JOINTINPARENT;
     d.actuators.push_back(
         {name(m, m.name_actuatoradr, a),
          on_joint ? name(m, m.name_jntadr, m.actuator_trnid[2 * a]) : std::string(),

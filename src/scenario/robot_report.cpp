@@ -99,8 +99,8 @@ const model::ModelEntry& describingType(const std::string& file, const std::stri
   }
   const model::ModelEntry* entry = models.find(name);
   if (!entry) {
-    throw ConfigError("--type: unknown robot type '" + name + "'; the types that read a file: " +
-                      list(readers));
+    throw ConfigError("--type: unknown robot type '" + name +
+                      "'; the types that read a file: " + list(readers));
   }
   if (!entry->describe) {
     throw ConfigError("--type: robot type " + name +
@@ -131,21 +131,22 @@ std::string robotText(const model::RobotDescription& d, const std::string& type)
   for (int j = 0; j < n; ++j) {
     const model::JointDescription& joint = d.joints[j];
     any_velocity = any_velocity || joint.velocity_limit < model::kUnlimited;
-    rows.push_back({"q" + std::to_string(j + 1), joint.name.empty() ? "-" : joint.name,
-                    joint.type, limit(joint.lower), limit(joint.upper),
-                    limit(joint.velocity_limit), limit(joint.effort_limit),
+    rows.push_back({"q" + std::to_string(j + 1), joint.name.empty() ? "-" : joint.name, joint.type,
+                    limit(joint.lower), limit(joint.upper), limit(joint.velocity_limit),
+                    limit(joint.effort_limit),
                     joint.type == "slide" ? "m, m/s, N" : "rad, rad/s, N m"});
   }
   out += table(rows);
   if (!any_velocity && d.format == "MJCF") {
-    out += "  (MJCF declares no joint velocity limits: give them as the safety stage's "
-           "velocity_limit)\n";
+    out +=
+        "  (MJCF declares no joint velocity limits: give them as the safety stage's "
+        "velocity_limit)\n";
   }
   out += "\nbodies:\n";
   rows = {{"name", "parent", "mass [kg]"}};
   for (const model::BodyDescription& b : d.bodies) {
-    rows.push_back({b.name.empty() ? "-" : b.name, b.parent.empty() ? "-" : b.parent,
-                    number(b.mass)});
+    rows.push_back(
+        {b.name.empty() ? "-" : b.name, b.parent.empty() ? "-" : b.parent, number(b.mass)});
   }
   out += table(rows);
   out += "\nsites:\n";
@@ -220,10 +221,11 @@ std::string startingScenario(const model::RobotDescription& d, const std::string
   out += "# robot.file is absolute here; a path relative to the scenario file works too.\n";
   out += "robot: {type: " + type + ", file: " + quoted(d.file) + "}\n\n";
   out += "initial_state: {q: " + list(offset) + "}\n\n";
-  out += "# q_d = offset + the paper's profile: at rest until 0.5 s, ramp, oscillation over\n"
-         "# offset +- 2 amplitude, ramp down, at rest from 8.5 s.\n";
-  out += "trajectory:\n  type: paper\n  offset: " + list(offset) + "\n  amplitude: " +
-         list(amplitude) + "\n  start: 0.5\n  omega: " + formatNumber(omega) +
+  out +=
+      "# q_d = offset + the paper's profile: at rest until 0.5 s, ramp, oscillation over\n"
+      "# offset +- 2 amplitude, ramp down, at rest from 8.5 s.\n";
+  out += "trajectory:\n  type: paper\n  offset: " + list(offset) +
+         "\n  amplitude: " + list(amplitude) + "\n  start: 0.5\n  omega: " + formatNumber(omega) +
          "\n  half_cycles: 2\n\n";
   out += "# The paper's law with the gamma >= 0 guard.\n";
   out += "controller: {type: adaptive_super_twisting, gamma_min: 0}\n\n";

@@ -219,8 +219,8 @@ std::string modelLimitsText(const Scenario& s) {
   for (const ModelLimits::Position& p : ml.position) {
     for (std::size_t k = 0; k < p.joints.size(); ++k) {
       const auto i = static_cast<Eigen::Index>(k);
-      position[p.joints[k]] = "[" + printed(p.lower[i] + p.margin) + ", " +
-                              printed(p.upper[i] - p.margin) + "]";
+      position[p.joints[k]] =
+          "[" + printed(p.lower[i] + p.margin) + ", " + printed(p.upper[i] - p.margin) + "]";
     }
   }
   for (int j = 0; j < n; ++j) {
@@ -229,8 +229,8 @@ std::string modelLimitsText(const Scenario& s) {
   }
   std::string out = "  limits from " + ml.file + ":";
   for (const ModelLimits::Position& p : ml.position) {
-    out += " constraints[" + std::to_string(p.entry) + "] position, margin " +
-           printed(p.margin) + ";";
+    out +=
+        " constraints[" + std::to_string(p.entry) + "] position, margin " + printed(p.margin) + ";";
   }
   if (ml.velocity) {
     out += " constraints[" + std::to_string(ml.velocity->entry) + "] velocity x " +
@@ -248,8 +248,10 @@ std::string modelLimitsText(const Scenario& s) {
   for (int j = 0; j < n; ++j) {
     std::string line = "    q" + std::to_string(j + 1) + (j + 1 < 10 ? "  " : " ") + ml.joints[j];
     line.append(width - ml.joints[j].size(), ' ');
-    if (position_width > 0) line += "  " + position[j] + std::string(position_width - position[j].size(), ' ');
-    if (velocity_width > 0) line += "  " + velocity[j] + std::string(velocity_width - velocity[j].size(), ' ');
+    if (position_width > 0)
+      line += "  " + position[j] + std::string(position_width - position[j].size(), ' ');
+    if (velocity_width > 0)
+      line += "  " + velocity[j] + std::string(velocity_width - velocity[j].size(), ' ');
     if (!torque[j].empty()) line += "  " + torque[j];
     while (!line.empty() && line.back() == ' ') line.pop_back();
     out += line + "\n";

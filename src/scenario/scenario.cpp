@@ -458,9 +458,9 @@ void readVelocityLimits(MapReader& in, RobotFile& file, int n, int entry, Scenar
   const Context& ctx = in.context();
   const double scale = in.number("scale", 1.0);
   if (!(scale > 0.0 && scale <= 1.0)) {
-    ctx.fail(in.node()["scale"], in.key("scale"),
-             "expected a number in (0, 1] (a share of the file's limits), got " +
-                 formatNumber(scale));
+    ctx.fail(
+        in.node()["scale"], in.key("scale"),
+        "expected a number in (0, 1] (a share of the file's limits), got " + formatNumber(scale));
   }
   in.finish();
   if (s.model_limits.velocity) {
@@ -614,8 +614,8 @@ void readSafety(const Context& ctx, const YAML::Node& node,
         if (keeps_velocity(e)) keeping.push_back(e.name);
       }
       ctx.fail(node["method"], "safety.method",
-               "the velocity limits of " + entry + " are kept by " + listOf(keeping, "and") +
-                   " (" + method + " keeps position constraints only)",
+               "the velocity limits of " + entry + " are kept by " + listOf(keeping, "and") + " (" +
+                   method + " keeps position constraints only)",
                "set safety.method: " + listOf(keeping, "or") + ", or remove " + entry);
     }
     v.kept_by = method;
@@ -975,8 +975,8 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
         const std::string& origin = s.constraint_origins[i];
         ctx.fail(root["initial_state"], "initial_state.q",
                  "violates constraint " + std::to_string(i + 1) +
-                     (origin.empty() ? "" : ", " + origin) + " (w^T q + b = " +
-                     formatNumber(phi[i]) + " > 0)",
+                     (origin.empty() ? "" : ", " + origin) +
+                     " (w^T q + b = " + formatNumber(phi[i]) + " > 0)",
                  "start inside the constraint set, or set initial_state.allow_outside: true");
       }
     }

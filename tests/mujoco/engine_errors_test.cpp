@@ -228,8 +228,12 @@ TEST(MujocoModelFile, SizesThatWouldAllocateGigabytesAreRefusedBeforeLoading) {
       << included;
   // MuJoCo 3 and later size the arena in bytes, with a suffix: 64G = 64 * 1024^3.
   const std::string memory = loadError(dataFile("huge_memory.xml"));
-  EXPECT_EQ(memory.rfind(dataFile("huge_memory.xml") + ":2:17: memory=\"64G\": expected at most "
-                         "268435456 (bytes of MuJoCo's arena and stack)", 0), 0u) << memory;
+  EXPECT_EQ(
+      memory.rfind(dataFile("huge_memory.xml") + ":2:17: memory=\"64G\": expected at most "
+                                                 "268435456 (bytes of MuJoCo's arena and stack)",
+                   0),
+      0u)
+      << memory;
   // The bound itself is allowed (256M = 268435456 bytes): the check multiplies the suffix.
   EXPECT_EQ(loadError(dataFile("stack_overflow_contacts.xml")), "(loaded)");
 }

@@ -138,9 +138,9 @@ TEST(RobotFiles, APerturbedMassIsADisagreement) {
 
 // A 2 s scenario on the file with robot and controller model of `type`: every joint with
 // position limits gets `lower + m <= q <= upper - m` from the file (`from_model`, one entry
-// per joint, m = min(0.05, range / 10), tolerance below), and a desired trajectory that starts inside and
-// runs e = min(0.1, range / 10) past the upper bound less the margin; a joint without limits
-// (continuous, or a file's lower = upper) swings 0.2 rad about 0. Gravity, the exact model,
+// per joint, m = min(0.05, range / 10), tolerance below), and a desired trajectory that starts
+// inside and runs e = min(0.1, range / 10) past the upper bound less the margin; a joint without
+// limits (continuous, or a file's lower = upper) swings 0.2 rad about 0. Gravity, the exact model,
 // the paper's law with the gamma >= 0 guard, 1 kHz, RK4 with 10 substeps: some of these
 // files give light links a joint damping that makes RK4 at 1 ms unstable (xarm7's last
 // link: izz = 1.3e-4 kg m^2), whichever the controller.
@@ -149,7 +149,8 @@ TEST(RobotFiles, APerturbedMassIsADisagreement) {
 // kg m^2, 65 us; z1 likewise), where torque held over 1 ms cannot follow the model (with
 // 1 kHz: rms error 0.16 rad on xarm7, whichever the controller).
 double controlRate(const std::string& file) {
-  const bool stiff = file.find("xarm7") != std::string::npos || file.find("z1.urdf") != std::string::npos;
+  const bool stiff =
+      file.find("xarm7") != std::string::npos || file.find("z1.urdf") != std::string::npos;
   return stiff ? 10000.0 : 1000.0;
 }
 
@@ -181,15 +182,24 @@ std::string jointLimitScenario(const std::string& file, const std::string& type,
     q0 << sep << number(o);
     amplitude << sep << number(a);
   }
-  return "name: joint_limits\nduration: 2.0\ncontrol_rate: " + number(controlRate(file)) + "\n"
+  return "name: joint_limits\nduration: 2.0\ncontrol_rate: " + number(controlRate(file)) +
+         "\n"
          "integrator: {method: rk4, substeps: 10}\n"
-         "robot: {type: " + type + ", file: \"" + file + "\"}\n"
-         "controller_model: {type: " + type + ", file: \"" + file + "\"}\n"
-         "initial_state: {q: [" + q0.str() + "]}\n"
-         "trajectory: {type: paper, offset: [" + offset.str() + "], amplitude: [" +
-         amplitude.str() + "], start: 0.2, omega: 3.0, half_cycles: 2}\n"
+         "robot: {type: " +
+         type + ", file: \"" + file +
+         "\"}\n"
+         "controller_model: {type: " +
+         type + ", file: \"" + file +
+         "\"}\n"
+         "initial_state: {q: [" +
+         q0.str() +
+         "]}\n"
+         "trajectory: {type: paper, offset: [" +
+         offset.str() + "], amplitude: [" + amplitude.str() +
+         "], start: 0.2, omega: 3.0, half_cycles: 2}\n"
          "controller: {type: adaptive_super_twisting, gamma_min: 0}\n"
-         "constraints:\n" + constraints.str() + "safety: {method: " + method + "}\n";
+         "constraints:\n" +
+         constraints.str() + "safety: {method: " + method + "}\n";
 }
 
 sim::Metrics runJointLimitScenario(const std::string& file, const std::string& type,
@@ -216,8 +226,7 @@ TEST(RobotFiles, AJointLimitScenarioOnEachArmKeepsTheFilesLimits) {
       const sim::Metrics kept = runJointLimitScenario(file, type, "reference_governor");
       const sim::Metrics crossed = runJointLimitScenario(file, type, "none");
       std::printf("| %s | %s | %.3g | %.3g | %.2g |\n", relative.c_str(), type.c_str(),
-                  kept.max_constraint_value, crossed.max_constraint_value,
-                  kept.rms_tracking_error);
+                  kept.max_constraint_value, crossed.max_constraint_value, kept.rms_tracking_error);
       EXPECT_LT(kept.max_constraint_value, 0.0) << relative << " " << type;
       // The desired trajectory does cross the limits: the same run without the governor
       // follows it across.

@@ -112,22 +112,27 @@ TEST(RobotDescription, AFileInTodaysMjcfLoadsDescribesItselfAndRuns) {
   // About its keyframe's pose against gravity, stepped by MuJoCo with the file's
   // implicitfast integrator: the controller alone holds it (the servos, which would pull
   // towards ctrl = 0, are disabled) and the limits taken from the file are kept.
-  const std::string yaml = "name: modern_arm\nduration: 3.0\ncontrol_rate: 1000.0\n"
-                           "integrator: {method: mujoco}\n"
-                           "robot: {type: mujoco, file: \"" + file + "\"}\n"
-                           "controller_model: {type: mujoco, file: \"" + file + "\"}\n"
-                           "initial_state: {q: [0, 0.5, -1.0]}\n"
-                           "trajectory: {type: paper, offset: [0, 0.5, -1.0], "
-                           "amplitude: [0.5, 0.4, 0.4], start: 0.5, omega: 1.5, half_cycles: 2}\n"
-                           "controller: {type: adaptive_super_twisting, gamma_min: 0}\n"
-                           "constraints: [{from_model: position_limits, margin: 0.05}]\n"
-                           "safety: {method: reference_governor}\n";
+  const std::string yaml =
+      "name: modern_arm\nduration: 3.0\ncontrol_rate: 1000.0\n"
+      "integrator: {method: mujoco}\n"
+      "robot: {type: mujoco, file: \"" +
+      file +
+      "\"}\n"
+      "controller_model: {type: mujoco, file: \"" +
+      file +
+      "\"}\n"
+      "initial_state: {q: [0, 0.5, -1.0]}\n"
+      "trajectory: {type: paper, offset: [0, 0.5, -1.0], "
+      "amplitude: [0.5, 0.4, 0.4], start: 0.5, omega: 1.5, half_cycles: 2}\n"
+      "controller: {type: adaptive_super_twisting, gamma_min: 0}\n"
+      "constraints: [{from_model: position_limits, margin: 0.05}]\n"
+      "safety: {method: reference_governor}\n";
   const Scenario s = loadScenarioFromString(yaml, "modern_arm.yaml");
   EXPECT_EQ(s.plant_actuators, (std::vector<std::string>{"servo1", "servo2", "servo3"}));
   const auto simulator = s.makeSimulator();
   ASSERT_EQ(simulator->run(), Status::kOk);
-  const sim::Metrics m = sim::computeMetrics(simulator->log(), simulator->constraints(),
-                                             simulator->controlPeriod());
+  const sim::Metrics m =
+      sim::computeMetrics(simulator->log(), simulator->constraints(), simulator->controlPeriod());
   EXPECT_LT(m.max_constraint_value, 0.0);
   EXPECT_LT(m.rms_tracking_error, 1e-2);
 }
@@ -153,8 +158,9 @@ TEST(RobotDescription, UrdfVelocityLimitsAreReadFromTheJointsOnly) {
 TEST(LimitsFromModel, PositionLimitsAreTheFilesLessTheMargin) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
   const Scenario s = loadScenarioFromString(
-      scenarioOn(kUrdf, "constraints:\n  - {w: [1, 1, 0], b: -3}\n"
-                        "  - {from_model: position_limits, margin: 0.05, tolerance: 0.01}\n",
+      scenarioOn(kUrdf,
+                 "constraints:\n  - {w: [1, 1, 0], b: -3}\n"
+                 "  - {from_model: position_limits, margin: 0.05, tolerance: 0.01}\n",
                  "[0.5, 0.2, 0.1]"),
       "test.yaml");
   // The first entry as written, then per joint q_j <= upper - 0.05, -q_j <= -(lower + 0.05).
@@ -200,7 +206,8 @@ TEST(LimitsFromModel, JointsWithoutLimitsAreNamedOrLeftOut) {
   // A start outside a generated constraint names where it comes from.
   expectError(scenarioOn(kMjcf, "constraints: [{from_model: position_limits, joints: [j1]}]\n",
                          "[2.5, 0.2, 0]"),
-              {"initial_state.q", "violates constraint 1, constraints[1] (from_model: joint 'j1', q1 <= 2)"});
+              {"initial_state.q",
+               "violates constraint 1, constraints[1] (from_model: joint 'j1', q1 <= 2)"});
 }
 
 TEST(LimitsFromModel, AMarginOrToleranceThatEmptiesARangeIsRefused) {
@@ -209,8 +216,8 @@ TEST(LimitsFromModel, AMarginOrToleranceThatEmptiesARangeIsRefused) {
   expectError(scenarioOn(kMjcf,
                          "constraints:\n  - {from_model: position_limits, joints: [j1, j2], "
                          "margin: 0.2}\n"),
-              {"test.yaml:8:", "constraints[1].margin", "joint 'j2' (q2)",
-               "[0, 0.4] is 0.4 wide", "below half of that, 0.2"});
+              {"test.yaml:8:", "constraints[1].margin", "joint 'j2' (q2)", "[0, 0.4] is 0.4 wide",
+               "below half of that, 0.2"});
   const Scenario s = loadScenarioFromString(
       scenarioOn(kMjcf,
                  "constraints: [{from_model: position_limits, joints: [j1, j2], margin: 0.19}]\n"),
@@ -226,9 +233,8 @@ TEST(LimitsFromModel, VelocityLimitsAreTheStagesVelocityLimit) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
   const std::string entry = "constraints: [{from_model: velocity_limits, scale: 0.5}]\n";
   for (const std::string method : {"reference_governor", "cbf_qp"}) {
-    const Scenario s =
-        loadScenarioFromString(scenarioOn(kUrdf, entry + "safety: {method: " + method + "}\n"),
-                               "test.yaml");
+    const Scenario s = loadScenarioFromString(
+        scenarioOn(kUrdf, entry + "safety: {method: " + method + "}\n"), "test.yaml");
     EXPECT_EQ(s.safety.parameters.vector("velocity_limit"),
               (Vector(3) << 1.5, 0.75, 0.1).finished())
         << method;
@@ -239,15 +245,17 @@ TEST(LimitsFromModel, VelocityLimitsAreTheStagesVelocityLimit) {
   const Scenario none = loadScenarioFromString(scenarioOn(kUrdf, entry), "test.yaml");
   EXPECT_EQ(none.model_limits.velocity->kept_by, "none");
   EXPECT_NE(modelLimitsText(none).find("kept by none"), std::string::npos);
-  expectError(scenarioOn(kUrdf, "constraints: [{w: [1, 0, 0], b: -1}, "
-                                "{from_model: velocity_limits}]\n"
-                                "safety: {method: reference_shaping}\n"),
+  expectError(scenarioOn(kUrdf,
+                         "constraints: [{w: [1, 0, 0], b: -1}, "
+                         "{from_model: velocity_limits}]\n"
+                         "safety: {method: reference_shaping}\n"),
               {"safety.method", "velocity limits of constraints[2] are kept by",
                "reference_governor", "cbf_qp"});
   expectError(scenarioOn(kUrdf, entry + "safety: {method: cbf_qp, velocity_limit: 1}\n"),
               {"safety.velocity_limit", "given together with constraints[1]"});
-  expectError(scenarioOn(kUrdf, "constraints: [{from_model: velocity_limits}, "
-                                "{from_model: velocity_limits}]\n"),
+  expectError(scenarioOn(kUrdf,
+                         "constraints: [{from_model: velocity_limits}, "
+                         "{from_model: velocity_limits}]\n"),
               {"constraints[2].from_model", "given twice"});
   expectError(scenarioOn(kUrdf, "constraints: [{from_model: velocity_limits, scale: 1.5}]\n"),
               {"constraints[1].scale", "(0, 1]"});
@@ -349,8 +357,8 @@ TEST(StartingScenario, LoadsStaysInsideTheLimitsAndRuns) {
     }
     const auto simulator = s.makeSimulator();
     ASSERT_EQ(simulator->run(), Status::kOk) << name;
-    const sim::Metrics m = sim::computeMetrics(simulator->log(), simulator->constraints(),
-                                               simulator->controlPeriod());
+    const sim::Metrics m =
+        sim::computeMetrics(simulator->log(), simulator->constraints(), simulator->controlPeriod());
     EXPECT_LT(m.max_constraint_value, 0.0) << name;
     EXPECT_LT(m.rms_tracking_error, 1e-2) << name;
   }
@@ -371,8 +379,7 @@ TEST(StartingScenario, TypeFromTheExtensionOrRefused) {
   EXPECT_NE(message("robot.sdf", "").find("give --type"), std::string::npos);
   EXPECT_NE(message("robot.xml", "planar_arm").find("reads no file"), std::string::npos);
   EXPECT_NE(message("robot.xml", "magic").find("unknown robot type 'magic'"), std::string::npos);
-  EXPECT_THROW(describeRobot(kSource + "/no/such.xml", describingType("x.xml", "")),
-               ConfigError);
+  EXPECT_THROW(describeRobot(kSource + "/no/such.xml", describingType("x.xml", "")), ConfigError);
 }
 
 }  // namespace

@@ -19,8 +19,8 @@ inline constexpr double kUnlimited = std::numeric_limits<double>::infinity();
 /// for a revolute (hinge) joint; m, m/s, N for a prismatic (slide) joint.
 struct JointDescription {
   std::string name;
-  std::string type;                 ///< "hinge" or "slide"
-  double lower = -kUnlimited;       ///< position limits; +-kUnlimited when the file has none
+  std::string type;            ///< "hinge" or "slide"
+  double lower = -kUnlimited;  ///< position limits; +-kUnlimited when the file has none
   double upper = kUnlimited;
   double velocity_limit = kUnlimited;  ///< |q'_i| <= this; kUnlimited when the file has none
   double effort_limit = kUnlimited;    ///< |tau_i| <= this; kUnlimited when the file has none

@@ -122,8 +122,8 @@ struct ModelLimits {
     int entry = 0;  ///< 1-based: constraints[entry]
     double margin = 0.0;
     double tolerance = 0.0;
-    std::vector<int> joints;  ///< 0-based joint indices
-    Vector lower, upper;      ///< the file's limits of those joints
+    std::vector<int> joints;   ///< 0-based joint indices
+    Vector lower, upper;       ///< the file's limits of those joints
     int first_constraint = 0;  ///< 0-based index into Scenario::constraints
   };
   std::vector<Position> position;
