@@ -126,6 +126,14 @@ if(SAFETWIST_WITH_PINOCCHIO)
   # them for the error message).
   target_link_libraries(safetwist_pinocchio PRIVATE pinocchio::pinocchio_parsers
                         console_bridge::console_bridge)
+  # Pinocchio's model is built inside libpinocchio (the wheel's build) and destroyed by code
+  # inlined here; both must agree on how Eigen's aligned allocator allocates. The wheel was
+  # built with glibc's malloc taken as 16-byte aligned (Eigen's default on x86-64), but
+  # Eigen turns that off under AddressSanitizer (__SANITIZE_ADDRESS__), where it would then
+  # free with its own header at ptr[-1] what the library allocated with plain malloc (ASan:
+  # heap-buffer-overflow in ~ModelTpl). Stating the library's choice keeps the two the same
+  # in every build.
+  target_compile_definitions(safetwist_pinocchio PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   set(SAFETWIST_PINOCCHIO_LIBRARY safetwist_pinocchio)
 endif()
 # The registries of every built-in law, stage, model and trajectory (registry/builtin.hpp).

@@ -1,9 +1,9 @@
 // The registry entry of `robot.type: mujoco` (registry/builtin.hpp): an MJCF or URDF file
 // read by MuJoCo, and the plant MuJoCo steps itself for `integrator: {method: mujoco}`.
 
-#include <filesystem>
+#include <memory>
+#include <string>
 
-#include "safetwist/common/input_file.hpp"
 #include "safetwist/mujoco/mujoco_model.hpp"
 #include "safetwist/mujoco/mujoco_plant.hpp"
 
@@ -34,23 +34,10 @@ model::ModelEntry mujocoEntry() {
   });
   e.dof_source = model::DofSource::kFile;
   e.example.setWord("file", "models/planar3r_paper.xml");
-  e.make = [](const ParameterValues& v, const model::ModelContext& context) -> model::BuiltModel {
-    std::filesystem::path file(v.word("file"));
-    if (file.is_relative()) file = std::filesystem::path(context.directory) / file;
-    // A FIFO or a device would block or never end in the model parser: refuse it unopened.
-    if (pathKind(file.string()) == PathKind::kOther) {
-      throw ParameterError("file", 0,
-                           file.string() + " is " + describeNonRegular(file.string()) +
-                               ", expected a regular file (MJCF or URDF)");
-    }
-    if (context.files_read) context.files_read->push_back(file.string());
-    auto model = std::make_unique<MujocoModel>(file.string());
-    if (context.expected_dof > 0 && model->dof() != context.expected_dof) {
-      throw ParameterError("file", 0,
-                           file.string() + " has " + std::to_string(model->dof()) +
-                               " joints, the robot has " + std::to_string(context.expected_dof));
-    }
-    return {std::move(model), "mujoco " + file.filename().string(), file.string()};
+  e.make = [](const ParameterValues& v, const model::ModelContext& context) {
+    return model::makeFileModel(v, context, "mujoco", "MJCF or URDF", [](const std::string& file) {
+      return std::unique_ptr<model::DynamicsModel>(std::make_unique<MujocoModel>(file));
+    });
   };
   e.plant_stepper = [](const model::DynamicsModel&, const std::string& file,
                        const model::PlantOptions& options) -> std::unique_ptr<model::PlantStepper> {

@@ -1,9 +1,9 @@
 // The registry entry of `robot.type: pinocchio` (registry/builtin.hpp): a URDF file read by
 // Pinocchio. No Pinocchio header here (they are all in pinocchio_model.cpp).
 
-#include <filesystem>
+#include <memory>
+#include <string>
 
-#include "safetwist/common/input_file.hpp"
 #include "safetwist/pinocchio/pinocchio_model.hpp"
 
 namespace safetwist::pinocchio {
@@ -32,23 +32,10 @@ model::ModelEntry pinocchioEntry() {
   });
   e.dof_source = model::DofSource::kFile;
   e.example.setWord("file", "models/panda.urdf");
-  e.make = [](const ParameterValues& v, const model::ModelContext& context) -> model::BuiltModel {
-    std::filesystem::path file(v.word("file"));
-    if (file.is_relative()) file = std::filesystem::path(context.directory) / file;
-    // A FIFO or a device would block or never end in the reader: refuse it unopened.
-    if (pathKind(file.string()) == PathKind::kOther) {
-      throw ParameterError("file", 0,
-                           file.string() + " is " + describeNonRegular(file.string()) +
-                               ", expected a regular file (URDF)");
-    }
-    if (context.files_read) context.files_read->push_back(file.string());
-    auto model = std::make_unique<PinocchioModel>(file.string());
-    if (context.expected_dof > 0 && model->dof() != context.expected_dof) {
-      throw ParameterError("file", 0,
-                           file.string() + " has " + std::to_string(model->dof()) +
-                               " joints, the robot has " + std::to_string(context.expected_dof));
-    }
-    return {std::move(model), "pinocchio " + file.filename().string(), file.string()};
+  e.make = [](const ParameterValues& v, const model::ModelContext& context) {
+    return model::makeFileModel(v, context, "pinocchio", "URDF", [](const std::string& file) {
+      return std::unique_ptr<model::DynamicsModel>(std::make_unique<PinocchioModel>(file));
+    });
   };
   e.describe = [](const std::string& file) { return describeUrdf(file); };
   return e;

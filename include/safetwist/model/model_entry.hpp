@@ -48,6 +48,17 @@ struct BuiltModel {
   std::string file = {};
 };
 
+/// The factory of a type whose robot is a file (mujoco, pinocchio), for ModelEntry::make:
+/// the key `file` resolved against context.directory, refused unopened when it is a FIFO or
+/// a device (it would block the parser), recorded in context.files_read, loaded by `load`,
+/// and checked against context.expected_dof. `formats` names what the file may be in
+/// messages ("MJCF or URDF"); the description is "<type> <file name>". Throws ParameterError
+/// (key "file") or what `load` throws.
+BuiltModel makeFileModel(
+    const ParameterValues& values, const ModelContext& context, const std::string& type,
+    const std::string& formats,
+    const std::function<std::unique_ptr<DynamicsModel>(const std::string&)>& load);
+
 struct ModelEntry {
   std::string name;           ///< `robot.type`
   std::string summary;        ///< one line: what the model is
