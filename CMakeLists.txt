@@ -98,6 +98,16 @@ function(safetwist_area name)
 endfunction()
 
 safetwist_area(common DEPENDS Eigen3::Eigen)
+# Under AddressSanitizer (make sanitize, make fuzz) Eigen stops taking glibc's malloc as
+# 16-byte aligned (__SANITIZE_ADDRESS__) and allocates with its own header at ptr[-1]. The
+# prebuilt libpinocchio of the wheel allocates with plain malloc, and its objects are freed by
+# code inlined into safetwist (ASan: heap-buffer-overflow in ~ModelTpl): so in those builds
+# every translation unit, and every program built against safetwist, states the uninstrumented
+# default (EIGEN_MALLOC_ALREADY_ALIGNED=1, what Eigen itself chooses on x86-64 glibc) and all
+# of them allocate alike. Other builds leave Eigen's choice alone.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address" OR SAFETWIST_BUILD_FUZZERS)
+  target_compile_definitions(safetwist_common PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 # The version of project() above, the one place it is written, as the generated header
 # safetwist/version.hpp: the CLI's --version and safetwist.__version__ (the extension) print
 # it, and pyproject.toml reads the project() line for the package's metadata.
@@ -126,14 +136,6 @@ if(SAFETWIST_WITH_PINOCCHIO)
   # them for the error message).
   target_link_libraries(safetwist_pinocchio PRIVATE pinocchio::pinocchio_parsers
                         console_bridge::console_bridge)
-  # Pinocchio's model is built inside libpinocchio (the wheel's build) and destroyed by code
-  # inlined here; both must agree on how Eigen's aligned allocator allocates. The wheel was
-  # built with glibc's malloc taken as 16-byte aligned (Eigen's default on x86-64), but
-  # Eigen turns that off under AddressSanitizer (__SANITIZE_ADDRESS__), where it would then
-  # free with its own header at ptr[-1] what the library allocated with plain malloc (ASan:
-  # heap-buffer-overflow in ~ModelTpl). Stating the library's choice keeps the two the same
-  # in every build.
-  target_compile_definitions(safetwist_pinocchio PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   set(SAFETWIST_PINOCCHIO_LIBRARY safetwist_pinocchio)
 endif()
 # The registries of every built-in law, stage, model and trajectory (registry/builtin.hpp).
