@@ -215,6 +215,8 @@ FUZZ_FLAGS ?=
 # Absolute paths: the loader's fuzzer changes to scenarios/ (relative robot and CSV files).
 FUZZ_WORK_ABS = $(abspath $(FUZZ_WORK_DIR))
 
+# Without Pinocchio: no fuzzer reaches it (its URDF parsing is urdfdom's), and its CMake config
+# asks for OpenMP, which clang has only with libomp-dev.
 .PHONY: fuzz-deps fuzz-build fuzz fuzz-merge
 
 fuzz-deps:
@@ -224,7 +226,7 @@ fuzz-build: fuzz-deps pypi-deps
 	cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_CXX_COMPILER=clang++ \
 	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
 	  -DSAFETWIST_BUILD_FUZZERS=ON -DSAFETWIST_BUILD_TESTS=OFF -DSAFETWIST_BUILD_APPS=OFF \
-	  -DSAFETWIST_BUILD_BENCHMARKS=OFF -DSAFETWIST_BUILD_PYTHON=OFF
+	  -DSAFETWIST_BUILD_BENCHMARKS=OFF -DSAFETWIST_BUILD_PYTHON=OFF -DSAFETWIST_WITH_PINOCCHIO=OFF
 	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target $(addsuffix _fuzzer,$(FUZZ_TARGETS))
 
 fuzz: fuzz-build

@@ -222,8 +222,19 @@ std::string PinocchioModel::name() const {
 
 const Vector& PinocchioModel::damping() const noexcept { return impl_->damping; }
 
+// A non-finite input never reaches Pinocchio: its kinematics assert on NaN where assertions
+// are on (e.g. TransformRevolute::se3Action's isApprox check), and the result would be NaN
+// anyway. The outputs are then NaN, as for any failure.
+namespace {
+bool finite(ConstVectorRef x) noexcept { return x.allFinite(); }
+}  // namespace
+
 void PinocchioModel::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
                                      VectorRef tau) noexcept {
+  if (!finite(q) || !finite(v) || !finite(a)) {
+    tau.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   Impl& m = *impl_;
   m.setState(q, v);
   m.a = a;
@@ -237,6 +248,10 @@ void PinocchioModel::inverseDynamics(ConstVectorRef q, ConstVectorRef v, ConstVe
 }
 
 void PinocchioModel::massMatrix(ConstVectorRef q, MatrixRef mass) noexcept {
+  if (!finite(q)) {
+    mass.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   Impl& m = *impl_;
   m.setConfiguration(q);
   try {
@@ -254,6 +269,10 @@ void PinocchioModel::massMatrix(ConstVectorRef q, MatrixRef mass) noexcept {
 }
 
 void PinocchioModel::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) noexcept {
+  if (!finite(q) || !finite(v)) {
+    bias.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   Impl& m = *impl_;
   m.setState(q, v);
   try {
@@ -267,6 +286,10 @@ void PinocchioModel::bias(ConstVectorRef q, ConstVectorRef v, VectorRef bias) no
 
 Status PinocchioModel::forwardDynamics(ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau,
                                        VectorRef a) noexcept {
+  if (!finite(q) || !finite(v) || !finite(tau)) {
+    a.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return accelerationStatus(q, v, tau, a);  // kNonFiniteInput
+  }
   Impl& m = *impl_;
   m.setState(q, v);
   m.tau = tau - m.damping.cwiseProduct(m.v);
