@@ -116,6 +116,8 @@ TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
 TSAN_ENV := TSAN_OPTIONS=halt_on_error=1:exitcode=66:second_deadlock_stack=1:$\
 suppressions=$(CURDIR)/sanitizers/tsan.supp
 TSAN_TESTS := ^(Sweep|MujocoEngineGuard[.]|cli[.]sweep_shards)
+# Without Pinocchio (no threaded code of safetwist's reaches it): its one translation unit is
+# the slowest to compile, and .ci/run is kept under 45 minutes.
 
 .PHONY: tsan tsan-deps
 
@@ -125,7 +127,7 @@ tsan-deps:
 tsan: tsan-deps pypi-deps
 	cmake -S . -B $(TSAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Debug \
 	  -DCMAKE_CXX_FLAGS="$(TSAN_FLAGS)" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF
+	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF -DSAFETWIST_WITH_PINOCCHIO=OFF
 	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) \
 	  --target test_scenario test_mujoco safetwist_cli _safetwist
 	$(TSAN_ENV) ctest --test-dir $(TSAN_BUILD_DIR) --output-on-failure -j $(JOBS) -R '$(TSAN_TESTS)'
