@@ -74,9 +74,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     model = std::make_unique<safetwist::mujoco::MujocoModel>(file.string());
   } catch (const safetwist::ConfigError& e) {
-    // It names the file, or the included file of the same directory that is at fault.
-    SAFETWIST_FUZZ_CHECK(std::string(e.what()).rfind(directory().string() + "/", 0) == 0,
-                         "message does not start with the file: %s", e.what());
+    // It names the file, or the included file that is at fault: one of the same directory,
+    // or an absolute path written in the input (<include file="/...">).
+    const std::string message = e.what();
+    const std::string named = message.substr(0, message.find(": "));
+    SAFETWIST_FUZZ_CHECK(
+        message.rfind(directory().string() + "/", 0) == 0 ||
+            (!named.empty() && named[0] == '/' && text.find(named) != std::string::npos),
+        "message does not start with the file: %s", e.what());
     return 0;
   } catch (const std::exception& e) {
     SAFETWIST_FUZZ_CHECK(false, "unexpected exception %s: %s", typeid(e).name(), e.what());
