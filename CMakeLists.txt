@@ -117,11 +117,13 @@ target_include_directories(safetwist_common PUBLIC
 safetwist_area(model DEPENDS safetwist_common)
 safetwist_area(control DEPENDS safetwist_model)
 safetwist_area(safety DEPENDS safetwist_model)
+# Signed distances of shapes and robot features with their time derivatives (pure math).
+safetwist_area(geometry DEPENDS safetwist_common)
 safetwist_area(trajectory DEPENDS safetwist_common)
 safetwist_area(sim DEPENDS safetwist_control safetwist_safety safetwist_trajectory)
 set(SAFETWIST_MUJOCO_LIBRARY)  # safetwist_mujoco, or nothing without MuJoCo
 if(SAFETWIST_WITH_MUJOCO)
-  safetwist_area(mujoco DEPENDS safetwist_model mujoco::mujoco)
+  safetwist_area(mujoco DEPENDS safetwist_model safetwist_safety safetwist_geometry mujoco::mujoco)
   set(SAFETWIST_MUJOCO_LIBRARY safetwist_mujoco)
 endif()
 set(SAFETWIST_PINOCCHIO_LIBRARY)  # safetwist_pinocchio, or nothing without Pinocchio
@@ -162,7 +164,7 @@ add_library(safetwist INTERFACE)
 add_library(safetwist::safetwist ALIAS safetwist)
 set_target_properties(safetwist PROPERTIES EXPORT_NAME safetwist)
 target_link_libraries(safetwist INTERFACE safetwist_common safetwist_model safetwist_control
-                      safetwist_safety safetwist_trajectory safetwist_sim safetwist_registry
+                      safetwist_safety safetwist_geometry safetwist_trajectory safetwist_sim safetwist_registry
                       safetwist_scenario ${SAFETWIST_MUJOCO_LIBRARY}
                       ${SAFETWIST_PINOCCHIO_LIBRARY})
 
@@ -196,6 +198,7 @@ install(DIRECTORY include/safetwist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${ex
 install(FILES ${PROJECT_BINARY_DIR}/include/safetwist/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/safetwist)
 install(TARGETS safetwist safetwist_common safetwist_model safetwist_control safetwist_safety
+                safetwist_geometry
                 safetwist_trajectory safetwist_sim safetwist_registry safetwist_scenario
                 ${SAFETWIST_MUJOCO_LIBRARY} ${SAFETWIST_PINOCCHIO_LIBRARY}
         EXPORT safetwistTargets

@@ -24,7 +24,7 @@ function(safetwist_area_tests area)
   gtest_discover_tests(test_${area} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
 endfunction()
 
-set(areas common model control safety trajectory sim registry scenario)
+set(areas common model control safety geometry trajectory sim registry scenario)
 if(SAFETWIST_WITH_MUJOCO)
   list(APPEND areas mujoco)
 endif()
