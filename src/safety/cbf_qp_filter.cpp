@@ -125,6 +125,7 @@ CbfQpFilter::CbfQpFilter(ReferenceConstraintSet constraints,
   condition_matrix_ = Matrix::Zero(r, n);
   condition_bound_ = Vector::Zero(r);
   barrier_ = Vector::Zero(constraints_.positionCount());
+  terms_.resize(constraints_.positionCount(), constraints_.dof());
   gradient_ = Vector::Zero(n);
   // The initial fallback factor (see the header): M(0).
   model_->massMatrix(Vector::Zero(n), mass_);
@@ -155,6 +156,8 @@ CbfQpFilter::CbfQpFilter(const CbfQpFilter& other)
       condition_bound_(other.condition_bound_),
       barrier_(other.barrier_),
       gradient_(other.gradient_),
+      terms_(other.terms_),
+      time_(other.time_),
       infeasible_count_(other.infeasible_count_),
       singular_count_(other.singular_count_),
       non_finite_events_(other.non_finite_events_) {}
@@ -221,13 +224,16 @@ Status CbfQpFilter::filter(ConstVectorRef q, ConstVectorRef q_dot, ConstVectorRe
     gradient_ = normals.row(i).transpose();  // a contiguous copy: no temporary in the Ref
     setAccelerationRow(row, gradient_, barrier_terms);
   }
-  for (int j = 0; j < constraints_.barrierCount(); ++j, ++row) {
-    const PositionBarrier& b = constraints_.barrier(j);
-    const double h = b.value(q);
-    barrier_(linear.size() + j) = h;
-    b.gradient(q, gradient_);
-    const double beta =
-        b.curvature(q, q_dot) + settings_.k1 * gradient_.dot(q_dot) + settings_.k0 * h;
+  if (constraints_.positionCount() > linear.size()) {
+    constraints_.evaluatePositions(q, q_dot, time_, terms_);
+  }
+  for (int i = linear.size(); i < constraints_.positionCount(); ++i, ++row) {
+    const double h = terms_.value(i);
+    barrier_(i) = h;
+    gradient_ = terms_.gradient.row(i).transpose();
+    const double beta = terms_.curvature(i) +
+                        settings_.k1 * (gradient_.dot(q_dot) + terms_.time_rate(i)) +
+                        settings_.k0 * h;
     gradient_ = -gradient_;
     setAccelerationRow(row, gradient_, beta);
   }

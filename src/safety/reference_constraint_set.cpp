@@ -39,14 +39,20 @@ ReferenceConstraintSet::ReferenceConstraintSet(int dof)
 ReferenceConstraintSet::ReferenceConstraintSet(LinearConstraintSet linear)
     : linear_(std::move(linear)),
       velocity_limits_(Vector::Constant(linear_.dof(), kInfinity)),
-      acceleration_limits_(Vector::Constant(linear_.dof(), kInfinity)) {}
+      acceleration_limits_(Vector::Constant(linear_.dof(), kInfinity)),
+      gradient_(Vector::Zero(linear_.dof())) {}
 
 ReferenceConstraintSet::ReferenceConstraintSet(const ReferenceConstraintSet& other)
     : linear_(other.linear_),
       velocity_limits_(other.velocity_limits_),
-      acceleration_limits_(other.acceleration_limits_) {
+      acceleration_limits_(other.acceleration_limits_),
+      group_terms_(other.group_terms_),
+      group_rows_(other.group_rows_),
+      gradient_(other.gradient_) {
   barriers_.reserve(other.barriers_.size());
   for (const auto& barrier : other.barriers_) barriers_.push_back(barrier->clone());
+  groups_.reserve(other.groups_.size());
+  for (const auto& group : other.groups_) groups_.push_back(group->clone());
 }
 
 ReferenceConstraintSet& ReferenceConstraintSet::operator=(const ReferenceConstraintSet& other) {
@@ -85,6 +91,50 @@ void ReferenceConstraintSet::addBarrier(const PositionBarrier& barrier) {
                       std::to_string(barrier.dof()));
   }
   barriers_.push_back(barrier.clone());
+}
+
+void ReferenceConstraintSet::addGroup(const BarrierGroup& group) {
+  if (group.dof() != dof()) {
+    throw ConfigError("ReferenceConstraintSet: barrier group " + std::to_string(groups_.size()) +
+                      ": expected " + std::to_string(dof()) + " joints, got " +
+                      std::to_string(group.dof()));
+  }
+  groups_.push_back(group.clone());
+  group_terms_.emplace_back();
+  group_terms_.back().resize(group.size(), dof());
+  group_rows_ += group.size();
+}
+
+void ReferenceConstraintSet::evaluatePositions(ConstVectorRef q, ConstVectorRef q_dot, double t,
+                                               BarrierTerms& terms) noexcept {
+  const int r = linear_.size();
+  const Matrix& normals = linear_.normals();
+  const Vector& offsets = linear_.tightenedOffsets();
+  for (int i = 0; i < r; ++i) {
+    terms.value(i) = -(normals.row(i).dot(q) + offsets(i));
+    terms.gradient.row(i) = -normals.row(i);
+    terms.time_rate(i) = 0.0;
+    terms.curvature(i) = 0.0;
+  }
+  int row = r;
+  for (const auto& barrier : barriers_) {
+    terms.value(row) = barrier->value(q);
+    barrier->gradient(q, gradient_);
+    terms.gradient.row(row) = gradient_.transpose();
+    terms.time_rate(row) = 0.0;
+    terms.curvature(row) = barrier->curvature(q, q_dot);
+    ++row;
+  }
+  for (std::size_t k = 0; k < groups_.size(); ++k) {
+    BarrierTerms& g = group_terms_[k];
+    groups_[k]->evaluate(q, q_dot, t, g);
+    const int m = static_cast<int>(g.value.size());
+    terms.value.segment(row, m) = g.value;
+    terms.gradient.middleRows(row, m) = g.gradient;
+    terms.time_rate.segment(row, m) = g.time_rate;
+    terms.curvature.segment(row, m) = g.curvature;
+    row += m;
+  }
 }
 
 }  // namespace safetwist::safety

@@ -165,6 +165,7 @@ ReferenceGovernor::ReferenceGovernor(ReferenceConstraintSet constraints,
       rows_(Matrix::Zero(rowCount(constraints_), constraints_.dof())),
       bounds_(Vector::Zero(rowCount(constraints_))) {
   const int n = constraints_.dof();
+  terms_.resize(constraints_.positionCount(), n);
   for (Vector* v :
        {&gradient_, &qd_, &qd_dot_, &qd_ddot_, &q_, &v_, &a_, &q_next_, &v_next_, &a_nominal_}) {
     *v = Vector::Zero(n);
@@ -195,36 +196,13 @@ void ReferenceGovernor::reset() noexcept {
   a_nominal_.setZero();
 }
 
-double ReferenceGovernor::positionValue(int i, const Vector& q) const noexcept {
-  const LinearConstraintSet& linear = constraints_.linear();
-  if (i < linear.size()) {
-    return -(linear.normals().row(i).dot(q) + linear.tightenedOffsets()(i));
-  }
-  return constraints_.barrier(i - linear.size()).value(q);
-}
-
-void ReferenceGovernor::positionGradient(int i, const Vector& q) noexcept {
-  const LinearConstraintSet& linear = constraints_.linear();
-  if (i < linear.size()) {
-    gradient_ = -linear.normals().row(i).transpose();
-  } else {
-    constraints_.barrier(i - linear.size()).gradient(q, gradient_);
-  }
-}
-
-double ReferenceGovernor::positionCurvature(int i, const Vector& q,
-                                            const Vector& v) const noexcept {
-  const LinearConstraintSet& linear = constraints_.linear();
-  if (i < linear.size()) return 0.0;
-  return constraints_.barrier(i - linear.size()).curvature(q, v);
-}
-
 bool ReferenceGovernor::isSafeState(const Vector& q, const Vector& v) noexcept {
   const double lambda = settings_.position_rate;
+  constraints_.evaluatePositions(q, v, time_, terms_);
   for (int i = 0; i < constraints_.positionCount(); ++i) {
-    const double h = positionValue(i, q);
-    positionGradient(i, q);
-    const double h_dot = gradient_.dot(v);
+    const double h = terms_.value(i);
+    gradient_ = terms_.gradient.row(i).transpose();  // contiguous: the same dot as ever
+    const double h_dot = gradient_.dot(v) + terms_.time_rate(i);
     if (!(h >= 0.0) || !(h_dot + lambda * h >= 0.0)) return false;
   }
   const Vector& v_max = constraints_.velocityLimits();
@@ -239,11 +217,14 @@ bool ReferenceGovernor::buildRows() noexcept {
   const double mu = settings_.braking_rate;
   const double scale = 1.0 / (1.0 + 0.5 * lambda * dt_);
   const int r_linear = constraints_.linear().size();
+  constraints_.evaluatePositions(q_, v_, time_, terms_);
   for (int i = 0; i < constraints_.positionCount(); ++i) {
-    const double h = positionValue(i, q_);
-    positionGradient(i, q_);
-    const double h_dot = gradient_.dot(v_);
-    const double c = positionCurvature(i, q_, v_);
+    // h' = g^T v + h_t and c = h'' - g^T a (barrier_group.hpp; h_t = 0 unless a barrier
+    // moves): the rows below need only these.
+    const double h = terms_.value(i);
+    gradient_ = terms_.gradient.row(i).transpose();  // contiguous: the same dot as ever
+    const double h_dot = gradient_.dot(v_) + terms_.time_rate(i);
+    const double c = terms_.curvature(i);
     const double psi = h_dot + lambda * h;
     // (G3a) and (G3b) as bounds on -g^T a (u = g^T a + c).
     const double braking = (mu * psi + lambda * h_dot) * scale;

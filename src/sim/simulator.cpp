@@ -18,14 +18,17 @@ long tickCount(const SimulationSettings& settings) noexcept {
 
 // ---- SimulationLog ---------------------------------------------------------------------
 
-SimulationLog::SimulationLog(int dof, int constraints, long rows, bool latest_only)
+SimulationLog::SimulationLog(int dof, int constraints, long rows, bool latest_only,
+                             const std::vector<std::string>& names)
     : dof_(dof), constraints_(constraints), latest_only_(latest_only) {
   if (latest_only_) rows = std::min(rows, 1L);
   columns_.push_back("t");
   for (const char* block : {"q", "q_dot", "qd", "qr", "qr_dot", "e", "sigma", "gamma", "tau"}) {
     for (int i = 1; i <= dof; ++i) columns_.push_back(block + std::to_string(i));
   }
-  for (int i = 1; i <= constraints; ++i) columns_.push_back("phi" + std::to_string(i));
+  const int numbered = constraints - static_cast<int>(names.size());
+  for (int i = 1; i <= numbered; ++i) columns_.push_back("phi" + std::to_string(i));
+  for (const std::string& name : names) columns_.push_back("phi_" + name);
   data_.resize(rows, static_cast<Eigen::Index>(columns_.size()));
 }
 
@@ -252,12 +255,21 @@ Simulator::Simulator(std::unique_ptr<model::DynamicsModel> plant,
   }
   dt_ = 1.0 / settings_.control_rate;
   ticks_ = sim::tickCount(settings_);
-  const int r = constraints_.size() + static_cast<int>(settings_.measured_barriers.size());
+  int r = constraints_.size() + static_cast<int>(settings_.measured_barriers.size());
   for (const auto& barrier : settings_.measured_barriers) {
     if (!barrier) throw ConfigError("simulator: a measured barrier is null");
     checkSize("measured barrier (joints)", barrier->dof(), n_);
   }
-  log_ = SimulationLog(n_, r, (ticks_ - 1) / settings_.log_decimation + 1, !settings_.keep_log);
+  std::vector<std::string> group_names;
+  for (const auto& group : settings_.measured_groups) {
+    if (!group) throw ConfigError("simulator: a measured barrier group is null");
+    checkSize("measured barrier group (joints)", group->dof(), n_);
+    for (int j = 0; j < group->size(); ++j) group_names.push_back(group->name(j));
+    r += group->size();
+    measured_groups_.push_back(group->clone());
+  }
+  log_ = SimulationLog(n_, r, (ticks_ - 1) / settings_.log_decimation + 1, !settings_.keep_log,
+                       group_names);
   q_ = settings_.q0;
   q_dot_ = settings_.q_dot0;
   qd_ = qd_dot_ = qd_ddot_ = qr_ = qr_dot_ = qr_ddot_ = tau_nominal_ = tau_ = tau_d_ =
@@ -435,6 +447,7 @@ Status Simulator::step() noexcept {
   }
   // 2. the reference stage gives q_r (its outputs are finite, whatever it returns)
   if (safety_.reference) {
+    safety_.reference->setTime(t);
     status = safety_.reference->shape(qd_, qd_dot_, qd_ddot_, qr_, qr_dot_, qr_ddot_);
     if (isWarning(status)) {
       ++safety_warnings_;
@@ -461,6 +474,7 @@ Status Simulator::step() noexcept {
     return stop_.status;
   }
   if (safety_.torque) {
+    safety_.torque->setTime(t);
     const Status filter_status = safety_.torque->filter(q_m_, q_dot_m_, tau_nominal_, tau_);
     if (isWarning(filter_status)) {
       ++safety_warnings_;
@@ -483,6 +497,13 @@ Status Simulator::step() noexcept {
       for (std::size_t j = 0; j < settings_.measured_barriers.size(); ++j) {
         phi_[constraints_.size() + static_cast<Eigen::Index>(j)] =
             -settings_.measured_barriers[j]->value(q_);
+      }
+      Eigen::Index column = constraints_.size() + std::ssize(settings_.measured_barriers);
+      for (const auto& group : measured_groups_) {
+        auto h = phi_.segment(column, group->size());
+        group->values(q_, t, h);
+        h = -h;
+        column += group->size();
       }
       error_ = q_ - qr_;
       auto put = [row](int offset, const Vector& v) {

@@ -40,6 +40,9 @@
 ///   - nonlinear position barriers h(q) >= 0 (PositionBarrier): h'' = g^T q'' + c with
 ///     g = grad h, c = q'^T Hess h q', so (2) reads -g^T q'' <= c + k1 g^T q' + k0 h, the
 ///     same row form as a linear constraint (w = -g);
+///   - time-varying barriers h(q, t) >= 0 (BarrierGroup: task-space and self-collision
+///     distances, obstacles that move): h' = g^T q' + h_t, and c holds every term of h''
+///     but g^T q'', so the row is -g^T q'' <= c + k1 (g^T q' + h_t) + k0 h;
 ///   - joint velocity limits |q_i'| <= v_max,i, relative degree one:
 ///     h = v_max,i -+ q_i' with h' + k1 h >= 0, i.e. +-q_i'' <= k1 (v_max,i -+ q_i');
 ///   - joint acceleration limits |q_i''| <= a_max,i (relative degree zero).
@@ -179,6 +182,8 @@ class CbfQpFilter final : public TorqueStage {
                 VectorRef tau) noexcept override;
 
   int dof() const noexcept override { return constraints_.dof(); }
+  /// The time of the next filter() (s), for the time-varying barriers. Real-time safe.
+  void setTime(double t) noexcept override { time_ = t; }
   /// "cbf_qp".
   const char* typeName() const noexcept override { return "cbf_qp"; }
   /// Conditions (3) tight at the last solution (of (5) when relaxed); 0 when tau = tau_nom.
@@ -239,6 +244,8 @@ class CbfQpFilter final : public TorqueStage {
   Vector condition_bound_;              // r, g
   Vector barrier_;                      // position constraints, h
   Vector gradient_;                     // n, grad h of a barrier; a unit row of a limit
+  BarrierTerms terms_;                  // h, g, h_t, c of every position constraint
+  double time_ = 0.0;                   // setTime()
   long infeasible_count_ = 0;
   long singular_count_ = 0;
   long non_finite_events_ = 0;

@@ -8,6 +8,8 @@
 ///                       h_i = -s_i, relative degree two; the tolerance delta_i is the margin)
 ///     nonlinear position h_j(q_r) >= 0                                  (PositionBarrier;
 ///                       relative degree two, with gradient and curvature term)
+///     time-varying       h_j(q_r, t) >= 0, in groups evaluated together (BarrierGroup: the
+///                       task-space and self-collision barriers; h' = g^T q' + h_t)
 ///     joint velocity    |q_r,i'| <= v_max,i                             (relative degree one)
 ///     joint acceleration |q_r,i''| <= a_max,i                           (relative degree zero)
 ///
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "safetwist/common/types.hpp"
+#include "safetwist/safety/barrier_group.hpp"
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/position_barrier.hpp"
 
@@ -57,14 +60,29 @@ class ReferenceConstraintSet {
   int barrierCount() const noexcept { return static_cast<int>(barriers_.size()); }
   /// Barrier j, 0 <= j < barrierCount() (precondition).
   const PositionBarrier& barrier(int j) const noexcept { return *barriers_[j]; }
-  /// Number of position constraints: linear().size() + barrierCount().
-  int positionCount() const noexcept { return linear_.size() + barrierCount(); }
+  /// Adds a copy (clone()) of a barrier group with dof() == n. Throws ConfigError.
+  void addGroup(const BarrierGroup& group);
+  int groupCount() const noexcept { return static_cast<int>(groups_.size()); }
+  const BarrierGroup& group(int k) const noexcept { return *groups_[k]; }
+  /// Number of position constraints: linear().size() + barrierCount() + the groups' sizes.
+  int positionCount() const noexcept { return linear_.size() + barrierCount() + group_rows_; }
+
+  /// Every position constraint at (q, q', t) as h, g, h_t and c (barrier_group.hpp), in the
+  /// order linear (h = -(w^T q + b + delta), g = -w, h_t = c = 0), barriers (h_t = 0), then
+  /// the groups. `terms` must be sized positionCount() x n (BarrierTerms::resize). Real-time
+  /// safe (non-const: the groups evaluate in their own workspace).
+  void evaluatePositions(ConstVectorRef q, ConstVectorRef q_dot, double t,
+                         BarrierTerms& terms) noexcept;
 
  private:
   LinearConstraintSet linear_;
   Vector velocity_limits_;      // n, +inf = none
   Vector acceleration_limits_;  // n, +inf = none
   std::vector<std::unique_ptr<PositionBarrier>> barriers_;
+  std::vector<std::unique_ptr<BarrierGroup>> groups_;
+  std::vector<BarrierTerms> group_terms_;  // one workspace per group
+  int group_rows_ = 0;
+  Vector gradient_;  // n, a PositionBarrier's gradient
 };
 
 }  // namespace safetwist::safety

@@ -202,6 +202,9 @@ class ReferenceGovernor final : public ReferenceStage {
   /// q_r = q_d, q_r' = q_d'.
   void reset() noexcept;
 
+  /// The time of the next shape() (s): the time-varying barriers (BarrierGroup) are taken
+  /// at it. The simulator sets it every tick; default 0. Real-time safe.
+  void setTime(double t) noexcept override { time_ = t; }
   int dof() const noexcept override { return constraints_.dof(); }
   /// "reference_governor".
   const char* typeName() const noexcept override { return "reference_governor"; }
@@ -235,10 +238,6 @@ class ReferenceGovernor final : public ReferenceStage {
   // The constraints with the settings' joint limits (the tighter per joint).
   static ReferenceConstraintSet withLimits(ReferenceConstraintSet constraints,
                                            const ReferenceGovernorSettings& settings);
-  // h, g = grad h (into gradient_) and c at (q, v) for position constraint i.
-  double positionValue(int i, const Vector& q) const noexcept;
-  void positionGradient(int i, const Vector& q) noexcept;
-  double positionCurvature(int i, const Vector& q, const Vector& v) const noexcept;
   // (G6) without the tolerances: is (q, v) in the safe state set?
   bool isSafeState(const Vector& q, const Vector& v) noexcept;
   // Fills rows_ and bounds_ at the current state (q_, v_); false if a value is not finite.
@@ -256,6 +255,8 @@ class ReferenceGovernor final : public ReferenceStage {
   Matrix rows_;                   // r x n, G
   Vector bounds_;                 // r, g
   Vector gradient_;               // n
+  BarrierTerms terms_;            // h, g, h_t, c of every position constraint
+  double time_ = 0.0;             // t of this tick (setTime), for time-varying barriers
   Vector qd_, qd_dot_, qd_ddot_;  // n, copies of the inputs (outputs may alias them)
   Vector q_, v_, a_;              // n, state and acceleration of this tick
   Vector q_next_, v_next_;        // n, (G1)

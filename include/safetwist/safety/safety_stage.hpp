@@ -44,6 +44,10 @@ class ReferenceStage {
   /// (kSizeMismatch, kNonFiniteInput, kNonFiniteOutput) with a held safe reference.
   virtual Status shape(ConstVectorRef qd, ConstVectorRef qd_dot, ConstVectorRef qd_ddot,
                        VectorRef qr, VectorRef qr_dot, VectorRef qr_ddot) noexcept = 0;
+  /// The time (s) of the next shape(), for constraints that depend on time (a moving
+  /// obstacle: BarrierGroup). The simulator calls it before every shape(); the default
+  /// ignores it. Real-time safe.
+  virtual void setTime(double /*t*/) noexcept {}
   /// Number of constraints active in the last shape() (for the log).
   virtual int activeCount() const noexcept = 0;
   /// shape() calls that returned kNonFiniteInput or kNonFiniteOutput since construction
@@ -65,6 +69,8 @@ class TorqueStage {
   /// else 0); kSizeMismatch.
   virtual Status filter(ConstVectorRef q, ConstVectorRef q_dot, ConstVectorRef tau_nominal,
                         VectorRef tau) noexcept = 0;
+  /// The time (s) of the next filter() (see ReferenceStage::setTime). Real-time safe.
+  virtual void setTime(double /*t*/) noexcept {}
   /// Number of safety conditions active (binding) in the last filter().
   virtual int activeCount() const noexcept = 0;
   /// filter() calls that returned kNonFiniteInput or kNonFiniteOutput since construction.

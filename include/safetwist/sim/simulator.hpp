@@ -54,6 +54,7 @@
 #include "safetwist/control/tracking_controller.hpp"
 #include "safetwist/model/dynamics_model.hpp"
 #include "safetwist/model/plant_stepper.hpp"
+#include "safetwist/safety/barrier_group.hpp"
 #include "safetwist/safety/linear_constraint_set.hpp"
 #include "safetwist/safety/position_barrier.hpp"
 #include "safetwist/safety/safety_stage.hpp"
@@ -103,6 +104,10 @@ struct SimulationSettings {
   /// Nonlinear hard constraints h_j(q) >= 0 measured like the linear ones: the log's phi
   /// columns r+1..r+b hold -h_j(q) (<= 0 when held), after the linear constraints' r.
   std::vector<std::shared_ptr<const safety::PositionBarrier>> measured_barriers;
+  /// Groups of time-varying barriers h_j(q, t) >= 0 (task-space and self-collision
+  /// distances, BarrierGroup), measured after the barriers: one phi column per barrier,
+  /// -h_j(q, t), named "phi_" + its name. The simulator measures its own clone of each.
+  std::vector<std::shared_ptr<const safety::BarrierGroup>> measured_groups;
   /// >= 1: log every log_decimation-th tick only (t = 0, m dt, 2 m dt, ...), and preallocate
   /// ceil(ticks / m) rows instead of one per tick: for long runs (an hour at 1 kHz is 3.6
   /// million rows). Metrics (metrics.hpp) assume one row per tick, so keep the default 1
@@ -162,7 +167,8 @@ std::string describe(const StopReason& reason);
 ///   e1..en (q - q_r), sigma1..sigman, gamma1..gamman (the gain of the law's discontinuous
 ///   or integral term used at that tick: TrackingController::gainUsed()), tau1..taun (the
 ///   torque applied, after the torque stage), phi1..phir (w_i^T q + b_i, hard constraint
-///   values), then one phi per measured barrier (-h_j(q), SimulationSettings).
+///   values), then one phi per measured barrier (-h_j(q), SimulationSettings), then one per
+///   barrier of the measured groups (phi_<name>: -h_j(q, t)).
 /// Under measurement and actuation faults (the Simulator's settings): q, q_dot, e and phi use
 /// the TRUE state (not q_m, q'_m); sigma and gamma are the controller's, computed from the
 /// measured state; tau is tau_applied, the torque the plant got over the period that
@@ -171,7 +177,10 @@ class SimulationLog {
  public:
   /// Room for `rows` rows; latest_only: room for one, which every appendRow() reuses (the
   /// log then holds only the latest row logged; rowsLogged() counts them all).
-  SimulationLog(int dof, int constraints, long rows, bool latest_only = false);
+  /// The last names.size() of the `constraints` phi columns are named "phi_" + name
+  /// instead of phiN (the measured groups' barriers).
+  SimulationLog(int dof, int constraints, long rows, bool latest_only = false,
+                const std::vector<std::string>& names = {});
   const std::vector<std::string>& columns() const noexcept { return columns_; }
   long rows() const noexcept { return rows_used_; }
   /// Rows logged so far: rows(), or for a latest_only log every row it was given.
@@ -323,6 +332,8 @@ class Simulator {
   long safety_warnings_ = 0;
   StopReason stop_;
   SimulationLog log_;
+  // The simulator's own clones of settings_.measured_groups (they evaluate in their workspace).
+  std::vector<std::unique_ptr<safety::BarrierGroup>> measured_groups_;
   // State and per-tick workspace, all sized at construction.
   Vector q_, q_dot_, qd_, qd_dot_, qd_ddot_, qr_, qr_dot_, qr_ddot_, tau_nominal_, tau_, tau_d_,
       phi_;
