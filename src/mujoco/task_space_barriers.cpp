@@ -5,6 +5,8 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/Geometry>
+
 #include "safetwist/common/error.hpp"
 
 #include "engine_guard.hpp"

@@ -25,6 +25,7 @@
 #include "safetwist/scenario/comparison.hpp"
 
 #include "robustness_sections.hpp"
+#include "task_space.hpp"
 #include "yaml_reader.hpp"
 
 namespace safetwist::scenario {
@@ -631,12 +632,23 @@ void readSafety(const Context& ctx, const YAML::Node& node,
                  " keeps linear constraints only)",
              "set safety.method: " + listOf(keepers, "or") + ", or remove workspace");
   }
+  // The paper's shaper projects onto a polyhedron (eq. 32); a distance barrier's set is not
+  // one, and a projection onto its linearisation keeps nothing between ticks.
+  if (!s.task_space.empty() && !stage.keeps_general_constraints &&
+      stage.kind != safety::StageKind::kNone) {
+    ctx.fail(node["method"], "safety.method",
+             "the task-space and self-collision barriers are kept by " + listOf(keepers, "and") +
+                 " (" + method + " keeps linear constraints only)",
+             "set safety.method: " + listOf(keepers, "or") +
+                 ", or remove collision and self_collision");
+  }
   bool has_limits = false;  // one of the stage's own constraints is given
   for (const std::string& key : stage.constraint_parameters) {
     has_limits = has_limits || s.safety.parameters.has(key);
   }
   if (stage.needs_constraints && s.constraints.empty() &&
-      !(stage.keeps_general_constraints && (has_limits || !s.workspace.empty()))) {
+      !(stage.keeps_general_constraints &&
+        (has_limits || !s.workspace.empty() || !s.task_space.empty()))) {
     ctx.fail(node, "safety.method", method + " needs at least one entry in 'constraints'",
              "add constraints, or set safety.method: none");
   }
@@ -820,7 +832,8 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   MapReader top(ctx, root, "");
   top.declare({"name", "duration", "control_rate", "integrator", "robot", "controller_model",
                "initial_state", "trajectory", "controller", "constraints", "workspace", "safety",
-               "compare", "disturbance", "measurement", "actuation", "seed", "uncertainty"});
+               "compare", "disturbance", "measurement", "actuation", "seed", "uncertainty",
+               "robot_geometry", "obstacles", "collision", "self_collision"});
   Scenario s;
   s.source_path = ctx.file;
   s.name = top.text("name", stem);
@@ -943,6 +956,7 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
   const std::optional<safety::LinearConstraintSet> constraint_set =
       readConstraints(ctx, top.optional("constraints"), n, robot_file, s);
   readWorkspace(ctx, top.optional("workspace"), n, s);
+  detail::readTaskSpace(ctx, top, s);
   readSafety(ctx, top.optional("safety"), constraint_set, n, s);
   readComparison(ctx, top.optional("compare"), s);
   readDisturbance(ctx, top.optional("disturbance"), n, s);
@@ -990,6 +1004,7 @@ Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::st
                "start inside the workspace, or set initial_state.allow_outside: true");
     }
   }
+  detail::checkTaskSpaceStart(ctx, root["initial_state"], s, allow_outside);
   return s;
 }
 

@@ -58,6 +58,7 @@ safety::ReferenceConstraintSet Scenario::generalConstraints(
     general.addBarrier(
         safety::PlanarTipHalfPlaneBarrier(w.lengths, w.normal, w.offset, w.tolerance));
   }
+  if (task_space_kept) general.addGroup(*task_space_kept);
   return general;
 }
 

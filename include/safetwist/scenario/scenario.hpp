@@ -107,6 +107,18 @@ struct WorkspacePlane {
   double tolerance = 0.0;  ///< margin of the safety stage, >= 0
 };
 
+/// One task-space or self-collision barrier as the scenario gave it (docs/scenario.md,
+/// "Task-space and self-collision barriers"): h = distance - margin >= 0 is the hard
+/// constraint (measured), h - tolerance >= 0 what the safety stage keeps.
+struct TaskSpaceBarrierSpec {
+  std::string name;   ///< "<piece>-<obstacle>" or "<piece>-<piece>": the log's phi_<name>
+  std::string piece;  ///< the robot piece
+  std::string other;  ///< the obstacle, or the other piece
+  bool self = false;  ///< other is a piece of the robot (self-collision)
+  double margin = 0.0;     ///< m, >= 0
+  double tolerance = 0.0;  ///< m, >= 0
+};
+
 /// What the scenario took from the robot's file (ModelEntry::describe): the entries
 /// `constraints: [{from_model: position_limits | velocity_limits, ...}]` and
 /// `actuation.torque_limit: from_model` (docs/scenario.md, "Limits from the robot file").
@@ -216,6 +228,13 @@ struct Scenario {
   /// `workspace` (kept by the stages that keep the general constraints: reference_governor
   /// and cbf_qp)
   std::vector<WorkspacePlane> workspace;
+  /// `robot_geometry`, `obstacles`, `collision`, `self_collision`: the task-space and
+  /// self-collision barriers (empty: none). task_space_hard measures h = D - margin (log,
+  /// summary); task_space_kept, h = D - margin - tolerance, is what the stages keep
+  /// (generalConstraints). Both are mujoco::TaskSpaceBarriers on the robot file.
+  std::vector<TaskSpaceBarrierSpec> task_space;
+  std::shared_ptr<const safety::BarrierGroup> task_space_hard;
+  std::shared_ptr<const safety::BarrierGroup> task_space_kept;
   SafetySpec safety;  ///< `safety`
   ComparisonSettings comparison;
   std::unique_ptr<sim::Disturbance> disturbance;  ///< null: none (built from disturbance_spec)
