@@ -266,10 +266,11 @@ int commandRun(const std::string& scenario_path, const std::string& out_dir, boo
   const bool written = writeOrFail(output, exit_code, [&] {
     const fs::path& temporary = output.begin();
     log.writeCsv((temporary / "log.csv").string());
+    safetwist::scenario::writeTaskSpaceCsv(scenario, log, (temporary / "task_space.csv").string());
     writeFile(temporary / "summary.json",
               safetwist::scenario::summaryJson(scenario, metrics, status, stopped_at,
                                                simulator->stopDescription(),
-                                               simulator->engineWarnings()));
+                                               simulator->engineWarnings(), &log));
     if (!stop_reason.empty()) {
       exit_code = failOutput(output, stop_reason);
       return false;

@@ -29,7 +29,8 @@ void writeParameters(sim::JsonWriter& j, const ParameterSchema& schema,
 }
 
 std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status, double stopped_at,
-                        const std::string& stop_reason, long mujoco_warnings) {
+                        const std::string& stop_reason, long mujoco_warnings,
+                        const sim::SimulationLog* log) {
   sim::JsonWriter j;
   j.beginObject();
   j.key("scenario").value(s.name);
@@ -122,6 +123,7 @@ std::string summaryJson(const Scenario& s, const sim::Metrics& m, Status status,
     j.endObject();
   }
   j.endArray();
+  if (!s.task_space.empty()) writeTaskSpaceJson(j, s, log, 1.0 / s.settings.control_rate);
   j.key("constraints").beginArray();
   for (const auto& c : s.constraints) {
     j.beginObject();

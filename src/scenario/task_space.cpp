@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
 #include <map>
 #include <memory>
 #include <string>
@@ -11,6 +14,8 @@
 #include <Eigen/Geometry>
 
 #include "safetwist/registry/builtin.hpp"
+#include "safetwist/scenario/run_summary.hpp"
+#include "safetwist/sim/csv_number.hpp"
 #include "safetwist/trajectory/csv_trajectory.hpp"
 #include "safetwist/trajectory/sine_sum_trajectory.hpp"
 
@@ -597,3 +602,135 @@ void checkTaskSpaceStart(const Context& ctx, const YAML::Node& at, const Scenari
 #endif
 
 }  // namespace safetwist::scenario::detail
+
+namespace safetwist::scenario {
+
+namespace {
+
+/// The log's column of barrier `name` (phi_<name>), -1 if none.
+int barrierColumn(const sim::SimulationLog& log, const std::string& name) {
+  const std::vector<std::string>& columns = log.columns();
+  const auto it = std::find(columns.begin(), columns.end(), "phi_" + name);
+  return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
+}
+
+}  // namespace
+
+void writeTaskSpaceJson(sim::JsonWriter& j, const Scenario& s, const sim::SimulationLog* log,
+                        double control_period) {
+  if (s.task_space.empty()) return;
+  j.key("task_space").beginObject();
+#if SAFETWIST_WITH_MUJOCO
+  if (const auto* group = dynamic_cast<const mujoco::TaskSpaceBarriers*>(s.task_space_hard.get())) {
+    j.key("pieces").beginArray();
+    for (const mujoco::RobotPiece& p : group->pieces()) {
+      j.beginObject();
+      j.key("name").value(p.name);
+      j.key("body").value(p.body);
+      j.key("radius").value(p.feature.radius);
+      j.key("capsule").value(!p.feature.isPoint());
+      j.endObject();
+    }
+    j.endArray();
+    j.key("obstacles").beginArray();
+    const char* types[] = {"half_space", "sphere", "capsule", "box", "cylinder"};
+    for (const mujoco::ObstacleShape& o : group->obstacles()) {
+      j.beginObject();
+      j.key("name").value(o.name);
+      j.key("type").value(types[static_cast<int>(o.shape.type)]);
+      j.key("position").value(Vector(o.position));
+      Vector rotation(9);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) rotation[3 * r + c] = o.rotation(r, c);
+      }
+      j.key("rotation").value(rotation);
+      j.key("radius").value(o.shape.radius);
+      j.key("half_length").value(o.shape.half_length);
+      j.key("half_sizes").value(Vector(o.shape.half_sizes));
+      j.key("moving").value(o.path != nullptr);
+      j.endObject();
+    }
+    j.endArray();
+  }
+#endif
+  j.key("barriers").beginArray();
+  for (const TaskSpaceBarrierSpec& b : s.task_space) {
+    j.beginObject();
+    j.key("name").value(b.name);
+    j.key("piece").value(b.piece);
+    j.key("other").value(b.other);
+    j.key("self").value(b.self);
+    j.key("margin").value(b.margin);
+    j.key("tolerance").value(b.tolerance);
+    const int column = log ? barrierColumn(*log, b.name) : -1;
+    if (column >= 0 && log->rows() > 0 && !log->latestOnly()) {
+      double min_distance = std::numeric_limits<double>::infinity();
+      long violating = 0;
+      for (long k = 0; k < log->rows(); ++k) {
+        const double phi = log->at(k, column);  // -(distance - margin)
+        min_distance = std::min(min_distance, b.margin - phi);
+        if (phi > 0.0) ++violating;
+      }
+      j.key("min_distance").value(min_distance);
+      j.key("violation_time").value(static_cast<double>(violating) * control_period);
+    } else {
+      j.key("min_distance").null();
+      j.key("violation_time").null();
+    }
+    j.endObject();
+  }
+  j.endArray();
+  j.endObject();
+}
+
+bool writeTaskSpaceCsv(const Scenario& s, const sim::SimulationLog& log, const std::string& path) {
+#if SAFETWIST_WITH_MUJOCO
+  const auto* hard = dynamic_cast<const mujoco::TaskSpaceBarriers*>(s.task_space_hard.get());
+  if (!hard) return false;
+  mujoco::TaskSpaceBarriers group(*hard);
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << "t";
+  for (const mujoco::RobotPiece& p : group.pieces()) {
+    out << ',' << p.name << "_x0," << p.name << "_y0," << p.name << "_z0";
+    if (!p.feature.isPoint()) out << ',' << p.name << "_x1," << p.name << "_y1," << p.name << "_z1";
+  }
+  for (const mujoco::ObstacleShape& o : group.obstacles()) {
+    if (o.path) out << ',' << o.name << "_x," << o.name << "_y," << o.name << "_z";
+  }
+  out << '\n';
+  const int n = log.dof();
+  Vector q(n);
+  Vector h(group.size());
+  for (long k = 0; k < log.rows(); ++k) {
+    for (int i = 0; i < n; ++i) q[i] = log.at(k, log.q() + i);
+    const double t = log.at(k, log.time());
+    group.values(q, t, h);
+    std::string line;
+    sim::appendShortestDouble(line, t);
+    const auto put = [&line](const Eigen::Vector3d& x) {
+      for (int c = 0; c < 3; ++c) {
+        line += ',';
+        sim::appendShortestDouble(line, x[c]);
+      }
+    };
+    for (int p = 0; p < static_cast<int>(group.pieces().size()); ++p) {
+      put(group.pieceWorld(p, false));
+      if (!group.pieces()[p].feature.isPoint()) put(group.pieceWorld(p, true));
+    }
+    for (int o = 0; o < static_cast<int>(group.obstacles().size()); ++o) {
+      if (group.obstacles()[o].path) put(group.obstaclePosition(o));
+    }
+    out << line << '\n';
+  }
+  if (!out) throw std::runtime_error("cannot write " + path);
+  return true;
+#else
+  (void)s;
+  (void)log;
+  (void)path;
+  return false;
+#endif
+}
+
+}  // namespace safetwist::scenario

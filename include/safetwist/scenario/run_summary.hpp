@@ -20,9 +20,28 @@ namespace safetwist::scenario {
 /// "substeps" when it is >= 0, i.e. for a plant stepped by MuJoCo only; the other runs'
 /// summary.json is as before (no key). A plant that steps itself also gets "plant":
 /// {"file_actuators": "disabled" or "kept", "actuators": [the file's actuators by name]}.
+/// With a task-space scenario and its log, "task_space" holds every barrier with its
+/// minimum distance and violation time (writeTaskSpaceJson).
 std::string summaryJson(const Scenario& scenario, const sim::Metrics& metrics, Status status,
                         double stopped_at, const std::string& stop_reason = {},
-                        long mujoco_warnings = -1);
+                        long mujoco_warnings = -1, const sim::SimulationLog* log = nullptr);
+
+/// summary.json's "task_space" (nothing without task-space barriers): "pieces" (name, body,
+/// radius, capsule), "obstacles" (name, type, position, rotation as 9 row-major numbers,
+/// radius, half_length, half_sizes, moving), and "barriers": name, piece, other, self,
+/// margin, tolerance and, from the log's phi_<name> column, min_distance (m: the smallest
+/// distance - the hard one is distance >= margin) and violation_time (s with distance <
+/// margin). Without a log the last two are null.
+void writeTaskSpaceJson(sim::JsonWriter& json, const Scenario& scenario,
+                        const sim::SimulationLog* log, double control_period);
+
+/// task_space.csv: per logged row t, then each piece's core end points in the world
+/// (<piece>_x0, _y0, _z0, and _x1, _y1, _z1 for a capsule) and each moving obstacle's
+/// position (<obstacle>_x, _y, _z), from q of the log (the kinematics of the robot file).
+/// For the 3-D figures. Throws std::runtime_error on I/O failure; nothing without
+/// task-space barriers (returns false).
+bool writeTaskSpaceCsv(const Scenario& scenario, const sim::SimulationLog& log,
+                       const std::string& path);
 
 /// An entry's parameters as one JSON object, in its schema's order: a list for a per-joint
 /// or list parameter, a number, a word, or null for an absent optional one.
