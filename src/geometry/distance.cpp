@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -112,19 +113,29 @@ SignedDistance box(const Vector3d& h, const Vector3d& y) {
   return pointDistance(v, scale, Vector3d::UnitZ());  // vertex region
 }
 
+// The side piece of a cylinder: rho - r, the distance to the z axis minus the radius (on the
+// axis: the gradient x).
+SignedDistance cylinderSide(double r, double scale, const Vector3d& y) {
+  const double rho = std::hypot(y.x(), y.y());
+  SignedDistance out;
+  out.value = rho - r;
+  out.gradient =
+      rho > 0.0 ? Vector3d(y.x() / rho, y.y() / rho, 0.0) : Vector3d(Vector3d::UnitX());
+  // The Hessian of rho: the tangential direction over rho.
+  out.hessian = (Matrix3d::Identity() - out.gradient * out.gradient.transpose() -
+                 Vector3d::UnitZ() * Vector3d::UnitZ().transpose()) /
+                curvatureRadius(rho, scale);
+  return out;
+}
+
 SignedDistance cylinder(double r, double l, const Vector3d& y) {
   const double scale = std::max(r, l);
-  const double rho = std::hypot(y.x(), y.y());
-  const Vector3d radial =
-      rho > 0.0 ? Vector3d(y.x() / rho, y.y() / rho, 0.0) : Vector3d(Vector3d::UnitX());
-  const double a = rho - r;             // > 0: outside the infinite cylinder
+  const SignedDistance side = cylinderSide(r, scale, y);
+  const Vector3d& radial = side.gradient;
+  const Matrix3d& hess_a = side.hessian;
+  const double a = side.value;           // > 0: outside the infinite cylinder
   const double b = std::abs(y.z()) - l;  // > 0: outside the slab between the caps
   const Vector3d grad_b = Vector3d::UnitZ() * signOf(y.z());
-  // The Hessian of rho (the distance to the z axis): the tangential direction over rho.
-  const Matrix3d hess_a =
-      (Matrix3d::Identity() - radial * radial.transpose() -
-       Vector3d::UnitZ() * Vector3d::UnitZ().transpose()) /
-      curvatureRadius(rho, scale);
   SignedDistance out;
   if (a > 0.0 && b > 0.0) {
     // Rim region: d = sqrt(a^2 + b^2), the distance to the rim circle. With phi = a^2 + b^2,
@@ -140,15 +151,68 @@ SignedDistance cylinder(double r, double l, const Vector3d& y) {
   }
   if (a > 0.0 || (b <= 0.0 && a >= b)) {
     // Side region (outside), or inside with the side the nearest: the distance to the axis.
-    out.value = a;
-    out.gradient = radial;
-    out.hessian = hess_a;
-    return out;
+    return side;
   }
   // Cap region (outside), or inside with a cap the nearest: a plane.
   out.value = b;
   out.gradient = grad_b;
   return out;
+}
+
+// Inside a box or a cylinder d is the largest of several smooth pieces (the faces; the side
+// and the caps), and where two of them tie d has a kink. The two largest pieces at y (a
+// piece: its value, gradient and Hessian as if it alone were d), for a point inside; false
+// for a point outside or a shape without such pieces.
+bool twoLargestPieces(const Shape& shape, const Vector3d& y, SignedDistance& first,
+                      SignedDistance& second) {
+  if (shape.type == ShapeType::kBox) {
+    // The six faces: sigma y_k - h_k for sigma = +-1 (a thin box's two opposite faces tie on
+    // its middle plane).
+    if (((y.cwiseAbs() - shape.half_sizes).array() > 0.0).any()) return false;
+    int best = -1;
+    int next = -1;
+    double values[6];
+    for (int face = 0; face < 6; ++face) {
+      const int k = face / 2;
+      values[face] = (face % 2 == 0 ? y(k) : -y(k)) - shape.half_sizes(k);
+      if (best < 0 || values[face] > values[best]) {
+        next = best;
+        best = face;
+      } else if (next < 0 || values[face] > values[next]) {
+        next = face;
+      }
+    }
+    auto piece = [&](int face) {
+      SignedDistance out;
+      out.value = values[face];
+      out.gradient = Vector3d::Unit(face / 2) * (face % 2 == 0 ? 1.0 : -1.0);
+      return out;
+    };
+    first = piece(best);
+    second = piece(next);
+    return true;
+  }
+  if (shape.type == ShapeType::kCylinder) {
+    // The side and the two caps +-z - l (which tie on the middle plane of a flat cylinder).
+    const double l = shape.half_length;
+    const SignedDistance side = cylinderSide(shape.radius, std::max(shape.radius, l), y);
+    if (side.value > 0.0 || std::abs(y.z()) > l) return false;
+    SignedDistance near_cap;  // the cap on y's side, and the other one
+    near_cap.value = std::abs(y.z()) - l;
+    near_cap.gradient = Vector3d::UnitZ() * signOf(y.z());
+    SignedDistance far_cap;
+    far_cap.value = -std::abs(y.z()) - l;
+    far_cap.gradient = -near_cap.gradient;
+    if (side.value >= near_cap.value) {
+      first = side;
+      second = near_cap;
+    } else {
+      first = near_cap;
+      second = side.value >= far_cap.value ? side : far_cap;
+    }
+    return true;
+  }
+  return false;
 }
 
 // f(s) = d(y0 + s u) along the segment, with f_s = g^T u and f_ss = u^T H u.
@@ -335,6 +399,45 @@ FeatureDistance featureDistance(const Feature& feature, const RigidMotion& a, co
   out.witness = x;
   out.normal = finiteOr(b.rotation * g, Vector3d::UnitZ());
   out.s = s;
+
+  // A kink: the core crosses, inside a box or a cylinder, the set where two pieces of d tie,
+  // and f (their maximum along the segment) is least there: piece i decreasing, piece j
+  // increasing in s. Then s*(t) follows the crossing phi_i = phi_j, and differentiating
+  // D = phi_i(t, s*(t)) along it gives, with lambda = f_s^j / (f_s^j - f_s^i) in (0, 1),
+  //   s*' = -(phi_i,t - phi_j,t) / (f_s^i - f_s^j),
+  //   D'  = lambda phi_i,t + (1 - lambda) phi_j,t,
+  //   D'' = sum_k lambda_k (phi_k,tt + 2 phi_k,ts s*' + phi_k,ss s*'^2),
+  // and grad D = J^T n with n = R_B (lambda g_i + (1 - lambda) g_j) (|n| <= 1).
+  SignedDistance piece_i, piece_j;
+  if (interior && p.d.value <= 0.0 && twoLargestPieces(shape, y0 + s * u, piece_i, piece_j)) {
+    double slope_i = piece_i.gradient.dot(u);
+    double slope_j = piece_j.gradient.dot(u);
+    if (slope_i > slope_j) {
+      std::swap(piece_i, piece_j);
+      std::swap(slope_i, slope_j);
+    }
+    const double tie = 64.0 * kEps * (1.0 + y0.norm() + u.norm());
+    if (slope_i < 0.0 && slope_j > 0.0 && std::abs(piece_i.value - piece_j.value) <= tie) {
+      const Vector3d u_rate = rb_t * (a.angular_velocity.cross(e) - w.cross(e));
+      const double lambda_i = slope_j / (slope_j - slope_i);
+      const double lambda_j = 1.0 - lambda_i;
+      const double rate_i = piece_i.gradient.dot(y_rate);
+      const double rate_j = piece_j.gradient.dot(y_rate);
+      const double s_rate = -(rate_i - rate_j) / (slope_i - slope_j);
+      auto along = [&](const SignedDistance& k) {
+        const double tt = k.gradient.dot(y_second) + y_rate.dot(k.hessian * y_rate);
+        const double ts = u.dot(k.hessian * y_rate) + k.gradient.dot(u_rate);
+        const double ss = u.dot(k.hessian * u);
+        return tt + 2.0 * ts * s_rate + ss * s_rate * s_rate;
+      };
+      const double kink_second = lambda_i * along(piece_i) + lambda_j * along(piece_j);
+      if (std::isfinite(s_rate) && std::isfinite(kink_second)) {
+        out.rate = lambda_i * rate_i + lambda_j * rate_j;
+        out.second = kink_second;
+        out.normal = b.rotation * (lambda_i * piece_i.gradient + lambda_j * piece_j.gradient);
+      }
+    }
+  }
   return out;
 }
 

@@ -57,15 +57,17 @@ struct Phase {
   int region = 0;
   int end = 0;  // 0: s* inside (0, 1), 1: s* = 0, 2: s* = 1
   double margin = 0.0;
+  bool kink = false;
 };
 
 Phase phase(const Placement& p, double t, const FeatureDistance& d) {
   const RigidMotion b = p.b.at(t);
   const Vector3d y = b.rotation.transpose() * (d.witness - b.position);
-  const Region r = region(p.shape, y);
+  const Region r = kinkOrRegion(p.shape, y);
   Phase out;
   out.region = r.id;
   out.margin = r.margin;
+  out.kink = r.kink;
   if (!p.feature.isPoint()) out.end = d.s == 0.0 ? 1 : (d.s == 1.0 ? 2 : 0);
   return out;
 }
@@ -88,6 +90,7 @@ TEST(FeatureDistance, TimeDerivativesMatchFiniteDifferences) {
       int skipped = 0;
       int interior = 0;
       int penetrating = 0;
+      int kinks = 0;
       double rate_error = 0.0;
       double second_error = 0.0;
       for (int k = 0; k < placements; ++k) {
@@ -118,12 +121,18 @@ TEST(FeatureDistance, TimeDerivativesMatchFiniteDifferences) {
         EXPECT_LE(se, 1e-6) << name(kind) << " vs " << name(type) << " #" << k << ": D'' "
                             << d0.second << ", finite differences " << second_fd
                             << " (s = " << d0.s << ", D = " << d0.value << ")";
-        EXPECT_NEAR(d0.normal.norm(), 1.0, 1e-12);
+        // Unit, except on a kink: the convex combination of the two pieces' normals.
+        if (f0.kink) {
+          ++kinks;
+          EXPECT_LE(d0.normal.norm(), 1.0 + 1e-12);
+        } else {
+          EXPECT_NEAR(d0.normal.norm(), 1.0, 1e-12);
+        }
       }
-      std::printf("%-7s vs %-10s placements %d, skipped %d, s* inside (0, 1) %d, D < 0 %d: "
-                  "max D' error %.2e, max D'' error %.2e\n",
-                  name(kind), name(type), placements, skipped, interior, penetrating, rate_error,
-                  second_error);
+      std::printf("%-7s vs %-10s placements %d, skipped %d, s* inside (0, 1) %d, D < 0 %d, "
+                  "on a kink %d, max D' error %.2e, max D'' error %.2e\n",
+                  name(kind), name(type), placements, skipped, interior, penetrating, kinks,
+                  rate_error, second_error);
       EXPECT_LE(skipped, placements / 20) << name(kind) << " vs " << name(type);
       if (kind == FeatureKind::kCapsule && type != ShapeType::kHalfSpace) {
         EXPECT_GE(interior, placements / 10) << name(type);  // the D2 term is exercised
@@ -174,7 +183,7 @@ TEST(FeatureDistance, GradientFromTheWitnessJacobianMatchesFiniteDifferences) {
         const Link link = chain(q0);
         const FeatureDistance d = featureDistance(feature, link.frame, shape, b);
         const Vector3d y = b.rotation.transpose() * d.witness;
-        if (region(shape, y).margin < 1e-4) {
+        if (kinkOrRegion(shape, y).margin < 1e-4) {
           ++skipped;
           continue;
         }
@@ -306,7 +315,8 @@ TEST(FeatureDistance, CommonRigidMotionChangesNothing) {
         EXPECT_NEAR(moved.rate, 0.0, 1e-11) << name(kind) << " vs " << name(type);
         EXPECT_NEAR(moved.second, 0.0, 1e-9) << name(kind) << " vs " << name(type);
         EXPECT_NEAR(moved.s, d.s, 1e-9);
-        EXPECT_LE((moved.normal - body.rotation * d.normal).norm(), 1e-9);
+        EXPECT_LE((moved.normal - body.rotation * d.normal).norm(), 1e-9)
+            << name(kind) << " vs " << name(type) << ": s = " << d.s << ", D = " << d.value;
 
         // Both translating together.
         RigidMotion ta = local_a, tb = local_b;
@@ -321,30 +331,44 @@ TEST(FeatureDistance, CommonRigidMotionChangesNothing) {
   }
 }
 
-// The safeguarded Newton minimiser finds the minimum of f(s) = d(y(s)) over [0, 1]: its D is
-// at most the smallest of 2001 evenly spaced samples (+ rounding), and s* is within the
-// samples' resolution of the best sample where the minimum is strict.
+// The safeguarded Newton minimiser finds the minimum of f(s) = d(y(s)) over [0, 1]: its D
+// against an independent golden-section search on the convex f (to a bracket of 1e-13),
+// to 1e-12 m, and the witness is x(s*).
 TEST(FeatureDistance, MinimiserIsTheMinimumOverTheSegment) {
   std::mt19937 rng(42);
+  double worst = 0.0;
   for (const ShapeType type : kShapeTypes) {
-    for (int k = 0; k < 500; ++k) {
+    for (int k = 0; k < 1000; ++k) {
       const Placement p = randomPlacement(rng, FeatureKind::kCapsule, type);
       const RigidMotion a = p.a.at(0.0);
       const RigidMotion b = p.b.at(0.0);
       const FeatureDistance d = featureDistance(p.feature, a, p.shape, b);
-      double best = std::numeric_limits<double>::infinity();
-      for (int i = 0; i <= 2000; ++i) {
-        const double s = i / 2000.0;
-        const Vector3d x = a.position + a.rotation * (p.feature.p0 + s * (p.feature.p1 - p.feature.p0));
-        best = std::min(best, signedDistance(p.shape, b.rotation.transpose() * (x - b.position)).value);
+      auto f = [&](double s) {
+        const Vector3d x =
+            a.position + a.rotation * (p.feature.p0 + s * (p.feature.p1 - p.feature.p0));
+        return signedDistance(p.shape, b.rotation.transpose() * (x - b.position)).value;
+      };
+      double lo = 0.0;
+      double hi = 1.0;
+      const double ratio = (std::sqrt(5.0) - 1) / 2;
+      while (hi - lo > 1e-13) {
+        const double s1 = hi - ratio * (hi - lo);
+        const double s2 = lo + ratio * (hi - lo);
+        if (f(s1) <= f(s2)) {
+          hi = s2;
+        } else {
+          lo = s1;
+        }
       }
-      EXPECT_LE(d.value + p.feature.radius, best + 1e-14) << name(type) << " #" << k;
-      EXPECT_GE(d.value + p.feature.radius, best - 1e-6) << name(type) << " #" << k;
+      const double best = std::min({f(0.0), f(1.0), f(0.5 * (lo + hi))});
+      worst = std::max(worst, std::abs(d.value + p.feature.radius - best));
+      EXPECT_NEAR(d.value + p.feature.radius, best, 1e-12) << name(type) << " #" << k;
       const Vector3d x =
           a.position + a.rotation * (p.feature.p0 + d.s * (p.feature.p1 - p.feature.p0));
       EXPECT_LE((x - d.witness).norm(), 1e-15);
     }
   }
+  std::printf("minimum over the segment: max |D - golden section| %.2e m\n", worst);
 }
 
 // Degenerate and extreme inputs: a segment parallel to a half-space or a box face (f_ss = 0),

@@ -108,6 +108,7 @@ inline Vector3d pointAround(std::mt19937& rng, const Shape& shape) {
 struct Region {
   int id = 0;
   double margin = std::numeric_limits<double>::infinity();
+  bool kink = false;  // on a kink of d inside a box or a cylinder (kinkOrRegion)
 };
 
 inline int sign(double x) { return x < 0.0 ? 0 : 1; }
@@ -166,6 +167,47 @@ inline Region region(const Shape& shape, const Vector3d& y) {
     }
   }
   return out;
+}
+
+/// For a point inside a box or a cylinder on a kink of d (two pieces tie within 1e-9 m: two
+/// faces, or the side and a cap), the kink as a region of its own (where a segment's
+/// minimiser stays while it crosses the kink), with the margin to the other changes of piece;
+/// otherwise region().
+inline Region kinkOrRegion(const Shape& shape, const Vector3d& y) {
+  const Region plain = region(shape, y);
+  constexpr double kTie = 1e-9;
+  Region out;
+  out.kink = true;
+  if (shape.type == ShapeType::kBox) {
+    // The six faces' pieces sigma y_k - h_k (two opposite faces tie on the middle plane).
+    if (((y.cwiseAbs() - shape.half_sizes).array() > 0.0).any()) return plain;
+    double value[6];
+    int order[6];
+    for (int face = 0; face < 6; ++face) {
+      value[face] = (face % 2 == 0 ? y(face / 2) : -y(face / 2)) - shape.half_sizes(face / 2);
+      order[face] = face;
+    }
+    std::sort(order, order + 6, [&](int i, int j) { return value[i] > value[j]; });
+    if (value[order[0]] - value[order[1]] > kTie) return plain;
+    out.id = 300 + 10 * std::min(order[0], order[1]) + std::max(order[0], order[1]);
+    out.margin = value[order[1]] - value[order[2]];
+    return out;
+  }
+  if (shape.type == ShapeType::kCylinder) {
+    // The side rho - r and the caps +-z - l (which tie on the middle plane).
+    const double rho = std::hypot(y.x(), y.y());
+    const double value[3] = {rho - shape.radius, y.z() - shape.half_length,
+                             -y.z() - shape.half_length};
+    if (value[0] > 0.0 || value[1] > 0.0 || value[2] > 0.0) return plain;
+    int order[3] = {0, 1, 2};
+    std::sort(order, order + 3, [&](int i, int j) { return value[i] > value[j]; });
+    if (value[order[0]] - value[order[1]] > kTie) return plain;
+    out.id = 30 + 3 * std::min(order[0], order[1]) + std::max(order[0], order[1]);
+    out.margin = value[order[1]] - value[order[2]];
+    if (order[0] == 0 || order[1] == 0) out.margin = std::min(out.margin, rho);
+    return out;
+  }
+  return plain;
 }
 
 /// A random feature: a point (radius 0), a sphere or a capsule.
