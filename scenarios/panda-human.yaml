@@ -59,4 +59,5 @@ safety:
 
 compare:
   methods: [adaptive_super_twisting+none, adaptive_super_twisting+reference_governor,
-            adaptive_super_twisting+cbf_qp_acceleration, pd+cbf_qp_acceleration]
+            adaptive_super_twisting+cbf_qp_acceleration, pd+reference_governor,
+            pd+cbf_qp_acceleration]

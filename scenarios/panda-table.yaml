@@ -32,8 +32,8 @@ controller:
 constraints:
   - {from_model: position_limits, margin: 0.05}
 
-# Pieces of the robot: a sphere around the hand (6 cm, 16 cm out of the flange's body
-# origin), and two capsules of the file.
+# Pieces of the robot: a sphere around the hand (6 cm radius, 16 cm out of the origin of
+# link 7, the wrist's last link), and two capsules of the file.
 robot_geometry:
   hand: {body: panda_link7, pos: [0, 0, 0.16], radius: 0.06}
   wrist: {geom: link6_visual}
@@ -48,7 +48,7 @@ collision:
   - {robot: [hand, wrist], obstacle: table, margin: 0.02, tolerance: 0.005}
   - {robot: hand, obstacle: ball, margin: 0.02, tolerance: 0.005}
 self_collision:
-  pairs: [[hand, upper_arm], [wrist, upper_arm]]
+  pairs: [[hand, upper_arm]]
   margin: 0.02
   tolerance: 0.005
 

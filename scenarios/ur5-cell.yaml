@@ -1,3 +1,9 @@
+# example-robot-data's UR5 (its URDF as published: MuJoCo drops the package:// meshes, the
+# dynamics are the <inertial> elements) in a cell: a back wall and a side wall (half-spaces)
+# and a crate (a box turned 30 degrees about z). Pieces: a sphere at the tool and a capsule
+# along the forearm. The desired trajectory (paper type about a home pose) drives the tool
+# through both walls and the crate and the forearm through the back wall; the file is
+# installed by `make` (deps/pypi-requirements.txt). Keys: docs/scenario.md.
 name: ur5-cell
 duration: 20.0
 control_rate: 1000.0
@@ -20,3 +26,8 @@ collision:
   - {robot: forearm, obstacle: back_wall, margin: 0.02, tolerance: 0.005}
   - {robot: tool, obstacle: crate, margin: 0.02, tolerance: 0.005}
 safety: {method: reference_governor}
+
+compare:
+  methods: [adaptive_super_twisting+none, adaptive_super_twisting+reference_governor,
+            adaptive_super_twisting+cbf_qp_acceleration, pd+reference_governor,
+            pd+cbf_qp_acceleration]

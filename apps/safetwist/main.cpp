@@ -427,9 +427,11 @@ int commandCompare(const std::string& scenario_path, const std::string& out_dir,
       fs::create_directories(dir);
       writeFile(dir / "summary.json",
                 sc::summaryJson(scenario, row.metrics, status, row.stopped_at,
-                                simulator->stopDescription(), simulator->engineWarnings()));
+                                simulator->stopDescription(), simulator->engineWarnings(), &log));
       writeTrace(dir / "trace.csv", log, simulator->constraints());
       if (logs) log.writeCsv((dir / "log.csv").string());
+      // The pieces' and moving obstacles' paths (the 3-D figures); nothing without barriers.
+      sc::writeTaskSpaceCsv(scenario, log, (dir / "task_space.csv").string());
       if (!quiet) {
         std::cerr << "  " << row.method << ": max constraint value "
                   << row.metrics.max_constraint_value << ", rms error "
