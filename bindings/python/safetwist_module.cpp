@@ -90,7 +90,7 @@ py::dict runScenario(const scenario::Scenario& s) {
   result["log"] = logColumns(log);
   result["summary_json"] =
       scenario::summaryJson(s, metrics, status, simulator->stoppedAt(),
-                            simulator->stopDescription(), simulator->engineWarnings());
+                            simulator->stopDescription(), simulator->engineWarnings(), &log);
   result["status"] = statusName(status);
   result["stop_reason"] = status == Status::kOk ? std::string() : simulator->stopDescription();
   return result;
