@@ -648,7 +648,8 @@ int commandCheck(const std::string& scenario_path, const std::vector<std::string
   printPlantNotice(scenario, false);
   std::cout << scenario_path << ": ok (" << scenario.name << ", " << scenario.robot->dof()
             << " joints, " << simulator->tickCount() << " ticks)\n"
-            << safetwist::scenario::modelLimitsText(scenario);
+            << safetwist::scenario::modelLimitsText(scenario)
+            << safetwist::scenario::taskSpaceText(scenario);
   return 0;
 }
 

@@ -683,6 +683,20 @@ void writeTaskSpaceJson(sim::JsonWriter& j, const Scenario& s, const sim::Simula
   j.endObject();
 }
 
+std::string taskSpaceText(const Scenario& s) {
+  if (s.task_space.empty()) return "";
+  std::size_t width = 0;
+  for (const TaskSpaceBarrierSpec& b : s.task_space) width = std::max(width, b.name.size());
+  std::string out = "  task-space barriers (" + std::to_string(s.task_space.size()) + "):\n";
+  for (const TaskSpaceBarrierSpec& b : s.task_space) {
+    out += "    " + b.name + std::string(width - b.name.size(), ' ') + "  " + b.piece + " vs " +
+           (b.self ? "robot piece " : "obstacle ") + b.other + ", distance >= " +
+           formatNumber(b.margin) + " m (kept: " + formatNumber(b.margin + b.tolerance) +
+           " m)\n";
+  }
+  return out;
+}
+
 bool writeTaskSpaceCsv(const Scenario& s, const sim::SimulationLog& log, const std::string& path) {
 #if SAFETWIST_WITH_MUJOCO
   const auto* hard = dynamic_cast<const mujoco::TaskSpaceBarriers*>(s.task_space_hard.get());

@@ -64,4 +64,9 @@ std::string summaryText(const Scenario& scenario, const sim::Metrics& metrics, S
 /// `check` print it.
 std::string modelLimitsText(const Scenario& scenario);
 
+/// The task-space and self-collision barriers, one line each ("    hand-table  hand vs
+/// obstacle table, distance >= 0.02 m (kept: 0.025 m)"); "" when there are none. `check`
+/// prints it.
+std::string taskSpaceText(const Scenario& scenario);
+
 }  // namespace safetwist::scenario
