@@ -371,6 +371,59 @@ TEST(FeatureDistance, MinimiserIsTheMinimumOverTheSegment) {
   std::printf("minimum over the segment: max |D - golden section| %.2e m\n", worst);
 }
 
+// A segment parallel to a flat direction of d (a box's edge, a cylinder's or a capsule's axis,
+// beside it): f is constant in s, f_ss is 0 up to rounding, and D'' is f_tt, the D'' of the
+// point of the feature at s* (a point feature's D'' is f_tt by definition). Frames rotated at
+// random so that f_ss is rounding rather than an exact 0; the feature rotating (f_ts != 0).
+TEST(FeatureDistance, ParallelSegmentsUseTheSecondDerivativeAtTheWitness) {
+  std::mt19937 rng(8);
+  Shape box;
+  box.type = ShapeType::kBox;
+  box.half_sizes = Vector3d(0.2, 0.3, 0.4);
+  Shape cylinder;
+  cylinder.type = ShapeType::kCylinder;
+  cylinder.radius = 0.3;
+  cylinder.half_length = 0.4;
+  Shape capsule = cylinder;
+  capsule.type = ShapeType::kCapsule;
+  // Local cores along z: beside the box's edge x = 0.2, y = 0.3, beside the side.
+  const Vector3d beside_edge(0.3, 0.45, 0.0);
+  const Vector3d beside_side(0.5, 0.1, 0.0);
+  struct Case {
+    Shape shape;
+    Vector3d at;
+  };
+  const Case cases[] = {{box, beside_edge}, {cylinder, beside_side}, {capsule, beside_side}};
+  for (const Case& c : cases) {
+    for (int k = 0; k < 200; ++k) {
+      RigidMotion b;
+      b.position = uniformVector(rng, -1, 1);
+      b.rotation = randomRotation(rng);
+      RigidMotion a;
+      a.rotation = randomRotation(rng);
+      Feature feature;
+      feature.radius = 0.05;
+      // p0, p1 in A such that x(s) = o_B + R_B (at + (2 s - 1) 0.2 e_z).
+      const Vector3d axis = a.rotation.transpose() * b.rotation * Vector3d(0, 0, 0.2);
+      a.position = b.position + b.rotation * c.at;
+      feature.p0 = -axis;
+      feature.p1 = axis;
+      a.velocity = normalVector(rng, 1.0);
+      a.angular_velocity = normalVector(rng, 1.0);
+      a.acceleration = normalVector(rng, 1.0);
+      a.angular_acceleration = normalVector(rng, 1.0);
+      const FeatureDistance d = featureDistance(feature, a, c.shape, b);
+      Feature point = feature;
+      point.p0 = point.p1 = feature.p0 + d.s * (feature.p1 - feature.p0);
+      const FeatureDistance at_witness = featureDistance(point, a, c.shape, b);
+      EXPECT_NEAR(d.value, at_witness.value, 1e-12) << name(c.shape.type);
+      EXPECT_NEAR(d.rate, at_witness.rate, 1e-9) << name(c.shape.type);
+      EXPECT_NEAR(d.second, at_witness.second, 1e-9 * std::max(1.0, std::abs(d.second)))
+          << name(c.shape.type) << " #" << k << ", s = " << d.s;
+    }
+  }
+}
+
 // Degenerate and extreme inputs: a segment parallel to a half-space or a box face (f_ss = 0),
 // points and segments through a sphere's centre or a cylinder's axis, far away shapes: all
 // results finite, the normals unit.

@@ -29,7 +29,9 @@
 ///
 ///     D'' = f_tt - f_ts^2 / f_ss,   f(t, s) = d(y(t, s)),                       (D2)
 ///
-/// (the implicit function theorem for s*(t); at s* = 0 or 1, or when f_ss = 0, D'' = f_tt).
+/// (the implicit function theorem for s*(t); at s* = 0 or 1, or when f_ss = 0, D'' = f_tt;
+/// f_ss counts as 0 below 1e-10 |y_s|^2 trace(H), a segment parallel to a flat direction of d,
+/// where s* is not unique and f_ts^2 / f_ss would be rounding over rounding).
 /// With z = x - o_B, z' = x' - o_B', z'' = x'' - o_B'' (x' and x'' the material velocity and
 /// acceleration of A at x*) and w, alpha the angular velocity and acceleration of B:
 ///
@@ -39,6 +41,20 @@
 ///     f_ts = y_s^T H y' + g^T y_s',  y_s = R_B^T e,  y_s' = R_B^T (w_A x e - w x e)
 ///
 /// with g = grad d, H = Hess d at y*, e = R_A (p1 - p0) and w_A the angular velocity of A.
+///
+/// Kinks: inside a box or a cylinder d is the largest of smooth pieces phi_k (the six faces
+/// sigma y_k - h_k; the side rho - r and the caps +-z - l), and where the core crosses the
+/// set on which two of them tie, f has a kink and s* sits on it (phi_i decreasing, phi_j
+/// increasing in s). There (D2) does not hold; s*(t) follows the crossing phi_i = phi_j and,
+/// with f_s^k = g_k^T y_s and lambda = f_s^j / (f_s^j - f_s^i) in (0, 1), lambda_j = 1 - lambda,
+///
+///     s*' = -(phi_i,t - phi_j,t) / (f_s^i - f_s^j),   D' = sum_k lambda_k phi_k,t,
+///     D'' = sum_k lambda_k (phi_k,tt + 2 phi_k,ts s*' + phi_k,ss s*'^2),
+///
+/// each phi_k's derivatives as f's above with its own g_k, H_k; the normal is then the
+/// combination n = R_B (lambda g_i + lambda_j g_j), so that grad h = J^T n still (|n| <= 1;
+/// n = 0 where the core crosses the middle plane between two opposite faces: D = -h_k there,
+/// whatever the small motion).
 ///
 /// How the barriers use it: the motions carry the velocities J q' (+ the obstacle's own
 /// motion) and the accelerations at q'' = 0 (the bias accelerations J' q', + the obstacle's),
@@ -74,7 +90,9 @@ struct SignedDistance {
 /// The signed distance of the local point y to `shape`. Where d is not differentiable (the
 /// centre of a sphere, the axis of a capsule or cylinder inside it, the points inside a box or
 /// a cylinder equidistant from two faces) any valid subgradient is returned with a finite
-/// Hessian: the value is always exact.
+/// Hessian: the value is always exact. The curvatures 1/rho of the distances to a point or a
+/// line (sphere, capsule, box edges and vertices, cylinder side and rim) use
+/// max(rho, 1e-9 x the shape's largest size + 1e-12 m), so that the Hessian stays finite.
 SignedDistance signedDistance(const Shape& shape, const Eigen::Vector3d& y) noexcept;
 
 /// A frame's pose and motion, all in world coordinates: x_world = position + rotation x_local.
@@ -106,7 +124,8 @@ struct FeatureDistance {
   double rate = 0.0;    ///< D' (m/s)
   double second = 0.0;  ///< D'' (m/s^2), with the accelerations given in the motions
   Eigen::Vector3d witness = Eigen::Vector3d::Zero();  ///< x* (world), on the feature's core
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< n = R_B grad d(y*) (world, unit)
+  /// n = R_B grad d(y*) (world, unit; on a kink, the combination of the file comment)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   double s = 0.0;                                     ///< s* in [0, 1] (0 for a point)
 };
 
