@@ -119,8 +119,7 @@ SignedDistance cylinderSide(double r, double scale, const Vector3d& y) {
   const double rho = std::hypot(y.x(), y.y());
   SignedDistance out;
   out.value = rho - r;
-  out.gradient =
-      rho > 0.0 ? Vector3d(y.x() / rho, y.y() / rho, 0.0) : Vector3d(Vector3d::UnitX());
+  out.gradient = rho > 0.0 ? Vector3d(y.x() / rho, y.y() / rho, 0.0) : Vector3d(Vector3d::UnitX());
   // The Hessian of rho: the tangential direction over rho.
   out.hessian = (Matrix3d::Identity() - out.gradient * out.gradient.transpose() -
                  Vector3d::UnitZ() * Vector3d::UnitZ().transpose()) /

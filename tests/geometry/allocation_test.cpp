@@ -32,8 +32,10 @@ TEST(GeometryAllocation, DistancesAllocateNothing) {
     for (const ShapeType type : kShapeTypes) {
       const Feature feature = randomFeature(rng, kind);
       const Shape shape = randomShape(rng, type);
-      const RigidMotion a = randomCurve(rng, uniformVector(rng, -1, 1), randomRotation(rng), 1.0).at(0.0);
-      const RigidMotion b = randomCurve(rng, uniformVector(rng, -1, 1), randomRotation(rng), 1.0).at(0.0);
+      const RigidMotion a =
+          randomCurve(rng, uniformVector(rng, -1, 1), randomRotation(rng), 1.0).at(0.0);
+      const RigidMotion b =
+          randomCurve(rng, uniformVector(rng, -1, 1), randomRotation(rng), 1.0).at(0.0);
       const Eigen::Vector3d y = pointAround(rng, shape);
       safetwist::testing::AllocationScope scope;
       g_sink = g_sink + signedDistance(shape, y).value;

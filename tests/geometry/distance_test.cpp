@@ -175,9 +175,10 @@ TEST(SignedDistance, DerivativesMatchFiniteDifferences) {
       EXPECT_GE(Eigen::SelfAdjointEigenSolver<Matrix3d>(d.hessian).eigenvalues().minCoeff(),
                 -1e-12);
     }
-    std::printf("%-10s points %d, skipped %d (< 1e-4 m from a change of piece), inside %d: "
-                "max gradient error %.2e, max Hessian error %.2e\n",
-                name(type), points, skipped, inside, gradient_error, hessian_error);
+    std::printf(
+        "%-10s points %d, skipped %d (< 1e-4 m from a change of piece), inside %d: "
+        "max gradient error %.2e, max Hessian error %.2e\n",
+        name(type), points, skipped, inside, gradient_error, hessian_error);
     EXPECT_LE(skipped, points / 100) << name(type);
     if (type != ShapeType::kHalfSpace) {
       EXPECT_GE(inside, points / 10) << name(type);
@@ -198,8 +199,7 @@ TEST(RigidMotion, PointMotionAndAttachedFramesMatchFiniteDifferences) {
     return s;
   };
   for (int k = 0; k < 200; ++k) {
-    const MotionCurve curve =
-        randomCurve(rng, uniformVector(rng, -1, 1), randomRotation(rng), 1.0);
+    const MotionCurve curve = randomCurve(rng, uniformVector(rng, -1, 1), randomRotation(rng), 1.0);
     RigidMotion local;
     local.position = uniformVector(rng, -0.5, 0.5);
     local.rotation = randomRotation(rng);

@@ -4,8 +4,6 @@
 // independent segment-segment distance; a common rigid motion changes nothing; the Newton
 // minimisation against a dense search; extreme inputs give finite results.
 
-#include "safetwist/geometry/distance.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +11,8 @@
 #include <random>
 
 #include <gtest/gtest.h>
+
+#include "safetwist/geometry/distance.hpp"
 
 #include "geometry/geometry_test_support.hpp"
 
@@ -98,8 +98,7 @@ TEST(FeatureDistance, TimeDerivativesMatchFiniteDifferences) {
         const FeatureDistance d0 = at(p, 0.0);
         const FeatureDistance dp = at(p, h);
         const FeatureDistance dm = at(p, -h);
-        ASSERT_TRUE(std::isfinite(d0.value) && std::isfinite(d0.rate) &&
-                    std::isfinite(d0.second));
+        ASSERT_TRUE(std::isfinite(d0.value) && std::isfinite(d0.rate) && std::isfinite(d0.second));
         const Phase f0 = phase(p, 0.0, d0);
         const Phase fp = phase(p, h, dp);
         const Phase fm = phase(p, -h, dm);
@@ -116,11 +115,11 @@ TEST(FeatureDistance, TimeDerivativesMatchFiniteDifferences) {
         const double se = std::abs(second_fd - d0.second) / std::max(std::abs(d0.second), 1.0);
         rate_error = std::max(rate_error, re);
         second_error = std::max(second_error, se);
-        EXPECT_LE(re, 1e-6) << name(kind) << " vs " << name(type) << " #" << k << ": D' "
-                            << d0.rate << ", finite differences " << rate_fd;
+        EXPECT_LE(re, 1e-6) << name(kind) << " vs " << name(type) << " #" << k << ": D' " << d0.rate
+                            << ", finite differences " << rate_fd;
         EXPECT_LE(se, 1e-6) << name(kind) << " vs " << name(type) << " #" << k << ": D'' "
-                            << d0.second << ", finite differences " << second_fd
-                            << " (s = " << d0.s << ", D = " << d0.value << ")";
+                            << d0.second << ", finite differences " << second_fd << " (s = " << d0.s
+                            << ", D = " << d0.value << ")";
         // Unit, except on a kink: the convex combination of the two pieces' normals.
         if (f0.kink) {
           ++kinks;
@@ -129,10 +128,11 @@ TEST(FeatureDistance, TimeDerivativesMatchFiniteDifferences) {
           EXPECT_NEAR(d0.normal.norm(), 1.0, 1e-12);
         }
       }
-      std::printf("%-7s vs %-10s placements %d, skipped %d, s* inside (0, 1) %d, D < 0 %d, "
-                  "on a kink %d, max D' error %.2e, max D'' error %.2e\n",
-                  name(kind), name(type), placements, skipped, interior, penetrating, kinks,
-                  rate_error, second_error);
+      std::printf(
+          "%-7s vs %-10s placements %d, skipped %d, s* inside (0, 1) %d, D < 0 %d, "
+          "on a kink %d, max D' error %.2e, max D'' error %.2e\n",
+          name(kind), name(type), placements, skipped, interior, penetrating, kinks, rate_error,
+          second_error);
       EXPECT_LE(skipped, placements / 20) << name(kind) << " vs " << name(type);
       if (kind == FeatureKind::kCapsule && type != ShapeType::kHalfSpace) {
         EXPECT_GE(interior, placements / 10) << name(type);  // the D2 term is exercised
@@ -187,9 +187,8 @@ TEST(FeatureDistance, GradientFromTheWitnessJacobianMatchesFiniteDifferences) {
           ++skipped;
           continue;
         }
-        const Eigen::Vector2d gradient(
-            d.normal.dot(link.axis1.cross(d.witness - link.joint1)),
-            d.normal.dot(link.axis2.cross(d.witness - link.joint2)));
+        const Eigen::Vector2d gradient(d.normal.dot(link.axis1.cross(d.witness - link.joint1)),
+                                       d.normal.dot(link.axis2.cross(d.witness - link.joint2)));
         Eigen::Vector2d fd;
         for (int j = 0; j < 2; ++j) {
           const Eigen::Vector2d step = Eigen::Vector2d::Unit(j) * h;
@@ -257,10 +256,10 @@ TEST(FeatureDistance, SelfCollisionPairsMatchTheSegmentDistance) {
       for (int k = 0; k < 300; ++k) {
         const Feature fa = randomFeature(rng, kind_a);
         const Feature fb = randomFeature(rng, kind_b);
-        const MotionCurve ca = randomCurve(rng, uniformVector(rng, -0.4, 0.4),
-                                           randomRotation(rng), 1.0);
-        const MotionCurve cb = randomCurve(rng, uniformVector(rng, -0.4, 0.4),
-                                           randomRotation(rng), 1.0);
+        const MotionCurve ca =
+            randomCurve(rng, uniformVector(rng, -0.4, 0.4), randomRotation(rng), 1.0);
+        const MotionCurve cb =
+            randomCurve(rng, uniformVector(rng, -0.4, 0.4), randomRotation(rng), 1.0);
         const RigidMotion a = ca.at(0.0);
         const RigidMotion b = cb.at(0.0);
         RigidMotion frame;
@@ -301,9 +300,8 @@ TEST(FeatureDistance, CommonRigidMotionChangesNothing) {
         const FeatureDistance d = featureDistance(p.feature, a, p.shape, b);
 
         // The same poses expressed relative to a random moving body M, then carried by M.
-        const RigidMotion body = randomCurve(rng, uniformVector(rng, -2, 2),
-                                             randomRotation(rng), 2.0)
-                                     .at(0.0);
+        const RigidMotion body =
+            randomCurve(rng, uniformVector(rng, -2, 2), randomRotation(rng), 2.0).at(0.0);
         RigidMotion local_a, local_b;
         local_a.position = a.position;
         local_a.rotation = a.rotation;

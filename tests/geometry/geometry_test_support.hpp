@@ -61,8 +61,8 @@ inline const char* name(ShapeType type) {
   return "?";
 }
 
-constexpr ShapeType kShapeTypes[] = {ShapeType::kHalfSpace, ShapeType::kSphere,
-                                     ShapeType::kCapsule, ShapeType::kBox, ShapeType::kCylinder};
+constexpr ShapeType kShapeTypes[] = {ShapeType::kHalfSpace, ShapeType::kSphere, ShapeType::kCapsule,
+                                     ShapeType::kBox, ShapeType::kCylinder};
 
 /// A shape of the given type with random sizes between 0.05 and 0.5 m.
 inline Shape randomShape(std::mt19937& rng, ShapeType type) {
@@ -127,7 +127,8 @@ inline Region region(const Shape& shape, const Vector3d& y) {
       out.id = y.z() > l ? 1 : (y.z() < -l ? 2 : 0);
       out.margin = std::abs(std::abs(y.z()) - l);
       if (out.id == 0) out.margin = std::min(out.margin, rho);  // the axis
-      if (out.id != 0) out.margin = std::min(out.margin, (y - Vector3d(0, 0, y.z() > 0 ? l : -l)).norm());
+      if (out.id != 0)
+        out.margin = std::min(out.margin, (y - Vector3d(0, 0, y.z() > 0 ? l : -l)).norm());
       return out;
     }
     case ShapeType::kBox: {

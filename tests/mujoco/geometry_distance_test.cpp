@@ -106,13 +106,13 @@ TEST(GeometryAgainstMujoco, FeatureDistancesMatchMjGeomDistance) {
       shape.type = sg.type;
       shape.radius = m->geom_size[3 * gs];
       shape.half_length = m->geom_size[3 * gs + 1];
-      shape.half_sizes = Vector3d(m->geom_size[3 * gs], m->geom_size[3 * gs + 1],
-                                  m->geom_size[3 * gs + 2]);
-      const Vector3d reach = sg.type == ShapeType::kHalfSpace ? Vector3d(1.0, 1.0, 0.4)
-                             : sg.type == ShapeType::kBox
-                                 ? Vector3d(shape.half_sizes + Vector3d::Constant(0.4))
-                                 : Vector3d::Constant(std::max(shape.radius, shape.half_length) +
-                                                      shape.radius + 0.4);
+      shape.half_sizes =
+          Vector3d(m->geom_size[3 * gs], m->geom_size[3 * gs + 1], m->geom_size[3 * gs + 2]);
+      const Vector3d reach =
+          sg.type == ShapeType::kHalfSpace ? Vector3d(1.0, 1.0, 0.4)
+          : sg.type == ShapeType::kBox
+              ? Vector3d(shape.half_sizes + Vector3d::Constant(0.4))
+              : Vector3d::Constant(std::max(shape.radius, shape.half_length) + shape.radius + 0.4);
       const bool capsule_feature = m->geom_type[gf] == mjGEOM_CAPSULE;
       const bool iterative = capsule_feature && sg.iterative_against_capsule;
       const bool same_overlap =
@@ -145,11 +145,11 @@ TEST(GeometryAgainstMujoco, FeatureDistancesMatchMjGeomDistance) {
         mj_kinematics(m, d);
         RigidMotion a, b;
         a.position = Eigen::Map<const Vector3d>(d->geom_xpos + 3 * gf);
-        a.rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
-            d->geom_xmat + 9 * gf);
+        a.rotation =
+            Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * gf);
         b.position = Eigen::Map<const Vector3d>(d->geom_xpos + 3 * gs);
-        b.rotation = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
-            d->geom_xmat + 9 * gs);
+        b.rotation =
+            Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * gs);
         const FeatureDistance ours = featureDistance(feature, a, shape, b);
         mjtNum fromto[6] = {0, 0, 0, 0, 0, 0};
         const double theirs = mj_geomDistance(m, d, gf, gs, 100.0, fromto);
@@ -161,8 +161,8 @@ TEST(GeometryAgainstMujoco, FeatureDistancesMatchMjGeomDistance) {
               << feature_name << " vs " << sg.name << " #" << k << ": ours " << ours.value
               << ", MuJoCo " << theirs;
           // fromto runs from the feature's surface to the shape's: along -n.
-          const Vector3d along = Vector3d(fromto[3] - fromto[0], fromto[4] - fromto[1],
-                                          fromto[5] - fromto[2]);
+          const Vector3d along =
+              Vector3d(fromto[3] - fromto[0], fromto[4] - fromto[1], fromto[5] - fromto[2]);
           if (along.norm() > 1e-3) {
             normal_error = std::max(normal_error, (along.normalized() + ours.normal).norm());
           }
@@ -170,16 +170,17 @@ TEST(GeometryAgainstMujoco, FeatureDistancesMatchMjGeomDistance) {
           ++overlapping;
           overlapping_error = std::max(overlapping_error, error);
           if (same_overlap) {
-            EXPECT_LE(error, 1e-12) << feature_name << " vs " << sg.name << " #" << k
-                                    << " (overlapping): ours " << ours.value << ", MuJoCo "
-                                    << theirs;
+            EXPECT_LE(error, 1e-12)
+                << feature_name << " vs " << sg.name << " #" << k << " (overlapping): ours "
+                << ours.value << ", MuJoCo " << theirs;
           }
         }
       }
-      std::printf("%-15s vs %-8s separated %3d: max |D - mj_geomDistance| %.2e m (normal "
-                  "%.2e); overlapping %3d: %.2e m\n",
-                  feature_name, sg.name, separated, separated_error, normal_error, overlapping,
-                  overlapping_error);
+      std::printf(
+          "%-15s vs %-8s separated %3d: max |D - mj_geomDistance| %.2e m (normal "
+          "%.2e); overlapping %3d: %.2e m\n",
+          feature_name, sg.name, separated, separated_error, normal_error, overlapping,
+          overlapping_error);
       EXPECT_GE(separated, placements / 5) << feature_name << " vs " << sg.name;
       EXPECT_LE(normal_error, iterative ? 1e-5 : 1e-9) << feature_name << " vs " << sg.name;
     }

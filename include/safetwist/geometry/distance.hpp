@@ -97,9 +97,9 @@ SignedDistance signedDistance(const Shape& shape, const Eigen::Vector3d& y) noex
 
 /// A frame's pose and motion, all in world coordinates: x_world = position + rotation x_local.
 struct RigidMotion {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();       ///< o (m)
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();   ///< R (local -> world)
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();       ///< o' (m/s)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();              ///< o (m)
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();          ///< R (local -> world)
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();              ///< o' (m/s)
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();      ///< w (rad/s)
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();          ///< o'' (m/s^2)
   Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();  ///< alpha (rad/s^2)
@@ -126,7 +126,7 @@ struct FeatureDistance {
   Eigen::Vector3d witness = Eigen::Vector3d::Zero();  ///< x* (world), on the feature's core
   /// n = R_B grad d(y*) (world, unit; on a kink, the combination of the file comment)
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  double s = 0.0;                                     ///< s* in [0, 1] (0 for a point)
+  double s = 0.0;  ///< s* in [0, 1] (0 for a point)
 };
 
 /// The distance of `feature` (fixed in the frame moving as `a`) to `shape` (fixed in the frame
