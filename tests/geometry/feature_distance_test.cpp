@@ -486,5 +486,57 @@ TEST(FeatureDistance, DegenerateInputsGiveFiniteResults) {
   }
 }
 
+// Never NaN for finite inputs: shapes of 1e-6 to 1e3 m, features of length 0, 1e-12 or 1 m,
+// coordinates snapped to 0 half of the time (points on axes, centres, middle planes,
+// segments along axes and faces), speeds up to 1e3: every output finite, s in [0, 1].
+TEST(FeatureDistance, ExtremeFiniteInputsGiveFiniteResults) {
+  std::mt19937 rng(77);
+  const double sizes[] = {1e-6, 1.0, 1e3};
+  auto pick = [&](const double* values, int n) {
+    return values[std::uniform_int_distribution<int>(0, n - 1)(rng)];
+  };
+  auto snapped = [&](double scale) {
+    Vector3d v = uniformVector(rng, -scale, scale);
+    for (int i = 0; i < 3; ++i) {
+      if (uniform(rng, 0, 1) < 0.5) v(i) = 0.0;
+    }
+    return v;
+  };
+  for (int k = 0; k < 20000; ++k) {
+    Shape shape;
+    shape.type = kShapeTypes[k % 5];
+    shape.radius = pick(sizes, 3);
+    shape.half_length = pick(sizes, 3);
+    shape.half_sizes = Vector3d(pick(sizes, 3), pick(sizes, 3), pick(sizes, 3));
+    const double scale = pick(sizes, 3);
+    Feature feature;
+    feature.radius = uniform(rng, 0, 1) < 0.5 ? 0.0 : pick(sizes, 3);
+    feature.p0 = snapped(scale);
+    const double lengths[] = {0.0, 1e-12, 1.0};
+    Vector3d axis = snapped(1.0);
+    if (axis.norm() > 0.0) axis.normalize();
+    feature.p1 = feature.p0 + pick(lengths, 3) * axis;
+    RigidMotion a, b;
+    a.position = snapped(scale);
+    b.position = snapped(scale);
+    if (uniform(rng, 0, 1) < 0.5) a.rotation = randomRotation(rng);
+    if (uniform(rng, 0, 1) < 0.5) b.rotation = randomRotation(rng);
+    const double speed = pick(sizes, 3);
+    a.velocity = normalVector(rng, speed);
+    a.angular_velocity = normalVector(rng, speed);
+    a.acceleration = normalVector(rng, speed);
+    a.angular_acceleration = normalVector(rng, speed);
+    b.velocity = normalVector(rng, speed);
+    b.angular_velocity = normalVector(rng, speed);
+    const FeatureDistance d = featureDistance(feature, a, shape, b);
+    ASSERT_TRUE(std::isfinite(d.value) && std::isfinite(d.rate) && std::isfinite(d.second) &&
+                d.witness.allFinite() && d.normal.allFinite())
+        << name(shape.type) << " #" << k << ": " << d.value << " " << d.rate << " " << d.second;
+    ASSERT_GE(d.s, 0.0);
+    ASSERT_LE(d.s, 1.0);
+    ASSERT_LE(d.normal.norm(), 1.0 + 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace safetwist::geometry
