@@ -4,8 +4,6 @@
 // independent segment-segment distance; a common rigid motion changes nothing; the Newton
 // minimisation against a dense search; extreme inputs give finite results.
 
-#include "safetwist/geometry/distance.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +11,8 @@
 #include <random>
 
 #include <gtest/gtest.h>
+
+#include "safetwist/geometry/distance.hpp"
 
 #include "geometry/geometry_test_support.hpp"
 
@@ -98,8 +98,7 @@ TEST(FeatureDistance, TimeDerivativesMatchFiniteDifferences) {
         const FeatureDistance d0 = at(p, 0.0);
         const FeatureDistance dp = at(p, h);
         const FeatureDistance dm = at(p, -h);
-        ASSERT_TRUE(std::isfinite(d0.value) && std::isfinite(d0.rate) &&
-                    std::isfinite(d0.second));
+        ASSERT_TRUE(std::isfinite(d0.value) && std::isfinite(d0.rate) && std::isfinite(d0.second));
         const Phase f0 = phase(p, 0.0, d0);
         const Phase fp = phase(p, h, dp);
         const Phase fm = phase(p, -h, dm);
@@ -116,11 +115,11 @@ TEST(FeatureDistance, TimeDerivativesMatchFiniteDifferences) {
         const double se = std::abs(second_fd - d0.second) / std::max(std::abs(d0.second), 1.0);
         rate_error = std::max(rate_error, re);
         second_error = std::max(second_error, se);
-        EXPECT_LE(re, 1e-6) << name(kind) << " vs " << name(type) << " #" << k << ": D' "
-                            << d0.rate << ", finite differences " << rate_fd;
+        EXPECT_LE(re, 1e-6) << name(kind) << " vs " << name(type) << " #" << k << ": D' " << d0.rate
+                            << ", finite differences " << rate_fd;
         EXPECT_LE(se, 1e-6) << name(kind) << " vs " << name(type) << " #" << k << ": D'' "
-                            << d0.second << ", finite differences " << second_fd
-                            << " (s = " << d0.s << ", D = " << d0.value << ")";
+                            << d0.second << ", finite differences " << second_fd << " (s = " << d0.s
+                            << ", D = " << d0.value << ")";
         // Unit, except on a kink: the convex combination of the two pieces' normals.
         if (f0.kink) {
           ++kinks;
@@ -129,10 +128,11 @@ TEST(FeatureDistance, TimeDerivativesMatchFiniteDifferences) {
           EXPECT_NEAR(d0.normal.norm(), 1.0, 1e-12);
         }
       }
-      std::printf("%-7s vs %-10s placements %d, skipped %d, s* inside (0, 1) %d, D < 0 %d, "
-                  "on a kink %d, max D' error %.2e, max D'' error %.2e\n",
-                  name(kind), name(type), placements, skipped, interior, penetrating, kinks,
-                  rate_error, second_error);
+      std::printf(
+          "%-7s vs %-10s placements %d, skipped %d, s* inside (0, 1) %d, D < 0 %d, "
+          "on a kink %d, max D' error %.2e, max D'' error %.2e\n",
+          name(kind), name(type), placements, skipped, interior, penetrating, kinks, rate_error,
+          second_error);
       EXPECT_LE(skipped, placements / 20) << name(kind) << " vs " << name(type);
       if (kind == FeatureKind::kCapsule && type != ShapeType::kHalfSpace) {
         EXPECT_GE(interior, placements / 10) << name(type);  // the D2 term is exercised
@@ -187,9 +187,8 @@ TEST(FeatureDistance, GradientFromTheWitnessJacobianMatchesFiniteDifferences) {
           ++skipped;
           continue;
         }
-        const Eigen::Vector2d gradient(
-            d.normal.dot(link.axis1.cross(d.witness - link.joint1)),
-            d.normal.dot(link.axis2.cross(d.witness - link.joint2)));
+        const Eigen::Vector2d gradient(d.normal.dot(link.axis1.cross(d.witness - link.joint1)),
+                                       d.normal.dot(link.axis2.cross(d.witness - link.joint2)));
         Eigen::Vector2d fd;
         for (int j = 0; j < 2; ++j) {
           const Eigen::Vector2d step = Eigen::Vector2d::Unit(j) * h;
@@ -257,10 +256,10 @@ TEST(FeatureDistance, SelfCollisionPairsMatchTheSegmentDistance) {
       for (int k = 0; k < 300; ++k) {
         const Feature fa = randomFeature(rng, kind_a);
         const Feature fb = randomFeature(rng, kind_b);
-        const MotionCurve ca = randomCurve(rng, uniformVector(rng, -0.4, 0.4),
-                                           randomRotation(rng), 1.0);
-        const MotionCurve cb = randomCurve(rng, uniformVector(rng, -0.4, 0.4),
-                                           randomRotation(rng), 1.0);
+        const MotionCurve ca =
+            randomCurve(rng, uniformVector(rng, -0.4, 0.4), randomRotation(rng), 1.0);
+        const MotionCurve cb =
+            randomCurve(rng, uniformVector(rng, -0.4, 0.4), randomRotation(rng), 1.0);
         const RigidMotion a = ca.at(0.0);
         const RigidMotion b = cb.at(0.0);
         RigidMotion frame;
@@ -301,9 +300,8 @@ TEST(FeatureDistance, CommonRigidMotionChangesNothing) {
         const FeatureDistance d = featureDistance(p.feature, a, p.shape, b);
 
         // The same poses expressed relative to a random moving body M, then carried by M.
-        const RigidMotion body = randomCurve(rng, uniformVector(rng, -2, 2),
-                                             randomRotation(rng), 2.0)
-                                     .at(0.0);
+        const RigidMotion body =
+            randomCurve(rng, uniformVector(rng, -2, 2), randomRotation(rng), 2.0).at(0.0);
         RigidMotion local_a, local_b;
         local_a.position = a.position;
         local_a.rotation = a.rotation;
@@ -371,6 +369,59 @@ TEST(FeatureDistance, MinimiserIsTheMinimumOverTheSegment) {
   std::printf("minimum over the segment: max |D - golden section| %.2e m\n", worst);
 }
 
+// A segment parallel to a flat direction of d (a box's edge, a cylinder's or a capsule's axis,
+// beside it): f is constant in s, f_ss is 0 up to rounding, and D'' is f_tt, the D'' of the
+// point of the feature at s* (a point feature's D'' is f_tt by definition). Frames rotated at
+// random so that f_ss is rounding rather than an exact 0; the feature rotating (f_ts != 0).
+TEST(FeatureDistance, ParallelSegmentsUseTheSecondDerivativeAtTheWitness) {
+  std::mt19937 rng(8);
+  Shape box;
+  box.type = ShapeType::kBox;
+  box.half_sizes = Vector3d(0.2, 0.3, 0.4);
+  Shape cylinder;
+  cylinder.type = ShapeType::kCylinder;
+  cylinder.radius = 0.3;
+  cylinder.half_length = 0.4;
+  Shape capsule = cylinder;
+  capsule.type = ShapeType::kCapsule;
+  // Local cores along z: beside the box's edge x = 0.2, y = 0.3, beside the side.
+  const Vector3d beside_edge(0.3, 0.45, 0.0);
+  const Vector3d beside_side(0.5, 0.1, 0.0);
+  struct Case {
+    Shape shape;
+    Vector3d at;
+  };
+  const Case cases[] = {{box, beside_edge}, {cylinder, beside_side}, {capsule, beside_side}};
+  for (const Case& c : cases) {
+    for (int k = 0; k < 200; ++k) {
+      RigidMotion b;
+      b.position = uniformVector(rng, -1, 1);
+      b.rotation = randomRotation(rng);
+      RigidMotion a;
+      a.rotation = randomRotation(rng);
+      Feature feature;
+      feature.radius = 0.05;
+      // p0, p1 in A such that x(s) = o_B + R_B (at + (2 s - 1) 0.2 e_z).
+      const Vector3d axis = a.rotation.transpose() * b.rotation * Vector3d(0, 0, 0.2);
+      a.position = b.position + b.rotation * c.at;
+      feature.p0 = -axis;
+      feature.p1 = axis;
+      a.velocity = normalVector(rng, 1.0);
+      a.angular_velocity = normalVector(rng, 1.0);
+      a.acceleration = normalVector(rng, 1.0);
+      a.angular_acceleration = normalVector(rng, 1.0);
+      const FeatureDistance d = featureDistance(feature, a, c.shape, b);
+      Feature point = feature;
+      point.p0 = point.p1 = feature.p0 + d.s * (feature.p1 - feature.p0);
+      const FeatureDistance at_witness = featureDistance(point, a, c.shape, b);
+      EXPECT_NEAR(d.value, at_witness.value, 1e-12) << name(c.shape.type);
+      EXPECT_NEAR(d.rate, at_witness.rate, 1e-9) << name(c.shape.type);
+      EXPECT_NEAR(d.second, at_witness.second, 1e-9 * std::max(1.0, std::abs(d.second)))
+          << name(c.shape.type) << " #" << k << ", s = " << d.s;
+    }
+  }
+}
+
 // Degenerate and extreme inputs: a segment parallel to a half-space or a box face (f_ss = 0),
 // points and segments through a sphere's centre or a cylinder's axis, far away shapes: all
 // results finite, the normals unit.
@@ -432,6 +483,58 @@ TEST(FeatureDistance, DegenerateInputsGiveFiniteResults) {
     EXPECT_NEAR(d.normal.norm(), 1.0, 1e-12);
     EXPECT_GE(d.s, 0.0);
     EXPECT_LE(d.s, 1.0);
+  }
+}
+
+// Never NaN for finite inputs: shapes of 1e-6 to 1e3 m, features of length 0, 1e-12 or 1 m,
+// coordinates snapped to 0 half of the time (points on axes, centres, middle planes,
+// segments along axes and faces), speeds up to 1e3: every output finite, s in [0, 1].
+TEST(FeatureDistance, ExtremeFiniteInputsGiveFiniteResults) {
+  std::mt19937 rng(77);
+  const double sizes[] = {1e-6, 1.0, 1e3};
+  auto pick = [&](const double* values, int n) {
+    return values[std::uniform_int_distribution<int>(0, n - 1)(rng)];
+  };
+  auto snapped = [&](double scale) {
+    Vector3d v = uniformVector(rng, -scale, scale);
+    for (int i = 0; i < 3; ++i) {
+      if (uniform(rng, 0, 1) < 0.5) v(i) = 0.0;
+    }
+    return v;
+  };
+  for (int k = 0; k < 20000; ++k) {
+    Shape shape;
+    shape.type = kShapeTypes[k % 5];
+    shape.radius = pick(sizes, 3);
+    shape.half_length = pick(sizes, 3);
+    shape.half_sizes = Vector3d(pick(sizes, 3), pick(sizes, 3), pick(sizes, 3));
+    const double scale = pick(sizes, 3);
+    Feature feature;
+    feature.radius = uniform(rng, 0, 1) < 0.5 ? 0.0 : pick(sizes, 3);
+    feature.p0 = snapped(scale);
+    const double lengths[] = {0.0, 1e-12, 1.0};
+    Vector3d axis = snapped(1.0);
+    if (axis.norm() > 0.0) axis.normalize();
+    feature.p1 = feature.p0 + pick(lengths, 3) * axis;
+    RigidMotion a, b;
+    a.position = snapped(scale);
+    b.position = snapped(scale);
+    if (uniform(rng, 0, 1) < 0.5) a.rotation = randomRotation(rng);
+    if (uniform(rng, 0, 1) < 0.5) b.rotation = randomRotation(rng);
+    const double speed = pick(sizes, 3);
+    a.velocity = normalVector(rng, speed);
+    a.angular_velocity = normalVector(rng, speed);
+    a.acceleration = normalVector(rng, speed);
+    a.angular_acceleration = normalVector(rng, speed);
+    b.velocity = normalVector(rng, speed);
+    b.angular_velocity = normalVector(rng, speed);
+    const FeatureDistance d = featureDistance(feature, a, shape, b);
+    ASSERT_TRUE(std::isfinite(d.value) && std::isfinite(d.rate) && std::isfinite(d.second) &&
+                d.witness.allFinite() && d.normal.allFinite())
+        << name(shape.type) << " #" << k << ": " << d.value << " " << d.rate << " " << d.second;
+    ASSERT_GE(d.s, 0.0);
+    ASSERT_LE(d.s, 1.0);
+    ASSERT_LE(d.normal.norm(), 1.0 + 1e-12);
   }
 }
 
