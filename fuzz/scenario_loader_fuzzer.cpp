@@ -103,9 +103,30 @@ void checkLoaded(const scenario::Scenario& s) {
     for (const std::string& key : s.safety.stage->constraint_parameters) {
       has_limits = has_limits || s.safety.parameters.has(key);
     }
-    SAFETWIST_FUZZ_CHECK(!s.constraints.empty() || (s.safety.stage->keeps_general_constraints &&
-                                                    (!s.workspace.empty() || has_limits)),
-                         "safety method %s with nothing to keep", s.safety.method().c_str());
+    SAFETWIST_FUZZ_CHECK(
+        !s.constraints.empty() || (s.safety.stage->keeps_general_constraints &&
+                                   (!s.workspace.empty() || !s.task_space.empty() || has_limits)),
+        "safety method %s with nothing to keep", s.safety.method().c_str());
+  }
+  // The task-space barriers: both groups or neither, one barrier per entry, every margin and
+  // tolerance finite and >= 0, and only a stage that keeps them (or none) beside them.
+  SAFETWIST_FUZZ_CHECK((s.task_space_hard != nullptr) == !s.task_space.empty() &&
+                           (s.task_space_kept != nullptr) == !s.task_space.empty(),
+                       "task-space groups without barriers, or barriers without groups");
+  if (!s.task_space.empty()) {
+    SAFETWIST_FUZZ_CHECK(s.task_space_hard->size() == static_cast<int>(s.task_space.size()) &&
+                             s.task_space_kept->size() == s.task_space_hard->size() &&
+                             s.task_space_hard->dof() == n,
+                         "task-space group sizes");
+    SAFETWIST_FUZZ_CHECK(s.safety.stage->keeps_general_constraints ||
+                             s.safety.stage->kind == safetwist::safety::StageKind::kNone,
+                         "task-space barriers with safety method %s", s.safety.method().c_str());
+  }
+  for (const auto& b : s.task_space) {
+    SAFETWIST_FUZZ_CHECK(std::isfinite(b.margin) && b.margin >= 0.0 && std::isfinite(b.tolerance) &&
+                             b.tolerance >= 0.0,
+                         "barrier %s: margin %g, tolerance %g", b.name.c_str(), b.margin,
+                         b.tolerance);
   }
   for (std::size_t i = 0; i < s.workspace.size(); ++i) {
     const auto& w = s.workspace[i];

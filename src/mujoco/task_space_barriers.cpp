@@ -103,8 +103,8 @@ RobotPiece RobotGeometryIndex::geomPiece(int geom, std::string& type_name) const
       break;
     }
     default: {
-      const char* names[] = {"plane", "hfield", "sphere", "capsule", "ellipsoid",
-                             "cylinder", "box", "mesh", "sdf"};
+      const char* names[] = {"plane",    "hfield", "sphere", "capsule", "ellipsoid",
+                             "cylinder", "box",    "mesh",   "sdf"};
       type_name = type >= 0 && type < 9 ? names[type] : "unknown";
       return piece;  // body -1: not a sphere or capsule
     }
@@ -205,8 +205,8 @@ TaskSpaceBarriers::TaskSpaceBarriers(const RobotGeometryIndex& index,
   other_frame_.resize(pairs_.size());
   for (std::size_t j = 0; j < pairs_.size(); ++j) {
     if (pairs_[j].other_piece >= 0) {
-      other_shape_[j] = geometry::featureShape(pieces_[pairs_[j].other_piece].feature,
-                                               other_frame_[j]);
+      other_shape_[j] =
+          geometry::featureShape(pieces_[pairs_[j].other_piece].feature, other_frame_[j]);
     }
   }
   last_.resize(pairs_.size());
@@ -329,8 +329,7 @@ void TaskSpaceBarriers::evaluate(ConstVectorRef q, ConstVectorRef q_dot, double 
       addGradient(slot, fd.witness, fd.normal, 1.0, g);
     } else {
       const int other = piece_slot_[pair.other_piece];
-      const geometry::RigidMotion frame =
-          geometry::attached(body_motion_[other], other_frame_[j]);
+      const geometry::RigidMotion frame = geometry::attached(body_motion_[other], other_frame_[j]);
       fd = geometry::featureDistance(pieces_[pair.piece].feature, body_motion_[slot],
                                      other_shape_[j], frame);
       addGradient(slot, fd.witness, fd.normal, 1.0, g);
@@ -339,7 +338,7 @@ void TaskSpaceBarriers::evaluate(ConstVectorRef q, ConstVectorRef q_dot, double 
     out.value(j) = fd.value - pair.margin;
     out.gradient.row(j) = g;
     out.time_rate(j) = fd.rate - g.transpose().dot(q_dot);  // h' = g^T q' + h_t
-    out.curvature(j) = fd.second;               // h'' at q'' = 0
+    out.curvature(j) = fd.second;                           // h'' at q'' = 0
   }
 }
 
@@ -359,9 +358,9 @@ void TaskSpaceBarriers::values(ConstVectorRef q, double t, VectorRef h) noexcept
     a.acceleration.setZero();
     a.angular_acceleration.setZero();
     if (pair.obstacle >= 0) {
-      last_[j] = geometry::featureDistance(pieces_[pair.piece].feature, a,
-                                           obstacles_[pair.obstacle].shape,
-                                           obstacle_motion_[pair.obstacle]);
+      last_[j] =
+          geometry::featureDistance(pieces_[pair.piece].feature, a, obstacles_[pair.obstacle].shape,
+                                    obstacle_motion_[pair.obstacle]);
     } else {
       geometry::RigidMotion& b = body_motion_[piece_slot_[pair.other_piece]];
       b.velocity.setZero();

@@ -636,11 +636,11 @@ void readSafety(const Context& ctx, const YAML::Node& node,
   // one, and a projection onto its linearisation keeps nothing between ticks.
   if (!s.task_space.empty() && !stage.keeps_general_constraints &&
       stage.kind != safety::StageKind::kNone) {
-    ctx.fail(node["method"], "safety.method",
-             "the task-space and self-collision barriers are kept by " + listOf(keepers, "and") +
-                 " (" + method + " keeps linear constraints only)",
-             "set safety.method: " + listOf(keepers, "or") +
-                 ", or remove collision and self_collision");
+    ctx.fail(
+        node["method"], "safety.method",
+        "the task-space and self-collision barriers are kept by " + listOf(keepers, "and") + " (" +
+            method + " keeps linear constraints only)",
+        "set safety.method: " + listOf(keepers, "or") + ", or remove collision and self_collision");
   }
   bool has_limits = false;  // one of the stage's own constraints is given
   for (const std::string& key : stage.constraint_parameters) {
@@ -830,10 +830,12 @@ detail::Override applyOverride(YAML::Node& root, const std::string& assignment,
 
 Scenario buildScenario(const YAML::Node& root, const Context& ctx, const std::string& stem) {
   MapReader top(ctx, root, "");
-  top.declare({"name", "duration", "control_rate", "integrator", "robot", "controller_model",
-               "initial_state", "trajectory", "controller", "constraints", "workspace", "safety",
-               "compare", "disturbance", "measurement", "actuation", "seed", "uncertainty",
-               "robot_geometry", "obstacles", "collision", "self_collision"});
+  top.declare({"name",       "duration",         "control_rate",   "integrator",
+               "robot",      "controller_model", "initial_state",  "trajectory",
+               "controller", "constraints",      "workspace",      "safety",
+               "compare",    "disturbance",      "measurement",    "actuation",
+               "seed",       "uncertainty",      "robot_geometry", "obstacles",
+               "collision",  "self_collision"});
   Scenario s;
   s.source_path = ctx.file;
   s.name = top.text("name", stem);

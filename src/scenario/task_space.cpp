@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <stdexcept>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -87,8 +87,8 @@ Eigen::Vector3d point3(MapReader& in, const std::string& key, const char* hint) 
 double radiusOf(MapReader& in, const std::string& key = "radius") {
   const double r = in.number(key);
   if (!(r > 0.0)) {
-    in.context().fail(in.node()[key], in.key(key), "expected a radius > 0 (m), got " +
-                                                       formatNumber(r),
+    in.context().fail(in.node()[key], in.key(key),
+                      "expected a radius > 0 (m), got " + formatNumber(r),
                       "a point has no radius: leave the key out");
   }
   return r;
@@ -133,15 +133,13 @@ class PieceTable {
           piece.feature.p0 = point3(in, "from", "m, in the body's frame");
           piece.feature.p1 = point3(in, "to", "m, in the body's frame");
           if (piece.feature.p0 == piece.feature.p1) {
-            ctx_.fail(in.node()["to"], key + ".to",
-                      "a capsule needs two different end points",
+            ctx_.fail(in.node()["to"], key + ".to", "a capsule needs two different end points",
                       "for a sphere give pos and radius");
           }
           piece.feature.radius = radiusOf(in);
         } else {
           piece.feature.p0 = piece.feature.p1 =
-              in.has("pos") ? point3(in, "pos", "m, in the body's frame")
-                            : Eigen::Vector3d::Zero();
+              in.has("pos") ? point3(in, "pos", "m, in the body's frame") : Eigen::Vector3d::Zero();
           piece.feature.radius = in.has("radius") ? radiusOf(in) : 0.0;
         }
       }
@@ -170,8 +168,7 @@ class PieceTable {
         out.push_back(add(piece));
       }
       if (out.empty()) {
-        ctx_.fail(at, key,
-                  "body '" + name + "' has no sphere or capsule geom in " + index_.file(),
+        ctx_.fail(at, key, "body '" + name + "' has no sphere or capsule geom in " + index_.file(),
                   "declare its geometry in robot_geometry, e.g. " + name + "_piece: {body: " +
                       name + ", from: [0, 0, 0], to: [0, 0, 0.1], radius: 0.05}");
       }
@@ -311,7 +308,8 @@ ObstacleShape readObstacle(const Context& ctx, const std::string& name, const YA
   if (type == "half_space") {
     o.shape.type = geometry::ShapeType::kHalfSpace;
     const Eigen::Vector3d normal = point3(in, "normal", "the normal out of the solid, x, y, z");
-    if (!(normal.norm() > 0.0)) ctx.fail(node["normal"], key + ".normal", "expected a nonzero normal");
+    if (!(normal.norm() > 0.0))
+      ctx.fail(node["normal"], key + ".normal", "expected a nonzero normal");
     const double offset = in.number("offset");
     o.rotation = zTo(normal.normalized());
     o.position = normal.normalized() * (offset / normal.norm());
@@ -375,13 +373,14 @@ std::vector<std::string> namesOf(const Context& ctx, const YAML::Node& node,
 void readTaskSpace(const Context& ctx, MapReader& top, Scenario& s) {
   if (!anyKey(top)) return;
   const char* first = firstKey(top);
-  const bool has_file = s.robot_type && (s.robot_type->name == "mujoco" ||
-                                         s.robot_type->name == "pinocchio") &&
+  const bool has_file = s.robot_type &&
+                        (s.robot_type->name == "mujoco" || s.robot_type->name == "pinocchio") &&
                         !s.robot_file.empty();
   if (!has_file) {
     ctx.fail(top.node()[first], first,
              "task-space barriers need the robot's file for its kinematics (robot types mujoco "
-             "and pinocchio); the robot (" + s.robot_description + ") has none",
+             "and pinocchio); the robot (" +
+                 s.robot_description + ") has none",
              "on a planar arm keep the tip in a half-plane with `workspace`");
   }
   std::unique_ptr<RobotGeometryIndex> index;
@@ -404,7 +403,8 @@ void readTaskSpace(const Context& ctx, MapReader& top, Scenario& s) {
     if (!obstacle_node.IsMap()) {
       ctx.fail(obstacle_node, "obstacles",
                "expected a map of named obstacles, e.g. table: {type: half_space, normal: [0, "
-               "0, 1], offset: 0}, got " + describe(obstacle_node));
+               "0, 1], offset: 0}, got " +
+                   describe(obstacle_node));
     }
     for (const auto& entry : obstacle_node) {
       obstacles.push_back(readObstacle(ctx, entry.first.Scalar(), entry.second));
@@ -569,7 +569,8 @@ void readTaskSpace(const Context& ctx, MapReader& top, Scenario& s) {
              "add collision: [{robot: PIECE, obstacle: OBSTACLE, margin: 0.02}]");
   }
   try {
-    auto hard = std::make_shared<mujoco::TaskSpaceBarriers>(*index, table.pieces(), obstacles, pairs);
+    auto hard =
+        std::make_shared<mujoco::TaskSpaceBarriers>(*index, table.pieces(), obstacles, pairs);
     std::vector<BarrierPair> kept_pairs = pairs;
     for (std::size_t j = 0; j < kept_pairs.size(); ++j) kept_pairs[j].margin += tolerances[j];
     s.task_space_kept =
@@ -690,9 +691,9 @@ std::string taskSpaceText(const Scenario& s) {
   std::string out = "  task-space barriers (" + std::to_string(s.task_space.size()) + "):\n";
   for (const TaskSpaceBarrierSpec& b : s.task_space) {
     out += "    " + b.name + std::string(width - b.name.size(), ' ') + "  " + b.piece + " vs " +
-           (b.self ? "robot piece " : "obstacle ") + b.other + ", distance >= " +
-           formatNumber(b.margin) + " m (kept: " + formatNumber(b.margin + b.tolerance) +
-           " m)\n";
+           (b.self ? "robot piece " : "obstacle ") + b.other +
+           ", distance >= " + formatNumber(b.margin) +
+           " m (kept: " + formatNumber(b.margin + b.tolerance) + " m)\n";
   }
   return out;
 }

@@ -11,13 +11,13 @@ namespace safetwist::trajectory {
 
 SineSumTrajectory::SineSumTrajectory(int dof, std::vector<SineTerm> terms)
     : dof_(dof), terms_(std::move(terms)) {
-  if (dof_ < 1) throw ConfigError("sines: expected at least 1 channel, got " + std::to_string(dof_));
+  if (dof_ < 1)
+    throw ConfigError("sines: expected at least 1 channel, got " + std::to_string(dof_));
   for (std::size_t k = 0; k < terms_.size(); ++k) {
     const SineTerm& term = terms_[k];
     const std::string which = "sines[" + std::to_string(k + 1) + "]";
     if (term.amplitude.size() != dof_ || !term.amplitude.allFinite()) {
-      throw ConfigError(which + ".amplitude: expected " + std::to_string(dof_) +
-                        " finite numbers");
+      throw ConfigError(which + ".amplitude: expected " + std::to_string(dof_) + " finite numbers");
     }
     if (!std::isfinite(term.frequency) || term.frequency < 0.0) {
       throw ConfigError(which + ".frequency: expected a finite number >= 0 (Hz), got " +

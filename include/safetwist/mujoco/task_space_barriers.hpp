@@ -132,7 +132,9 @@ class TaskSpaceBarriers final : public safety::BarrierGroup {
   /// After evaluate() or values(): piece k's core end points in the world (p0, p1; equal for
   /// a point), obstacle k's position, barrier j's witness point and normal. Real-time safe.
   Eigen::Vector3d pieceWorld(int k, bool end) const noexcept;
-  const Eigen::Vector3d& obstaclePosition(int k) const noexcept { return obstacle_motion_[k].position; }
+  const Eigen::Vector3d& obstaclePosition(int k) const noexcept {
+    return obstacle_motion_[k].position;
+  }
   const geometry::FeatureDistance& lastDistance(int j) const noexcept { return last_[j]; }
 
  private:

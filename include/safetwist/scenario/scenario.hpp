@@ -111,10 +111,10 @@ struct WorkspacePlane {
 /// "Task-space and self-collision barriers"): h = distance - margin >= 0 is the hard
 /// constraint (measured), h - tolerance >= 0 what the safety stage keeps.
 struct TaskSpaceBarrierSpec {
-  std::string name;   ///< "<piece>-<obstacle>" or "<piece>-<piece>": the log's phi_<name>
-  std::string piece;  ///< the robot piece
-  std::string other;  ///< the obstacle, or the other piece
-  bool self = false;  ///< other is a piece of the robot (self-collision)
+  std::string name;        ///< "<piece>-<obstacle>" or "<piece>-<piece>": the log's phi_<name>
+  std::string piece;       ///< the robot piece
+  std::string other;       ///< the obstacle, or the other piece
+  bool self = false;       ///< other is a piece of the robot (self-collision)
   double margin = 0.0;     ///< m, >= 0
   double tolerance = 0.0;  ///< m, >= 0
 };

@@ -16,7 +16,7 @@
 namespace safetwist::trajectory {
 
 struct SineTerm {
-  Vector amplitude;  ///< a_k, n entries, finite
+  Vector amplitude;        ///< a_k, n entries, finite
   double frequency = 0.0;  ///< f_k (Hz), finite, >= 0
   double phase = 0.0;      ///< phi_k (rad), finite
 };
