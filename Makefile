@@ -92,6 +92,10 @@ SANITIZE_ENV := \
   ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   LSAN_OPTIONS=suppressions=$(CURDIR)/sanitizers/lsan.supp:print_suppressions=0
+# Left out under the sanitizers: the 2 s joint-limit run on each of 10 example-robot-data arms
+# with both backends (33 s in the release build, minutes at -O1 with ASan; its code paths,
+# the scenario loop on MuJoCo and Pinocchio models, run in the other tests too).
+SANITIZE_EXCLUDE ?= RobotFiles.AJointLimitScenarioOnEachArmKeepsTheFilesLimits
 
 .PHONY: sanitize tidy tidy-deps
 
@@ -100,7 +104,8 @@ sanitize: pypi-deps
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
 	  -DSAFETWIST_WERROR=OFF -DSAFETWIST_BUILD_BENCHMARKS=OFF -DSAFETWIST_BUILD_PYTHON=OFF
 	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS)
-	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS)
+	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS) \
+	  -E '$(SANITIZE_EXCLUDE)'
 
 # `make tsan`: the threaded code under ThreadSanitizer (gcc -fsanitize=thread, -O1 -g,
 # assertions on) in TSAN_BUILD_DIR, only the targets it needs: the sweep's worker threads
