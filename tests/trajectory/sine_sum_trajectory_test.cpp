@@ -1,11 +1,12 @@
 // SineSumTrajectory: the path of a moving obstacle (a sum of sines with exact rates).
+#include "safetwist/trajectory/sine_sum_trajectory.hpp"
+
 #include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "safetwist/common/error.hpp"
-#include "safetwist/trajectory/sine_sum_trajectory.hpp"
 
 namespace safetwist::trajectory {
 namespace {
