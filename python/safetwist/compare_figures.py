@@ -9,6 +9,12 @@ and writes into OUTDIR:
   compare_torque.png      tau_i(t) of each method, per joint, in a window around the first
                           time q_d leaves the tightened set (where the methods differ most)
   compare_error.png       ||q - q_r||(t) of each method (log scale)
+For a scenario with task-space barriers (safetwist.task_space_figures), with `compare --logs`
+(each method's log.csv) it also writes
+  compare_task_space_distance.png  per barrier, each method's distance, the margin dashed
+and compare_task_space_3d.png where every method's directory holds task_space.csv (the CLI
+writes none there: draw the 3-D comparison from run directories with
+`python3 -m safetwist.plot --task-space-compare RUN_DIR RUN_DIR... OUT.png`).
 With `compare --runs N` (each method has runs.csv instead of trace.csv) it writes instead:
   compare_sweep.png       per method, the distribution over the runs of max_constraint_value
                           (bound 0 marked) and of rms_safe_tracking_error (box plots)
@@ -27,6 +33,7 @@ import numpy as np  # noqa: E402
 
 from .run_figures import load_log as load_trace  # noqa: E402  (same CSV layout)
 from .sweep_figures import load_runs  # noqa: E402  (runs.csv has a status column)
+from . import task_space_figures  # noqa: E402
 
 
 def load_methods(compare_dir):
@@ -157,7 +164,31 @@ def main(argv):
     constraint_figure(methods, os.path.join(out_dir, "compare_constraint.png"))
     torque_figure(methods, os.path.join(out_dir, "compare_torque.png"))
     error_figure(methods, os.path.join(out_dir, "compare_error.png"))
+    task_space_comparison(compare_dir, methods, out_dir)
     return 0
+
+
+def task_space_comparison(compare_dir, methods, out_dir):
+    """The task-space figures of a comparison whose methods have full logs (--logs); none
+    without task-space barriers or without the logs. Returns the file names written."""
+    if not all(task_space_figures.has_task_space(summary) for _, _, summary in methods):
+        return []
+    runs = []
+    for name, _, summary in methods:
+        d = os.path.join(compare_dir, "methods", name)
+        if not os.path.isfile(os.path.join(d, "log.csv")):
+            return []
+        positions = os.path.join(d, "task_space.csv")
+        runs.append((name, load_trace(os.path.join(d, "log.csv")), summary,
+                     task_space_figures.load_table(positions) if os.path.isfile(positions)
+                     else None))
+    written = ["compare_task_space_distance.png"]
+    task_space_figures.compare_distance_figure([r[:3] for r in runs],
+                                               os.path.join(out_dir, written[0]))
+    if all(r[3] is not None and "pieces" in r[2]["task_space"] for r in runs):
+        written.append("compare_task_space_3d.png")
+        task_space_figures.compare_scene_figure(runs, os.path.join(out_dir, written[1]))
+    return written
 
 
 if __name__ == "__main__":

@@ -1,11 +1,17 @@
 """Figures of any safetwist output directory, or of a run made from Python.
 
     python3 -m safetwist.plot DIR [OUTDIR]
+    python3 -m safetwist.plot --task-space-compare RUN_DIR RUN_DIR [RUN_DIR...] OUT.png
 
 DIR is what `safetwist run`, `compare`, `sweep` or `merge` wrote. The kind is told by its
 files: log.csv + summary.json (a run: the paper's Figs. 1-4 and the torque), comparison.csv
 (a comparison: overlays, or box plots with --runs), runs.csv (a sweep: histograms). The
 figures go to OUTDIR, by default DIR/figures. The CLI draws its figures with this module.
+
+--task-space-compare draws runs of one scenario with task-space barriers (e.g. with
+`--set safety.method=none` and with a safety stage) into one figure OUT.png: each run's
+pieces' paths in 3-D with the obstacles, side by side, and every run's distance per barrier
+(safetwist.task_space_figures).
 
 From Python, ``plot_run(safetwist.run(scenario), OUTDIR)`` draws a run that never touched
 the disk. Needs numpy and matplotlib only (Debian: python3-numpy, python3-matplotlib), not
@@ -14,7 +20,7 @@ the compiled extension.
 import os
 import sys
 
-from . import compare_figures, run_figures, sweep_figures
+from . import compare_figures, run_figures, sweep_figures, task_space_figures
 
 
 def kind_of(directory):
@@ -56,6 +62,16 @@ def plot_run(result, out_dir):
 
 
 def main(argv):
+    if len(argv) >= 2 and argv[1] == "--task-space-compare":
+        if len(argv) < 5:
+            print(__doc__, file=sys.stderr)
+            return 2
+        try:
+            task_space_figures.compare_runs(argv[2:-1], argv[-1])
+        except ValueError as error:
+            print(f"safetwist.plot: error: {error}", file=sys.stderr)
+            return 2
+        return 0
     if len(argv) not in (2, 3):
         print(__doc__, file=sys.stderr)
         return 2

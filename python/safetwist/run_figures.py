@@ -9,6 +9,9 @@ writes into OUTDIR:
   fig3_gamma.png           the adaptive gains gamma_i(t) (another law's gain: docs/scenario.md)
   fig4_tracking_error.png  e(t) = q - q_r per joint
   fig5_torque.png          tau(t) per joint (not in the paper; shows chattering)
+and for a scenario with task-space barriers (summary.json "task_space"; safetwist.task_space_figures):
+  fig_task_space_3d.png        the pieces' paths in 3-D with the obstacles (task_space.csv)
+  fig_task_space_distance.png  each barrier's distance over time, margin dashed, violations red
 (The printed paper swaps the captions of its Fig. 3 and Fig. 4; these files follow the
 content.) Needs numpy and matplotlib (Debian: python3-numpy, python3-matplotlib).
 """
@@ -21,6 +24,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from . import task_space_figures  # noqa: E402
 
 
 # log.csv of older safetwist versions named q' and q_r' "dq" and "dqr": read as q_dot and qr_dot.
@@ -111,19 +116,26 @@ def per_joint_figure(t, values, name, unit, color, width, title, path):
 
 
 def main(argv):
-    """main([prog, LOG.csv, SUMMARY.json, OUTDIR]): the figures of one run's files."""
+    """main([prog, LOG.csv, SUMMARY.json, OUTDIR]): the figures of one run's files (and of
+    task_space.csv beside LOG.csv, if there)."""
     if len(argv) != 4:
         print(__doc__, file=sys.stderr)
         return 2
     log_path, summary_path, out_dir = argv[1:]
     with open(summary_path) as f:
         summary = json.load(f)
-    return draw(load_log(log_path), summary, out_dir)
+    positions_path = os.path.join(os.path.dirname(log_path), "task_space.csv")
+    positions = None
+    if task_space_figures.has_task_space(summary) and os.path.isfile(positions_path):
+        positions = task_space_figures.load_table(positions_path)
+    return draw(load_log(log_path), summary, out_dir, positions)
 
 
-def draw(log, summary, out_dir):
+def draw(log, summary, out_dir, task_space_positions=None):
     """The figures of a run: log maps log.csv's column names to arrays, summary is
-    summary.json as a dict (what safetwist.run returns as 'log' and 'summary')."""
+    summary.json as a dict (what safetwist.run returns as 'log' and 'summary'). With
+    task-space barriers in summary, also their distances, and given task_space_positions
+    (task_space.csv as column name -> array) the pieces' paths in 3-D."""
     n = int(summary["dof"])
     t = log["t"]
     q, qd, qr = block(log, "q", n), block(log, "qd", n), block(log, "qr", n)
@@ -226,6 +238,7 @@ def draw(log, summary, out_dir):
                      os.path.join(out_dir, "fig4_tracking_error.png"))
     per_joint_figure(t, tau, "tau", "N m", "C4", 0.8, f"Torque — {title}",
                      os.path.join(out_dir, "fig5_torque.png"))
+    task_space_figures.draw(log, summary, task_space_positions, out_dir, title)
     return 0
 
 
