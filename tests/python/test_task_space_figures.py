@@ -190,6 +190,26 @@ def test_compare_with_logs_draws_the_distances_per_method(runs, tmp_path):
     common = ["compare_constraint.png", "compare_error.png", "compare_torque.png"]
     assert figures(tmp_path / "logs") == sorted(common + ["compare_task_space_distance.png"])
     assert figures(tmp_path / "plain") == common  # without the logs: as before
+    # with each method's task_space.csv (the CLI writes none there) the 3-D comparison too
+    for method, run in (("scenario+none", "none"), ("scenario+reference_governor", "governor")):
+        (tmp_path / "logs" / "methods" / method / "task_space.csv").write_bytes(
+            (runs[run] / "task_space.csv").read_bytes())
+    redrawn = tmp_path / "redrawn"
+    subprocess.run([sys.executable, "-P", "-m", "safetwist.plot", str(tmp_path / "logs"),
+                    str(redrawn)], check=True, capture_output=True)
+    assert sorted(p.name for p in redrawn.glob("*.png")) == sorted(
+        common + ["compare_task_space_3d.png", "compare_task_space_distance.png"])
+
+
+def test_a_run_made_in_python_gets_the_distances(runs, tmp_path):
+    import safetwist
+    import safetwist.plot
+
+    result = safetwist.run(safetwist.load_scenario(str(runs["scenario"]), ["duration=0.5"]))
+    safetwist.plot.plot_run(result, str(tmp_path))
+    # no task_space.csv from Python: the distances, not the 3-D paths
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == sorted(
+        PAPER_FIGURES + ["fig_task_space_distance.png"])
 
 
 def test_task_space_compare_of_run_directories(runs, tmp_path):
