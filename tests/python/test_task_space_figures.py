@@ -144,6 +144,34 @@ def test_the_paths_drawn_come_from_task_space_csv(runs):
                                   np.tile([0.45, 0.25, 0.55], (ticks, 1)))
 
 
+def test_the_scene_drawn_agrees_with_the_barriers(runs):
+    """The obstacles as drawn (position, rotation, sizes) and the hand's path give back the
+    distances of the C++ barriers: the drawing's conventions are the barriers'."""
+    directory = runs["none"]
+    summary = json.loads((directory / "summary.json").read_text())
+    log = tsf.load_table(directory / "log.csv")
+    positions = tsf.load_table(directory / "task_space.csv")
+    barriers = {b["name"]: b for b in summary["task_space"]["barriers"]}
+    obstacles = {o["name"]: o for o in summary["task_space"]["obstacles"]}
+    hand_piece = next(p for p in summary["task_space"]["pieces"] if p["name"] == "hand")
+    hand, radius = tsf.piece_path(positions, hand_piece), hand_piece["radius"]
+
+    def local(obstacle):  # the hand's centre in the obstacle's frame
+        return (hand - obstacle["position"]) @ tsf.rotation(obstacle)
+
+    table, ball, crate = obstacles["table"], obstacles["ball"], obstacles["crate"]
+    drawn = {
+        "hand-table": local(table)[:, 2] - radius,
+        "hand-ball": np.linalg.norm(hand - ball["position"], axis=1) - ball["radius"] - radius,
+        # outside the box (its barrier's distance stays positive): the clamped excess
+        "hand-crate": np.linalg.norm(np.maximum(np.abs(local(crate)) - crate["half_sizes"], 0.0),
+                                     axis=1) - radius,
+    }
+    for name, distance in drawn.items():
+        np.testing.assert_allclose(distance, tsf.barrier_distance(log, barriers[name])[0],
+                                   rtol=0, atol=1e-12, err_msg=name)
+
+
 def test_box_corners_follow_position_rotation_and_half_sizes():
     # 90 degrees about z: local x -> world y, local y -> world -x (row-major, local to world)
     box = {"type": "box", "position": [1.0, 2.0, 3.0],
