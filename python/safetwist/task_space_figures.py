@@ -281,7 +281,7 @@ def draw_scene(ax, summary, positions, limits, others=()):
     ax.set_xlim(*limits[0])
     ax.set_ylim(*limits[1])
     ax.set_zlim(*limits[2])
-    ax.set_box_aspect([hi - lo for lo, hi in limits])
+    ax.set_box_aspect([hi - lo for lo, hi in limits], zoom=0.85)  # room for the z label
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
@@ -420,6 +420,8 @@ def compare_scene_figure(runs, path):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6, loc="upper right")
     if first is not None:
+        for ax in fig.axes[count:-1]:
+            ax.tick_params(labelbottom=False)
         fig.axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"{runs[0][2]['scenario']}: the pieces' paths of each run (top) and the "
                  "distance of each barrier (< margin: violated)", fontsize=10)
