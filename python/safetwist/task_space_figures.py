@@ -327,8 +327,10 @@ def distance_figure(log, summary, title, path):
         ax.plot(t, distance, "C0", lw=1.2, label="distance d")
         _margin_lines(ax, barrier)
         seconds = np.count_nonzero(violated) * (t[1] - t[0] if len(t) > 1 else 0.0)
-        ax.set_title(f"{_barrier_label(barrier)}: min d = {distance.min():.4g} m, "
-                     f"violated {seconds:.4g} s", fontsize=8)
+        # max phi too: a violation far below the printed digits of min d still shows
+        ax.set_title(f"{_barrier_label(barrier)}: min d = {distance.min():.4g} m, max phi = "
+                     f"{float(barrier['margin']) - distance.min():.3g} m, violated "
+                     f"{seconds:.4g} s", fontsize=8)
         ax.set_ylabel("d [m]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
