@@ -216,12 +216,14 @@ def test_compare_with_logs_draws_the_distances_per_method(runs, tmp_path):
         "--logs")
     cli("compare", str(runs["scenario"]), "--methods", methods, "--out", str(tmp_path / "plain"))
     common = ["compare_constraint.png", "compare_error.png", "compare_torque.png"]
-    assert figures(tmp_path / "logs") == sorted(common + ["compare_task_space_distance.png"])
+    # compare writes each method's task_space.csv; with the logs: the 3-D comparison and the
+    # distances per method
+    assert figures(tmp_path / "logs") == sorted(
+        common + ["compare_task_space_3d.png", "compare_task_space_distance.png"])
     assert figures(tmp_path / "plain") == common  # without the logs: as before
-    # with each method's task_space.csv (the CLI writes none there) the 3-D comparison too
-    for method, run in (("scenario+none", "none"), ("scenario+reference_governor", "governor")):
-        (tmp_path / "logs" / "methods" / method / "task_space.csv").write_bytes(
-            (runs[run] / "task_space.csv").read_bytes())
+    for method in ("scenario+none", "scenario+reference_governor"):
+        assert (tmp_path / "logs" / "methods" / method / "task_space.csv").is_file()
+    # redrawn from the directory by safetwist.plot: the same figures
     redrawn = tmp_path / "redrawn"
     subprocess.run([sys.executable, "-P", "-m", "safetwist.plot", str(tmp_path / "logs"),
                     str(redrawn)], check=True, capture_output=True)
