@@ -61,6 +61,15 @@
 /// dt = 1e-3, a 2 m arm at 2 rad/s: ~1e-7 m). Add a margin of that size to the barrier
 /// (PlanarTipHalfPlaneBarrier's margin) for a strict guarantee.
 ///
+/// Time-varying barriers (BarrierGroup: task-space distances, obstacles that move). With
+/// h(q, t), h' = g^T v + h_t and u = g^T a + c, where c holds every term of h'' but g^T a
+/// (q'^T Hess h q', 2 q'^T grad h_t, h_tt); the rows are (G3a) and (G3b) with this h' and c,
+/// taken at the time of the tick (setTime()). The argument above carries over: the
+/// prediction h(k+1) = h + dt h' + dt^2/2 u is exact to O(dt^3), with the path's jerk in the
+/// error bound. Feasibility is not guaranteed: an obstacle that approaches faster than the
+/// reference can brake (acceleration limits, or another barrier in the way) leaves no
+/// admissible a, and the relaxed fallback below is used (kInfeasible, counted).
+///
 /// Joint velocity limits, relative degree one (discrete CBF for v_max - |q_r,i'|, rate
 /// gamma_v = velocity_recovery in (0, 1]):
 ///
