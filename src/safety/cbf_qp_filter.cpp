@@ -314,10 +314,12 @@ SafetyStageEntry cbfQpEntry() {
       "tracks q_d itself";
   e.documentation =
       "Besides `constraints` it keeps the `workspace` barriers (h'' = grad h^T q'' + q'^T Hess "
-      "h q') and the joint limits of its keys, on the measured state: a velocity limit is the "
-      "condition h' + k1 h >= 0 on h = v_max -+ q_i', an acceleration limit a bound on q''. "
-      "With a limit or a workspace entry it may run without `constraints`. The conditions "
-      "and the relaxed QP: include/safetwist/safety/cbf_qp_filter.hpp.";
+      "h q'), the task-space and self-collision barriers (`collision`, `self_collision`; h' = "
+      "grad h^T q' + h_t when an obstacle moves) and the joint limits of its keys, on the "
+      "measured state: a velocity limit is the condition h' + k1 h >= 0 on h = v_max -+ q_i', "
+      "an acceleration limit a bound on q''. With a limit, a workspace entry or a barrier it "
+      "may run without `constraints`. The conditions and the relaxed QP: "
+      "include/safetwist/safety/cbf_qp_filter.hpp.";
   e.schema = CbfQpSettings::schema().schema();
   e.keeps_general_constraints = true;
   e.needs_constraints = true;

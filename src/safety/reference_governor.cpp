@@ -361,10 +361,11 @@ SafetyStageEntry referenceGovernorEntry() {
       "that keeps every constraint invariant for the reference in discrete time. q_r = q_d bit "
       "for bit while no constraint is near; q_r' is continuous, only q_r'' jumps";
   e.documentation =
-      "Besides `constraints` it keeps the `workspace` barriers and the joint limits of its "
-      "keys, on the reference; the arm follows it through the tracking controller. With a "
-      "limit or a workspace entry it may run without `constraints`. The conditions: "
-      "include/safetwist/safety/reference_governor.hpp.";
+      "Besides `constraints` it keeps the `workspace` barriers, the task-space and "
+      "self-collision barriers (`collision`, `self_collision`, with obstacles that move) and "
+      "the joint limits of its keys, on the reference; the arm follows it through the "
+      "tracking controller. With a limit, a workspace entry or a barrier it may run without "
+      "`constraints`. The conditions: include/safetwist/safety/reference_governor.hpp.";
   e.schema = ReferenceGovernorSettings::schema().schema();
   e.keeps_general_constraints = true;
   e.needs_constraints = true;
