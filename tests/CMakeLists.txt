@@ -74,6 +74,8 @@ if(TARGET test_mujoco)
   find_package(orocos_kdl REQUIRED)
   target_include_directories(test_mujoco SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(test_mujoco PRIVATE ${orocos_kdl_LIBRARIES})
+  # The task-space barrier tests move obstacles along a sum of sines.
+  target_link_libraries(test_mujoco PRIVATE safetwist_trajectory)
 endif()
 
 # MuJoCo's errors, warnings, model file limits and the file's actuators through the CLI (exit

@@ -300,8 +300,12 @@ void TaskSpaceBarriers::obstacleMotions(double t, bool motion) noexcept {
 void TaskSpaceBarriers::addGradient(int slot, const Eigen::Vector3d& x, const Eigen::Vector3d& n,
                                     double sign, Eigen::RowVectorXd& g) const noexcept {
   // n^T J_p(x) = n^T J_p + ((x - o) x n)^T J_r (the material point x of the body).
-  const Eigen::Vector3d moment = (x - body_motion_[slot].position).cross(n);
-  g.noalias() += sign * (n.transpose() * jac_p_[slot] + moment.transpose() * jac_r_[slot]);
+  // Two products, each straight into g: Eigen evaluates a product nested in a sum into a
+  // heap temporary (n columns), which the real-time rule forbids.
+  const Eigen::Vector3d moment = sign * (x - body_motion_[slot].position).cross(n);
+  const Eigen::Vector3d normal = sign * n;
+  g.noalias() += normal.transpose() * jac_p_[slot];
+  g.noalias() += moment.transpose() * jac_r_[slot];
 }
 
 void TaskSpaceBarriers::evaluate(ConstVectorRef q, ConstVectorRef q_dot, double t,
@@ -338,7 +342,10 @@ void TaskSpaceBarriers::evaluate(ConstVectorRef q, ConstVectorRef q_dot, double 
     }
     out.value(j) = fd.value - pair.margin;
     out.gradient.row(j) = g;
-    out.time_rate(j) = fd.rate - g.transpose().dot(q_dot);  // h' = g^T q' + h_t
+    // h' = g^T q' + h_t. Only a moving obstacle gives h_t != 0: for the others D' - g^T q'
+    // is zero but for rounding, and a static barrier's h_t is exactly 0 (barrier_group.hpp).
+    const bool moving = pair.obstacle >= 0 && obstacles_[pair.obstacle].path != nullptr;
+    out.time_rate(j) = moving ? fd.rate - g.dot(q_dot.transpose()) : 0.0;
     out.curvature(j) = fd.second;               // h'' at q'' = 0
   }
 }
