@@ -90,6 +90,18 @@ if(TARGET test_mujoco AND TARGET safetwist_cli)
   endforeach()
 endif()
 
+# The task-space keys through the CLI: a refusal at load is exit status 2 with
+# file:line:column and nothing written.
+if(TARGET test_mujoco AND TARGET safetwist_cli)
+  foreach(case task_space_bad_input_exit_2)
+    add_test(NAME cli.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/task_space_test.sh ${case}
+                     $<TARGET_FILE:safetwist_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.${case} PROPERTIES LABELS "mujoco;cli" TIMEOUT 300
+                         SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+
 # The safety tests check the QP solver against NLopt's SLSQP, and run every registered
 # stage (registry/builtin.hpp).
 if(TARGET test_safety)
