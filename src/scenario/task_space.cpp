@@ -74,6 +74,24 @@ std::string listNames(const std::vector<std::string>& names, std::size_t max = 4
   return out.empty() ? "none" : out;
 }
 
+/// "" when `name` can stand in the columns it gives log.csv (phi_<piece>-<obstacle>) and
+/// task_space.csv (<piece>_x0, ...), which are written unquoted: ASCII letters, digits, '_',
+/// '-' and '.'. Else what is wrong with it (a comma or a quote would shift every column
+/// after it).
+std::string columnNameProblem(const std::string& name) {
+  if (name.empty()) return "expected a non-empty name";
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) {
+      return "the name '" + printable(name) + "' has '" + printable(std::string(1, c)) +
+             "': a barrier's name is a column of log.csv, written unquoted; use letters, "
+             "digits, '_', '-' and '.'";
+    }
+  }
+  return "";
+}
+
 /// The rotation taking local z to the unit vector u.
 Eigen::Matrix3d zTo(const Eigen::Vector3d& u) {
   return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), u).toRotationMatrix();
@@ -110,7 +128,10 @@ class PieceTable {
     }
     for (const auto& entry : node) {
       const std::string name = entry.first.Scalar();
-      const std::string key = "robot_geometry." + name;
+      const std::string key = "robot_geometry." + printable(name);
+      if (const std::string problem = columnNameProblem(name); !problem.empty()) {
+        ctx_.fail(entry.first, key, problem);
+      }
       MapReader in(ctx_, entry.second, key);
       RobotPiece piece;
       const int kinds = int(in.has("site")) + int(in.has("geom")) + int(in.has("body"));
@@ -407,6 +428,9 @@ void readTaskSpace(const Context& ctx, MapReader& top, Scenario& s) {
                "0, 1], offset: 0}, got " + describe(obstacle_node));
     }
     for (const auto& entry : obstacle_node) {
+      if (const std::string problem = columnNameProblem(entry.first.Scalar()); !problem.empty()) {
+        ctx.fail(entry.first, "obstacles." + printable(entry.first.Scalar()), problem);
+      }
       obstacles.push_back(readObstacle(ctx, entry.first.Scalar(), entry.second));
     }
   }
@@ -418,6 +442,10 @@ void readTaskSpace(const Context& ctx, MapReader& top, Scenario& s) {
   std::vector<double> tolerances;
   const auto addPair = [&](const YAML::Node& at, const std::string& key, BarrierPair pair,
                            double tolerance) {
+    // A name from the robot's file (a geom, body or site) becomes a column too.
+    if (const std::string problem = columnNameProblem(pair.name); !problem.empty()) {
+      ctx.fail(at, key, problem, "declare the piece in robot_geometry under another name");
+    }
     for (const BarrierPair& p : pairs) {
       if (p.name == pair.name) {
         ctx.fail(at, key, "the barrier " + pair.name + " is given twice", "keep one");

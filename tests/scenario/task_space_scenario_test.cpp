@@ -176,6 +176,20 @@ TEST(TaskSpaceScenario, AnInitialConfigurationInCollisionNamesThePairAndTheDista
   EXPECT_EQ(s.task_space.size(), 1u);
 }
 
+TEST(TaskSpaceScenario, ANameThatWouldBreakTheLogsColumnsIsRefused) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
+  // A barrier is the column phi_<piece>-<obstacle> of log.csv, written unquoted: a comma in
+  // a name shifted every column after it (the run went through and wrote a broken log).
+  const std::string base = pandaScenario();
+  expectNeedles(refusal(edited(edited(base, "  table: {", "  \"ta,ble\": {"), "obstacle: table",
+                               "obstacle: \"ta,ble\"")),
+                {"case.yaml:14:3: obstacles.ta,ble: the name 'ta,ble' has ','",
+                 "a column of log.csv"});
+  expectNeedles(refusal(edited(edited(base, "  hand: {", "  \"my hand\": {"), "robot: hand",
+                               "robot: \"my hand\"")),
+                {"case.yaml:12:3: robot_geometry.my hand: the name 'my hand' has ' '"});
+}
+
 TEST(TaskSpaceScenario, ARobotWithoutAFileIsRefused) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
   const std::string planar =
