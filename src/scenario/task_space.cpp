@@ -332,10 +332,14 @@ ObstacleShape readObstacle(const Context& ctx, const std::string& name, const YA
   if (type == "half_space") {
     o.shape.type = geometry::ShapeType::kHalfSpace;
     const Eigen::Vector3d normal = point3(in, "normal", "the normal out of the solid, x, y, z");
-    if (!(normal.norm() > 0.0)) ctx.fail(node["normal"], key + ".normal", "expected a nonzero normal");
+    // stableNorm: the normal's length may overflow a plain norm (|normal| > 1e154) and
+    // then gave a wrong plane.
+    const double length = normal.stableNorm();
+    if (!(length > 0.0)) ctx.fail(node["normal"], key + ".normal", "expected a nonzero normal");
     const double offset = in.number("offset");
-    o.rotation = zTo(normal.normalized());
-    o.position = normal.normalized() * (offset / normal.norm());
+    const Eigen::Vector3d unit = normal / length;
+    o.rotation = zTo(unit);
+    o.position = unit * (offset / length);
   } else if (type == "sphere") {
     o.shape.type = geometry::ShapeType::kSphere;
     o.position = point3(in, "pos", "m, x, y, z");

@@ -190,6 +190,27 @@ TEST(TaskSpaceScenario, ANameThatWouldBreakTheLogsColumnsIsRefused) {
                 {"case.yaml:12:3: robot_geometry.my hand: the name 'my hand' has ' '"});
 }
 
+TEST(TaskSpaceScenario, AHalfSpaceIsTheSamePlaneForAnyLengthOfItsNormal) {
+  SAFETWIST_SKIP_WITHOUT_MUJOCO();
+  // {normal^T x <= offset}: scaling both by 1e300 is the same solid (the normal's plain
+  // norm overflowed and the plane was another one).
+  const auto distance = [](const std::string& table) {
+    const Scenario s = loadScenarioFromString(
+        edited(pandaScenario(), "{type: half_space, normal: [0, 0, 1], offset: 0.3}", table),
+        "case.yaml");
+    std::unique_ptr<safety::BarrierGroup> group = s.task_space_hard->clone();
+    Vector h(1);
+    group->values(s.settings.q0, 0.0, h);
+    return h[0];
+  };
+  const double unit = distance("{type: half_space, normal: [0.6, 0, 0.8], offset: 0.3}");
+  const double scaled = distance("{type: half_space, normal: [6e299, 0, 8e299], offset: 3e299}");
+  const double small = distance("{type: half_space, normal: [6e-300, 0, 8e-300], offset: 3e-300}");
+  EXPECT_NEAR(scaled, unit, 1e-15);
+  EXPECT_NEAR(small, unit, 1e-15);
+  EXPECT_GT(unit, 0.1);  // the hand is outside the solid, beyond the margin
+}
+
 TEST(TaskSpaceScenario, ARobotWithoutAFileIsRefused) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
   const std::string planar =
