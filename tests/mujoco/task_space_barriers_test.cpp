@@ -43,11 +43,16 @@ Eigen::Matrix3d rotation(double angle, const Eigen::Vector3d& axis) {
 
 const char* typeName(ShapeType type) {
   switch (type) {
-    case ShapeType::kHalfSpace: return "half_space";
-    case ShapeType::kSphere: return "sphere";
-    case ShapeType::kCapsule: return "capsule";
-    case ShapeType::kBox: return "box";
-    case ShapeType::kCylinder: return "cylinder";
+    case ShapeType::kHalfSpace:
+      return "half_space";
+    case ShapeType::kSphere:
+      return "sphere";
+    case ShapeType::kCapsule:
+      return "capsule";
+    case ShapeType::kBox:
+      return "box";
+    case ShapeType::kCylinder:
+      return "cylinder";
   }
   return "?";
 }
@@ -64,9 +69,9 @@ std::vector<ObstacleShape> obstaclesOfEveryType() {
   ObstacleShape table;
   table.name = "table";
   table.shape.type = ShapeType::kHalfSpace;
-  table.rotation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
-                                                      Eigen::Vector3d(0.2, 0.1, 1.0))
-                       .toRotationMatrix();
+  table.rotation =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0.2, 0.1, 1.0))
+          .toRotationMatrix();
   table.position = Eigen::Vector3d(0.0, 0.0, 0.25);
   out.push_back(table);
   ObstacleShape ball;
@@ -161,8 +166,8 @@ struct PandaSetup {
       }
     }
     // Self-collision, bodies at least two joints apart (4-7, 2-5, 3-6, 2-7).
-    const int self[][2] = {{link7, link4_b}, {link5, link2}, {link3_capsule, link6_sphere},
-                           {flange, link2}};
+    const int self[][2] = {
+        {link7, link4_b}, {link5, link2}, {link3_capsule, link6_sphere}, {flange, link2}};
     for (const auto& s : self) {
       EXPECT_FALSE(index.adjacent(pieces[s[0]].body, pieces[s[1]].body));
       BarrierPair pair;
@@ -202,7 +207,8 @@ int region(const TaskSpaceBarriers& group, int j) {
     const geometry::Shape& s = o.shape;
     switch (s.type) {
       case ShapeType::kHalfSpace:
-      case ShapeType::kSphere: break;
+      case ShapeType::kSphere:
+        break;
       case ShapeType::kCapsule:
         shape_class = y.z() < -s.half_length ? 0 : (y.z() > s.half_length ? 2 : 1);
         break;
@@ -224,9 +230,9 @@ int region(const TaskSpaceBarriers& group, int j) {
         const bool side = rho > s.radius;
         const bool cap = std::abs(y.z()) > s.half_length;
         shape_class = int(side) + 2 * int(cap) + 4 * int(y.z() > 0.0 && cap);
-        if (!side && !cap) shape_class = rho - s.radius > std::abs(y.z()) - s.half_length
-                                             ? 10
-                                             : 11 + int(y.z() > 0.0);
+        if (!side && !cap)
+          shape_class =
+              rho - s.radius > std::abs(y.z()) - s.half_length ? 10 : 11 + int(y.z() > 0.0);
         break;
       }
     }
@@ -331,25 +337,25 @@ TEST(TaskSpaceBarriers, GradientTimeRateAndCurvatureMatchFiniteDifferencesForEve
       ++e.checked;
       const double g_scale = std::max(terms.gradient.row(j).cwiseAbs().maxCoeff(), 1.0);
       e.gradient = std::max(
-          e.gradient,
-          (terms.gradient.row(j) - fd_gradient.row(j)).cwiseAbs().maxCoeff() / g_scale);
+          e.gradient, (terms.gradient.row(j) - fd_gradient.row(j)).cwiseAbs().maxCoeff() / g_scale);
       e.time_rate = std::max(e.time_rate, std::abs(terms.time_rate[j] - fd_time_rate[j]) /
                                               std::max(std::abs(terms.time_rate[j]), 1.0));
       const double rate_plus = plus.gradient.row(j).dot(v) + plus.time_rate[j];
       const double rate_minus = minus.gradient.row(j).dot(v) + minus.time_rate[j];
       const double fd_curvature = (rate_plus - rate_minus) / (2.0 * eps);
-      e.curvature = std::max(e.curvature, std::abs(terms.curvature[j] - fd_curvature) /
-                                              std::max(std::abs(terms.curvature[j]),
-                                                       v.squaredNorm()));
+      e.curvature =
+          std::max(e.curvature, std::abs(terms.curvature[j] - fd_curvature) /
+                                    std::max(std::abs(terms.curvature[j]), v.squaredNorm()));
     }
   }
-  std::printf("%-28s %8s %8s %10s %10s %10s\n", "pair type", "checked", "skipped", "grad",
-              "h_t", "c");
+  std::printf("%-28s %8s %8s %10s %10s %10s\n", "pair type", "checked", "skipped", "grad", "h_t",
+              "c");
   for (const auto& [type, e] : errors) {
     std::printf("%-28s %8ld %8ld %10.2e %10.2e %10.2e\n", type.c_str(), e.checked, e.skipped,
                 e.gradient, e.time_rate, e.curvature);
     EXPECT_GE(e.checked, 1000) << type;
-    EXPECT_LE(static_cast<double>(e.skipped), 0.02 * static_cast<double>(e.checked + e.skipped)) << type;
+    EXPECT_LE(static_cast<double>(e.skipped), 0.02 * static_cast<double>(e.checked + e.skipped))
+        << type;
     EXPECT_LE(e.gradient, 1e-6) << type;
     EXPECT_LE(e.time_rate, 1e-6) << type;
     EXPECT_LE(e.curvature, 1e-6) << type;

@@ -29,8 +29,12 @@ std::string pandaScenario(const std::string& obstacle) {
          "duration: 5.0\n"
          "control_rate: 1000.0\n"
          "integrator: {method: rk4, substeps: 1}\n"
-         "robot: {type: mujoco, file: " + kPanda + "}\n"
-         "controller_model: {type: mujoco, file: " + kPanda + "}\n"
+         "robot: {type: mujoco, file: " +
+         kPanda +
+         "}\n"
+         "controller_model: {type: mujoco, file: " +
+         kPanda +
+         "}\n"
          "initial_state:\n"
          "  q: [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8]\n"
          "trajectory: {type: paper, amplitude: [0.3, 0.4, 0.2, 0.3, 0.2, 0.2, 0.2], start: 0.5, "
@@ -40,7 +44,9 @@ std::string pandaScenario(const std::string& obstacle) {
          "robot_geometry:\n"
          "  hand: {site: flange, radius: 0.05}\n"
          "obstacles:\n"
-         "  obstacle: " + obstacle + "\n"
+         "  obstacle: " +
+         obstacle +
+         "\n"
          "collision:\n"
          "  - {robot: hand, obstacle: obstacle, margin: 0.02}\n"
          "safety: {method: none}\n";

@@ -27,8 +27,12 @@ std::string pandaScenario() {
          "duration: 0.2\n"
          "control_rate: 1000.0\n"
          "integrator: {method: rk4, substeps: 1}\n"
-         "robot: {type: mujoco, file: " + kPanda + "}\n"
-         "controller_model: {type: mujoco, file: " + kPanda + "}\n"
+         "robot: {type: mujoco, file: " +
+         kPanda +
+         "}\n"
+         "controller_model: {type: mujoco, file: " +
+         kPanda +
+         "}\n"
          "initial_state:\n"
          "  q: [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8]\n"
          "trajectory: {type: paper, amplitude: [0.3, 0.4, 0.2, 0.3, 0.2, 0.2, 0.2], start: 0.5, "
@@ -89,11 +93,10 @@ TEST(TaskSpaceScenario, AnUnknownSiteBodyOrGeomListsTheNamesWithADidYouMean) {
   expectNeedles(refusal(edited(base, site_line, "  hand: {site: flang, radius: 0.05}")),
                 {"case.yaml:12:16: robot_geometry.hand.site", "no site 'flang' in " + kPanda,
                  "(sites: flange)", "did you mean 'flange'?"});
-  expectNeedles(
-      refusal(edited(base, site_line,
-                     "  hand: {body: panda_lnk7, pos: [0, 0, 0.107], radius: 0.05}")),
-      {"case.yaml:12:16: robot_geometry.hand.body", "no body 'panda_lnk7'",
-       "bodies: panda_link0, panda_link1", "panda_link7", "did you mean 'panda_link7'?"});
+  expectNeedles(refusal(edited(base, site_line,
+                               "  hand: {body: panda_lnk7, pos: [0, 0, 0.107], radius: 0.05}")),
+                {"case.yaml:12:16: robot_geometry.hand.body", "no body 'panda_lnk7'",
+                 "bodies: panda_link0, panda_link1", "panda_link7", "did you mean 'panda_link7'?"});
   expectNeedles(refusal(edited(base, site_line, "  hand: {geom: link5_visul}")),
                 {"case.yaml:12:16: robot_geometry.hand.geom", "no geom 'link5_visul'",
                  "link4_visual_b", "did you mean 'link5_visual'?"});
@@ -110,13 +113,13 @@ TEST(TaskSpaceScenario, AnUnknownSiteBodyOrGeomListsTheNamesWithADidYouMean) {
 TEST(TaskSpaceScenario, ARadiusAtOrBelowZeroIsRefused) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
   const std::string base = pandaScenario();
-  expectNeedles(refusal(edited(base, "{site: flange, radius: 0.05}", "{site: flange, radius: 0}")),
-                {"case.yaml:12:32: robot_geometry.hand.radius", "expected a radius > 0 (m), got 0"});
   expectNeedles(
-      refusal(edited(base, "  hand: {site: flange, radius: 0.05}",
-                     "  hand: {body: panda_link7, from: [0, 0, 0], to: [0, 0, 0.1], "
-                     "radius: -0.01}")),
-      {"robot_geometry.hand.radius", "expected a radius > 0 (m), got -0.01"});
+      refusal(edited(base, "{site: flange, radius: 0.05}", "{site: flange, radius: 0}")),
+      {"case.yaml:12:32: robot_geometry.hand.radius", "expected a radius > 0 (m), got 0"});
+  expectNeedles(refusal(edited(base, "  hand: {site: flange, radius: 0.05}",
+                               "  hand: {body: panda_link7, from: [0, 0, 0], to: [0, 0, 0.1], "
+                               "radius: -0.01}")),
+                {"robot_geometry.hand.radius", "expected a radius > 0 (m), got -0.01"});
   expectNeedles(refusal(edited(base, "{type: half_space, normal: [0, 0, 1], offset: 0.3}",
                                "{type: sphere, pos: [0.5, 0, 0.3], radius: 0}")),
                 {"case.yaml:14:53: obstacles.table.radius", "expected a radius > 0"});
@@ -126,8 +129,7 @@ TEST(TaskSpaceScenario, APairOfAdjacentBodiesIsRefused) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
   // link4_visual_b (body panda_link4) and link5_visual (panda_link5): parent and child.
   const std::string text =
-      pandaScenario() +
-      "self_collision: {pairs: [[link4_visual_b, link5_visual]], margin: 0.01}\n";
+      pandaScenario() + "self_collision: {pairs: [[link4_visual_b, link5_visual]], margin: 0.01}\n";
   expectNeedles(refusal(text), {"case.yaml:18:26: self_collision.pairs[1]",
                                 "bodies 'panda_link4' and 'panda_link5' are adjacent",
                                 "pair bodies at least two joints apart"});
@@ -181,10 +183,10 @@ TEST(TaskSpaceScenario, ANameThatWouldBreakTheLogsColumnsIsRefused) {
   // A barrier is the column phi_<piece>-<obstacle> of log.csv, written unquoted: a comma in
   // a name shifted every column after it (the run went through and wrote a broken log).
   const std::string base = pandaScenario();
-  expectNeedles(refusal(edited(edited(base, "  table: {", "  \"ta,ble\": {"), "obstacle: table",
-                               "obstacle: \"ta,ble\"")),
-                {"case.yaml:14:3: obstacles.ta,ble: the name 'ta,ble' has ','",
-                 "a column of log.csv"});
+  expectNeedles(
+      refusal(edited(edited(base, "  table: {", "  \"ta,ble\": {"), "obstacle: table",
+                     "obstacle: \"ta,ble\"")),
+      {"case.yaml:14:3: obstacles.ta,ble: the name 'ta,ble' has ','", "a column of log.csv"});
   expectNeedles(refusal(edited(edited(base, "  hand: {", "  \"my hand\": {"), "robot: hand",
                                "robot: \"my hand\"")),
                 {"case.yaml:12:3: robot_geometry.my hand: the name 'my hand' has ' '"});
@@ -234,15 +236,16 @@ TEST(TaskSpaceScenario, ARobotWithoutAFileIsRefused) {
       "safety: {method: reference_governor}\n";
   expectNeedles(refusal(planar),
                 {"case.yaml:11:3: robot_geometry", "task-space barriers need the robot's file",
-                 "robot types mujoco and pinocchio", "keep the tip in a half-plane with "
+                 "robot types mujoco and pinocchio",
+                 "keep the tip in a half-plane with "
                  "`workspace`"});
 }
 
 TEST(TaskSpaceScenario, ThePapersShaperIsRefusedNamingTheStagesThatKeepThem) {
   SAFETWIST_SKIP_WITHOUT_MUJOCO();
   expectNeedles(
-      refusal(edited(pandaScenario(), "{method: reference_governor}",
-                     "{method: reference_shaping}")),
+      refusal(
+          edited(pandaScenario(), "{method: reference_governor}", "{method: reference_shaping}")),
       {"case.yaml:17:18: safety.method", "the task-space and self-collision barriers are kept by",
        "reference_governor", "cbf_qp", "reference_shaping keeps linear constraints only"});
 }
