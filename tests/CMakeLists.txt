@@ -74,6 +74,8 @@ if(TARGET test_mujoco)
   find_package(orocos_kdl REQUIRED)
   target_include_directories(test_mujoco SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(test_mujoco PRIVATE ${orocos_kdl_LIBRARIES})
+  # The task-space barrier tests move obstacles along a sum of sines.
+  target_link_libraries(test_mujoco PRIVATE safetwist_trajectory)
 endif()
 
 # MuJoCo's errors, warnings, model file limits and the file's actuators through the CLI (exit
@@ -85,6 +87,18 @@ if(TARGET test_mujoco AND TARGET safetwist_cli)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/engine_cli_test.sh ${case}
                      $<TARGET_FILE:safetwist_cli> ${PROJECT_SOURCE_DIR})
     set_tests_properties(mujoco.cli.${case} PROPERTIES LABELS "mujoco;cli" TIMEOUT 300)
+  endforeach()
+endif()
+
+# The task-space keys through the CLI: a refusal at load is exit status 2 with
+# file:line:column and nothing written.
+if(TARGET test_mujoco AND TARGET safetwist_cli)
+  foreach(case task_space_bad_input_exit_2)
+    add_test(NAME cli.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/task_space_test.sh ${case}
+                     $<TARGET_FILE:safetwist_cli> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cli.${case} PROPERTIES LABELS "mujoco;cli" TIMEOUT 300
+                         SKIP_RETURN_CODE 77)
   endforeach()
 endif()
 
