@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
-if(NOT SAFETWIST_WITH_MUJOCO)  # performance_benchmark times MuJoCo's own calls (below)
-  list(FILTER sources EXCLUDE REGEX "/performance_benchmark[.]cpp$")
+if(NOT SAFETWIST_WITH_MUJOCO)  # these time MuJoCo's own calls and the MuJoCo barriers (below)
+  list(FILTER sources EXCLUDE REGEX "/(performance|task_space)_benchmark[.]cpp$")
 endif()
 foreach(src ${sources})
   get_filename_component(name ${src} NAME_WE)
@@ -22,4 +22,8 @@ endif()
 # mj_forward on its own mjModel / mjData), not only through safetwist::mujoco.
 if(TARGET performance_benchmark)
   target_link_libraries(performance_benchmark PRIVATE mujoco::mujoco)
+endif()
+# task_space_benchmark likewise (its mj_step anchors and the closed-loop plant).
+if(TARGET task_space_benchmark)
+  target_link_libraries(task_space_benchmark PRIVATE mujoco::mujoco)
 endif()
