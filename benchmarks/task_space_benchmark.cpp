@@ -50,8 +50,10 @@
 //   BM_Tick_LawOnly: the law alone on the CBF run's states, the floor of both ticks.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -60,7 +62,6 @@
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 
-#include "safetwist/common/status.hpp"
 #include "safetwist/control/adaptive_super_twisting.hpp"
 #include "safetwist/geometry/distance.hpp"
 #include "safetwist/mujoco/mujoco_model.hpp"
@@ -75,7 +76,6 @@
 
 namespace {
 
-using safetwist::Status;
 using safetwist::Vector;
 namespace control = safetwist::control;
 namespace geometry = safetwist::geometry;
@@ -86,9 +86,9 @@ namespace trajectory = safetwist::trajectory;
 
 constexpr int kDof = 7;
 constexpr double kDt = 1e-3;
-constexpr int kTicks = 2000;      // one period of the desired trajectory (2 s at 1 kHz)
-constexpr double kPeriod = 2.0;   // s
-constexpr double kPi = 3.14159265358979323846;
+constexpr int kTicks = 2000;     // one period of the desired trajectory (2 s at 1 kHz)
+constexpr double kPeriod = 2.0;  // s
+constexpr double kPi = std::numbers::pi;
 
 std::string sourcePath(const std::string& relative) {
   return std::string(SAFETWIST_SOURCE_DIR) + "/" + relative;
@@ -113,8 +113,8 @@ std::vector<mj::RobotPiece> allPieces() {
   mj::RobotPiece hand = index.sitePiece(index.site("flange"), 0.04);
   hand.name = "hand";
   pieces.push_back(hand);
-  for (const char* geom : {"link7_visual", "link6_visual", "link5_visual", "link4_visual_b",
-                           "link2_visual"}) {
+  for (const char* geom :
+       {"link7_visual", "link6_visual", "link5_visual", "link4_visual_b", "link2_visual"}) {
     std::string type;
     mj::RobotPiece piece = index.geomPiece(index.geom(geom), type);
     if (piece.body < 0) throw std::runtime_error(std::string(geom) + " is a " + type);
@@ -151,27 +151,27 @@ std::vector<mj::ObstacleShape> allObstacles() {
                        Eigen::Matrix3d r = Eigen::Matrix3d::Identity()) {
     o.push_back({name, s, p, r, nullptr});
   };
-  add("table", shape(ShapeType::kHalfSpace, 0.0), {0.0, 0.0, 0.45});               // 0
+  add("table", shape(ShapeType::kHalfSpace, 0.0), {0.0, 0.0, 0.45});  // 0
   add("wall_front", shape(ShapeType::kHalfSpace, 0.0), {0.8, 0.0, 0.0},
       rotation(-kPi / 2, y));  // local z = world -x                                // 1
   add("wall_side", shape(ShapeType::kHalfSpace, 0.0), {0.0, -0.4, 0.0},
       rotation(-kPi / 2, x));  // local z = world +y                                // 2
-  add("ball_1", shape(ShapeType::kSphere, 0.08), {0.55, 0.25, 0.62});               // 3
-  add("ball_2", shape(ShapeType::kSphere, 0.05), {0.3, -0.25, 0.9});                // 4
-  add("ball_3", shape(ShapeType::kSphere, 0.1), {0.75, -0.2, 0.3});                 // 5
+  add("ball_1", shape(ShapeType::kSphere, 0.08), {0.55, 0.25, 0.62});  // 3
+  add("ball_2", shape(ShapeType::kSphere, 0.05), {0.3, -0.25, 0.9});   // 4
+  add("ball_3", shape(ShapeType::kSphere, 0.1), {0.75, -0.2, 0.3});    // 5
   add("box_1", shape(ShapeType::kBox, 0.0, 0.0, {0.1, 0.08, 0.05}), {0.6, -0.3, 0.55},
-      rotation(0.3, z));                                                             // 6
+      rotation(0.3, z));  // 6
   add("box_2", shape(ShapeType::kBox, 0.0, 0.0, {0.05, 0.2, 0.1}), {0.2, 0.35, 0.3},
-      rotation(0.2, x));                                                             // 7
+      rotation(0.2, x));  // 7
   // A forearm across the workspace (axis along y), sweeping up and down at the
   // trajectory's frequency.
   add("forearm", shape(ShapeType::kCapsule, 0.05, 0.15), {0.5, 0.0, 0.9}, rotation(kPi / 2, x));
   o.back().path = std::make_shared<trajectory::SineSumTrajectory>(
       3, std::vector<trajectory::SineTerm>{{Eigen::Vector3d(0.0, 0.1, 0.1), 1.0 / kPeriod, 0.0}});
-  add("post", shape(ShapeType::kCapsule, 0.04, 0.1), {0.35, 0.4, 0.6});              // 9
-  add("can_1", shape(ShapeType::kCylinder, 0.06, 0.1), {0.45, -0.35, 0.6});          // 10
+  add("post", shape(ShapeType::kCapsule, 0.04, 0.1), {0.35, 0.4, 0.6});      // 9
+  add("can_1", shape(ShapeType::kCylinder, 0.06, 0.1), {0.45, -0.35, 0.6});  // 10
   add("can_2", shape(ShapeType::kCylinder, 0.04, 0.2), {0.85, 0.1, 0.6},
-      rotation(kPi / 2, y));                                                         // 11
+      rotation(kPi / 2, y));  // 11
   return o;
 }
 
@@ -183,8 +183,8 @@ struct PairIndex {
 };
 std::vector<PairIndex> pairOrder() {
   std::vector<PairIndex> order = {
-      {0, 0},  {1, 3}, {2, 6}, {0, -1}, {3, 8}, {4, 10}, {1, 0}, {0, 1},
-      {2, 0},  {4, 0}, {0, 3}, {1, -1}, {0, 6}, {3, 2},  {1, 8}, {2, 11},
+      {0, 0}, {1, 3}, {2, 6}, {0, -1}, {3, 8}, {4, 10}, {1, 0}, {0, 1},
+      {2, 0}, {4, 0}, {0, 3}, {1, -1}, {0, 6}, {3, 2},  {1, 8}, {2, 11},
   };
   const auto listed = [&](int p, int o) {
     for (const PairIndex& e : order) {
@@ -284,7 +284,8 @@ safety::ReferenceConstraintSet constraintsWith(int m) {
   return set;
 }
 safety::ReferenceGovernor makeGovernor(int m) {
-  return safety::ReferenceGovernor(constraintsWith(m), safety::ReferenceGovernorSettings::defaults(kDt));
+  return safety::ReferenceGovernor(constraintsWith(m),
+                                   safety::ReferenceGovernorSettings::defaults(kDt));
 }
 safety::CbfQpFilter makeFilter(int m) {
   return safety::CbfQpFilter(constraintsWith(m), controllerModel(),
@@ -308,9 +309,9 @@ struct MjArm {
 /// One closed-loop run of the 2000 ticks: the measured (q, q') of every tick, the stage's
 /// inputs and outputs; plant RK4 at 1 ms from q = q_d(0), q' = 0.
 struct ClosedLoop {
-  std::vector<Vector> q, v;          // measured
-  std::vector<Vector> qr, vr, ar;    // governor: its outputs
-  std::vector<Vector> tau_nominal;   // CBF filter: the law's torque
+  std::vector<Vector> q, v;         // measured
+  std::vector<Vector> qr, vr, ar;   // governor: its outputs
+  std::vector<Vector> tau_nominal;  // CBF filter: the law's torque
 };
 
 enum class Stage { kGovernor, kCbfFilter };
@@ -364,8 +365,7 @@ const ClosedLoop& closedLoopRun(Stage stage, int m) {
 
 /// Counters of a stage's activity over the timed calls, and the smallest barrier value of
 /// the workload (measured states for the filter, references for the governor).
-void activityCounters(benchmark::State& state, long active_rows, long active_calls,
-                      double min_h) {
+void activityCounters(benchmark::State& state, long active_rows, long active_calls, double min_h) {
   const double calls = static_cast<double>(state.iterations());
   state.counters["mean_active"] = static_cast<double>(active_rows) / calls;
   state.counters["active_share"] = static_cast<double>(active_calls) / calls;
@@ -375,7 +375,7 @@ void activityCounters(benchmark::State& state, long active_rows, long active_cal
 double smallestValue(int m, const std::vector<Vector>& q, const std::vector<double>& t) {
   mj::TaskSpaceBarriers barriers = makeBarriers(m);
   Vector h(m);
-  double smallest = INFINITY;
+  double smallest = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < q.size(); ++k) {
     barriers.values(q[k], t[k], h);
     smallest = std::min(smallest, h.minCoeff());
@@ -536,7 +536,8 @@ void BM_Tick_LawOnly(benchmark::State& state) {
   Vector tau(kDof);
   int k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(law.step({run.q[k], run.v[k], des.q[k], des.v[k], des.a[k]}, kDt, tau));
+    benchmark::DoNotOptimize(
+        law.step({run.q[k], run.v[k], des.q[k], des.v[k], des.a[k]}, kDt, tau));
     benchmark::DoNotOptimize(tau.data());
     benchmark::ClobberMemory();
     if (++k == kTicks) {
