@@ -77,6 +77,11 @@ def read_exact(path):
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """Directories of the scenario run without a safety stage and with the governor."""
+    import safetwist
+    # A build without MuJoCo (no safetwist.MujocoModel) refuses the robot file and its
+    # task-space keys at load: the tests that need a run are skipped there.
+    if not hasattr(safetwist, "MujocoModel"):
+        pytest.skip("needs MuJoCo (a robot file and task-space barriers)")
     tmp = tmp_path_factory.mktemp("task_space")
     scenario = tmp / "scenario.yaml"
     scenario.write_text(SCENARIO.format(model=ROOT / "models" / "panda.xml"))
