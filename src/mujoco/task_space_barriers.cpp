@@ -267,7 +267,13 @@ bool TaskSpaceBarriers::kinematics(ConstVectorRef q, ConstVectorRef q_dot, bool 
     geometry::RigidMotion& bm = body_motion_[s];
     bm.position = vec3(d->xpos + 3 * b);
     bm.rotation = mat3(d->xmat + 9 * b);
-    if (!motion) continue;
+    if (!motion) {  // values(): the bodies at rest
+      bm.velocity.setZero();
+      bm.angular_velocity.setZero();
+      bm.acceleration.setZero();
+      bm.angular_acceleration.setZero();
+      continue;
+    }
     // The body origin's Jacobians and their rates: the motion at q'' = 0 (the file comment).
     mj_jac(m, d, jac_p_[s].data(), jac_r_[s].data(), d->xpos + 3 * b, b);
     mj_jacDot(m, d, jac_dot_p_.data(), jac_dot_r_.data(), d->xpos + 3 * b, b);
@@ -322,23 +328,12 @@ void TaskSpaceBarriers::evaluate(ConstVectorRef q, ConstVectorRef q_dot, double 
   obstacleMotions(t, true);
   for (int j = 0; j < m; ++j) {
     const BarrierPair& pair = pairs_[j];
-    const int slot = piece_slot_[pair.piece];
-    geometry::FeatureDistance& fd = last_[j];
+    const geometry::FeatureDistance& fd = pairDistance(j);
     Eigen::RowVectorXd& g = gradient_;
     g.setZero();
-    if (pair.obstacle >= 0) {
-      fd = geometry::featureDistance(pieces_[pair.piece].feature, body_motion_[slot],
-                                     obstacles_[pair.obstacle].shape,
-                                     obstacle_motion_[pair.obstacle]);
-      addGradient(slot, fd.witness, fd.normal, 1.0, g);
-    } else {
-      const int other = piece_slot_[pair.other_piece];
-      const geometry::RigidMotion frame = geometry::attached(body_motion_[other], other_frame_[j]);
-      fd = geometry::featureDistance(pieces_[pair.piece].feature, body_motion_[slot],
-                                     other_shape_[j], frame);
-      addGradient(slot, fd.witness, fd.normal, 1.0, g);
-      addGradient(other, fd.witness, fd.normal, -1.0, g);
-    }
+    addGradient(piece_slot_[pair.piece], fd.witness, fd.normal, 1.0, g);
+    if (pair.other_piece >= 0)
+      addGradient(piece_slot_[pair.other_piece], fd.witness, fd.normal, -1.0, g);
     out.value(j) = fd.value - pair.margin;
     out.gradient.row(j) = g;
     // h' = g^T q' + h_t. Only a moving obstacle gives h_t != 0: for the others D' - g^T q'
@@ -357,28 +352,22 @@ void TaskSpaceBarriers::values(ConstVectorRef q, double t, VectorRef h) noexcept
     return;
   }
   obstacleMotions(t, false);
-  for (int j = 0; j < m; ++j) {
-    const BarrierPair& pair = pairs_[j];
-    geometry::RigidMotion& a = body_motion_[piece_slot_[pair.piece]];
-    a.velocity.setZero();
-    a.angular_velocity.setZero();
-    a.acceleration.setZero();
-    a.angular_acceleration.setZero();
-    if (pair.obstacle >= 0) {
-      last_[j] =
-          geometry::featureDistance(pieces_[pair.piece].feature, a, obstacles_[pair.obstacle].shape,
-                                    obstacle_motion_[pair.obstacle]);
-    } else {
-      geometry::RigidMotion& b = body_motion_[piece_slot_[pair.other_piece]];
-      b.velocity.setZero();
-      b.angular_velocity.setZero();
-      b.acceleration.setZero();
-      b.angular_acceleration.setZero();
-      last_[j] = geometry::featureDistance(pieces_[pair.piece].feature, a, other_shape_[j],
-                                           geometry::attached(b, other_frame_[j]));
-    }
-    h(j) = last_[j].value - pair.margin;
+  for (int j = 0; j < m; ++j) h(j) = pairDistance(j).value - pairs_[j].margin;
+}
+
+const geometry::FeatureDistance& TaskSpaceBarriers::pairDistance(int j) noexcept {
+  const BarrierPair& pair = pairs_[j];
+  const geometry::RigidMotion& a = body_motion_[piece_slot_[pair.piece]];
+  if (pair.obstacle >= 0) {
+    last_[j] =
+        geometry::featureDistance(pieces_[pair.piece].feature, a, obstacles_[pair.obstacle].shape,
+                                  obstacle_motion_[pair.obstacle]);
+  } else {
+    const geometry::RigidMotion frame =
+        geometry::attached(body_motion_[piece_slot_[pair.other_piece]], other_frame_[j]);
+    last_[j] = geometry::featureDistance(pieces_[pair.piece].feature, a, other_shape_[j], frame);
   }
+  return last_[j];
 }
 
 Eigen::Vector3d TaskSpaceBarriers::pieceWorld(int k, bool end) const noexcept {

@@ -138,8 +138,11 @@ class TaskSpaceBarriers final : public safety::BarrierGroup {
   const geometry::FeatureDistance& lastDistance(int j) const noexcept { return last_[j]; }
 
  private:
-  // Kinematics at (q, q') (velocities and Jacobians only if `motion`); false on a MuJoCo error.
+  // Kinematics at (q, q'): the bodies' poses, and with `motion` their velocities, rates and
+  // Jacobians (without it the bodies are at rest); false on a MuJoCo error.
   bool kinematics(ConstVectorRef q, ConstVectorRef q_dot, bool motion) noexcept;
+  // Pair j's distance at the current body and obstacle motions, into last_[j].
+  const geometry::FeatureDistance& pairDistance(int j) noexcept;
   void obstacleMotions(double t, bool motion) noexcept;
   // The witness's Jacobian along n of body slot `slot` at world point x, added with `sign`.
   void addGradient(int slot, const Eigen::Vector3d& x, const Eigen::Vector3d& n, double sign,
