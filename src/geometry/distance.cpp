@@ -9,6 +9,22 @@
 
 namespace safetwist::geometry {
 
+const char* shapeTypeName(ShapeType type) noexcept {
+  switch (type) {
+    case ShapeType::kHalfSpace:
+      return "half_space";
+    case ShapeType::kSphere:
+      return "sphere";
+    case ShapeType::kCapsule:
+      return "capsule";
+    case ShapeType::kBox:
+      return "box";
+    case ShapeType::kCylinder:
+      return "cylinder";
+  }
+  return "?";
+}
+
 namespace {
 
 using Eigen::Matrix3d;

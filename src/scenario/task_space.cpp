@@ -1,11 +1,10 @@
 #include "task_space.hpp"
 
 #include <algorithm>
-#include <filesystem>
 #include <fstream>
 #include <limits>
-#include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -167,7 +166,6 @@ class PieceTable {
       in.finish();
       piece.name = name;
       declared_.push_back(piece);
-      declared_nodes_.push_back(entry.first);
     }
   }
 
@@ -182,11 +180,7 @@ class PieceTable {
     if (const int body = index_.body(name); body >= 1) {
       std::vector<int> out;
       for (int geom : index_.bodyGeoms(body)) {
-        std::string type;
-        RobotPiece piece = index_.geomPiece(geom, type);
-        if (piece.body < 0) continue;
-        piece.name = geomName(geom);
-        out.push_back(add(piece));
+        if (std::optional<RobotPiece> piece = sphereOrCapsule(geom)) out.push_back(add(*piece));
       }
       if (out.empty()) {
         ctx_.fail(at, key, "body '" + name + "' has no sphere or capsule geom in " + index_.file(),
@@ -221,11 +215,7 @@ class PieceTable {
     for (long g = 0; g < index_.model().ngeom; ++g) {
       const int geom = static_cast<int>(g);
       if (!index_.collides(geom) || index_.geomBody(geom) < 1) continue;
-      std::string type;
-      RobotPiece piece = index_.geomPiece(geom, type);
-      if (piece.body < 0) continue;
-      piece.name = geomName(geom);
-      out.push_back(add(piece));
+      if (std::optional<RobotPiece> piece = sphereOrCapsule(geom)) out.push_back(add(*piece));
     }
     return out;
   }
@@ -241,6 +231,15 @@ class PieceTable {
               "no " + key + " '" + name + "' in " + index_.file() + " (" + what + ": " +
                   listNames(names) + ")",
               MapReader::closest(name, names));
+  }
+
+  /// A sphere or capsule geom as a piece named after it; nothing for another type.
+  std::optional<RobotPiece> sphereOrCapsule(int geom) const {
+    std::string type;
+    RobotPiece piece = index_.geomPiece(geom, type);
+    if (piece.body < 0) return std::nullopt;
+    piece.name = geomName(geom);
+    return piece;
   }
 
   RobotPiece geomPiece(const YAML::Node& at, const std::string& key, int geom) {
@@ -274,7 +273,6 @@ class PieceTable {
   const Context& ctx_;
   const RobotGeometryIndex& index_;
   std::vector<RobotPiece> declared_;
-  std::vector<YAML::Node> declared_nodes_;
   std::vector<RobotPiece> pieces_;  // those the barriers use
 };
 
@@ -297,23 +295,25 @@ std::shared_ptr<const trajectory::Trajectory> readMotion(const Context& ctx, con
       MapReader term(ctx, list[k], key + ".sines[" + std::to_string(k + 1) + "]");
       trajectory::SineTerm t;
       t.amplitude = term.vector("amplitude", 3, false, "m: x, y, z");
+      term.required("frequency");  // no default: a missing one is named
       t.frequency = term.nonNegative("frequency", 0.0);
-      if (!term.has("frequency")) term.number("frequency");  // required: names the key
       t.phase = term.number("phase", 0.0);
       term.finish();
       terms.push_back(std::move(t));
     }
     path = std::make_shared<trajectory::SineSumTrajectory>(3, std::move(terms));
   } else {
-    std::filesystem::path file(in.text("csv"));
-    if (file.is_relative()) file = std::filesystem::path(ctx.directory) / file;
+    // The `csv` trajectory type's own loader (its path rules, its record of files read),
+    // with 3 channels.
+    ParameterValues table;
+    table.setWord("file", in.text("csv"));
     try {
-      path = std::make_shared<trajectory::TabulatedTrajectory>(
-          trajectory::loadCsvTrajectory(file.string(), 3));
+      path = trajectory::csvTrajectoryEntry()
+                 .make(table, {3, ctx.directory, ctx.files_read.get()})
+                 .trajectory;
     } catch (const ConfigError& e) {
       ctx.fail(node["csv"], key + ".csv", e.what());
     }
-    ctx.files_read->push_back(file.string());
   }
   in.finish();
   return path;
@@ -322,7 +322,9 @@ std::shared_ptr<const trajectory::Trajectory> readMotion(const Context& ctx, con
 ObstacleShape readObstacle(const Context& ctx, const std::string& name, const YAML::Node& node) {
   const std::string key = "obstacles." + name;
   MapReader in(ctx, node, key);
-  const std::vector<std::string> types = {"half_space", "sphere", "capsule", "box", "cylinder"};
+  std::vector<std::string> types;
+  for (const geometry::ShapeType t : geometry::kAllShapeTypes)
+    types.push_back(geometry::shapeTypeName(t));
   const std::string type = in.text("type");
   ObstacleShape o;
   o.name = name;
@@ -442,7 +444,6 @@ void readTaskSpace(const Context& ctx, MapReader& top, Scenario& s) {
 
   std::vector<BarrierPair> pairs;
   std::vector<TaskSpaceBarrierSpec> specs;
-  std::vector<double> tolerances;
   const auto addPair = [&](const YAML::Node& at, const std::string& key, BarrierPair pair,
                            double tolerance) {
     // A name from the robot's file (a geom, body or site) becomes a column too.
@@ -462,7 +463,6 @@ void readTaskSpace(const Context& ctx, MapReader& top, Scenario& s) {
     spec.margin = pair.margin;
     spec.tolerance = tolerance;
     specs.push_back(spec);
-    tolerances.push_back(tolerance);
     pairs.push_back(std::move(pair));
   };
 
@@ -603,7 +603,7 @@ void readTaskSpace(const Context& ctx, MapReader& top, Scenario& s) {
     auto hard =
         std::make_shared<mujoco::TaskSpaceBarriers>(*index, table.pieces(), obstacles, pairs);
     std::vector<BarrierPair> kept_pairs = pairs;
-    for (std::size_t j = 0; j < kept_pairs.size(); ++j) kept_pairs[j].margin += tolerances[j];
+    for (std::size_t j = 0; j < kept_pairs.size(); ++j) kept_pairs[j].margin += specs[j].tolerance;
     s.task_space_kept =
         std::make_shared<mujoco::TaskSpaceBarriers>(*index, table.pieces(), obstacles, kept_pairs);
     s.task_space_hard = hard;
@@ -665,11 +665,10 @@ void writeTaskSpaceJson(sim::JsonWriter& j, const Scenario& s, const sim::Simula
     }
     j.endArray();
     j.key("obstacles").beginArray();
-    const char* types[] = {"half_space", "sphere", "capsule", "box", "cylinder"};
     for (const mujoco::ObstacleShape& o : group->obstacles()) {
       j.beginObject();
       j.key("name").value(o.name);
-      j.key("type").value(types[static_cast<int>(o.shape.type)]);
+      j.key("type").value(geometry::shapeTypeName(o.shape.type));
       j.key("position").value(Vector(o.position));
       Vector rotation(9);
       for (int r = 0; r < 3; ++r) {

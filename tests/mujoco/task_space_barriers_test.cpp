@@ -41,22 +41,6 @@ Eigen::Matrix3d rotation(double angle, const Eigen::Vector3d& axis) {
   return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
 }
 
-const char* typeName(ShapeType type) {
-  switch (type) {
-    case ShapeType::kHalfSpace:
-      return "half_space";
-    case ShapeType::kSphere:
-      return "sphere";
-    case ShapeType::kCapsule:
-      return "capsule";
-    case ShapeType::kBox:
-      return "box";
-    case ShapeType::kCylinder:
-      return "cylinder";
-  }
-  return "?";
-}
-
 const char* featureKind(const geometry::Feature& f) {
   if (!f.isPoint()) return "capsule";
   return f.radius > 0.0 ? "sphere" : "point";
@@ -254,7 +238,7 @@ std::string pairType(const TaskSpaceBarriers& group, int j) {
   const std::string piece = featureKind(group.pieces()[pair.piece].feature);
   if (pair.obstacle >= 0) {
     const ObstacleShape& o = group.obstacles()[pair.obstacle];
-    return piece + "-" + typeName(o.shape.type) + (o.path ? " (moving)" : "");
+    return piece + "-" + geometry::shapeTypeName(o.shape.type) + (o.path ? " (moving)" : "");
   }
   return "self " + piece + "-" + featureKind(group.pieces()[pair.other_piece].feature);
 }

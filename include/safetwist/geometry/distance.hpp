@@ -69,6 +69,13 @@
 namespace safetwist::geometry {
 
 enum class ShapeType { kHalfSpace, kSphere, kCapsule, kBox, kCylinder };
+/// Every shape type, in the enum's order.
+inline constexpr ShapeType kAllShapeTypes[] = {ShapeType::kHalfSpace, ShapeType::kSphere,
+                                               ShapeType::kCapsule, ShapeType::kBox,
+                                               ShapeType::kCylinder};
+/// The word a scenario file writes for the type: "half_space", "sphere", "capsule", "box",
+/// "cylinder" (summary.json uses it too).
+const char* shapeTypeName(ShapeType type) noexcept;
 
 /// A convex solid in its local frame (see the file comment). Sizes in m: radius for sphere,
 /// capsule and cylinder; half_length (l) for capsule and cylinder; half_sizes for box. The
